@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.22)
+project(roamer_dds VERSION 0.1.0 LANGUAGES CXX C)
+
+# ROAMER-DDS: radar-aided LiDAR-inertial state estimation as Fast DDS services.
+# Layout: common/ (pure core libraries + the one transport library), services/ (thin mains),
+# tools/ (simulator, evaluation, record, topic tool), tests/ (mirrors common/), idl/ (topics).
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ROAMER_BUILD_TESTS "Build unit and integration tests" ON)
+option(ROAMER_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
+option(ROAMER_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+include(GNUInstallDirs)
+include(cmake/RoamerHelpers.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_package(Threads REQUIRED)
+if(ROAMER_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+endif()
+if(ROAMER_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Installed layout: binaries in bin/, configs in etc/roamer, profiles in share/roamer/profiles.
+set(ROAMER_CONFIG_INSTALL_DIR "${CMAKE_INSTALL_SYSCONFDIR}/roamer")
+set(ROAMER_SHARE_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/roamer")
+# Source-tree paths handed to tests so they find configs and profiles without installing.
+set(ROAMER_SOURCE_CONFIG_DIR "${CMAKE_SOURCE_DIR}/config")
+set(ROAMER_SOURCE_DEPLOY_DIR "${CMAKE_SOURCE_DIR}/deploy")
+
+add_subdirectory(idl)
+roamer_add_subdirectories(common)
+roamer_add_subdirectories(services)
+roamer_add_subdirectories(tools)
+add_subdirectory(deploy)
+install(DIRECTORY config/ DESTINATION ${ROAMER_CONFIG_INSTALL_DIR} FILES_MATCHING PATTERN "*.yaml")
+if(ROAMER_BUILD_TESTS)
+  roamer_add_subdirectories(tests)
+endif()

@@ -1,0 +1,3 @@
+roamer_library(roamer_core
+  SOURCES src/lie.cpp src/vehicle.cpp src/radar_geometry.cpp
+  PUBLIC_LIBS Eigen3::Eigen)

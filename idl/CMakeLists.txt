@@ -1,0 +1,32 @@
+# IDL → C++ with fastddsgen at build time, into the build tree (never committed).
+# Consumers include "roamer_msgs/<Type>.h" and "roamer_msgs/<Type>PubSubTypes.h".
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+set(ROAMER_IDL_FILES Header Imu RadarVelocity LidarOdometry State Health)
+set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen/roamer_msgs)
+set(GEN_SOURCES "")
+set(IDL_PATHS "")
+foreach(name ${ROAMER_IDL_FILES})
+  list(APPEND GEN_SOURCES ${GEN_DIR}/${name}.cxx ${GEN_DIR}/${name}PubSubTypes.cxx)
+  list(APPEND IDL_PATHS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+endforeach()
+set(GEN_HEADERS "")
+foreach(name ${ROAMER_IDL_FILES})
+  list(APPEND GEN_HEADERS ${GEN_DIR}/${name}.h ${GEN_DIR}/${name}PubSubTypes.h)
+endforeach()
+# fastddsgen 2.3.0 needs the output folder to exist.
+add_custom_command(
+  OUTPUT ${GEN_SOURCES} ${GEN_HEADERS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN_DIR}
+  COMMAND ${FASTDDSGEN} -d ${GEN_DIR} -I ${CMAKE_CURRENT_SOURCE_DIR} -replace ${IDL_PATHS}
+  DEPENDS ${IDL_PATHS}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  COMMENT "fastddsgen: generating topic types"
+  VERBATIM)
+add_library(roamer_idl STATIC ${GEN_SOURCES})
+target_include_directories(roamer_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen)
+target_link_libraries(roamer_idl PUBLIC fastcdr fastrtps)
+# Generated code is not ours to warn about.
+target_compile_options(roamer_idl PRIVATE -w)
+# The IDL sources are installed too: the MCAP recorder embeds them as omgidl schemas, and other
+# DDS implementations can generate readers from them.
+install(FILES ${IDL_PATHS} DESTINATION ${ROAMER_SHARE_INSTALL_DIR}/idl)
