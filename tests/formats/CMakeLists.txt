@@ -1,0 +1,2 @@
+file(GLOB ROAMER_FORMATS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+roamer_test(test_formats SOURCES ${ROAMER_FORMATS_TESTS} LIBS roamer_formats LABELS unit)
