@@ -97,17 +97,36 @@ YAML::Node ParamReader::Lookup(const std::string& key, bool required) const {
   for (const auto& part : Split(Full(key))) {
     if (!n.IsMap()) {
       if (required) Fail(key, "missing key");
-      return YAML::Node();
+      return YAML::Node(YAML::NodeType::Undefined);
     }
     const YAML::Node& cn = n;
     YAML::Node next = cn[part];
     if (!next.IsDefined()) {
       if (required) Fail(key, "missing key");
-      return YAML::Node();
+      return YAML::Node(YAML::NodeType::Undefined);
     }
     n.reset(next);
   }
   return n;
+}
+
+void ParamReader::Override(const std::string& key, const std::string& yaml_value) {
+  YAML::Node value;
+  try {
+    value = YAML::Load(yaml_value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(shared_->origin + ": override '" + Full(key) + "': bad value '" + yaml_value + "'");
+  }
+  const std::vector<std::string> parts = Split(Full(key));
+  YAML::Node n;
+  n.reset(shared_->root);
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = n[parts[i]];  // non-const: creates missing maps
+    if (next.IsDefined() && !next.IsMap() && !next.IsNull())
+      throw ConfigError(shared_->origin + ": override '" + Full(key) + "': '" + parts[i] + "' is not a map");
+    n.reset(next);
+  }
+  n[parts.back()] = value;
 }
 
 bool ParamReader::Has(const std::string& key) const {

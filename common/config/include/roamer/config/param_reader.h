@@ -38,6 +38,10 @@ class ParamReader {
   ParamReader& operator=(const ParamReader&);
   ~ParamReader();
 
+  /// Overrides (or adds) one value before any Get: `key` dotted, `yaml_value` parsed as YAML
+  /// ("3", "true", "[1, 2]", "text"). Used for `--set key=value` on service command lines.
+  void Override(const std::string& key, const std::string& yaml_value);
+
   bool Has(const std::string& key) const;
   /// Required scalars. Keys are dotted paths relative to this reader's prefix.
   void Get(const std::string& key, double* out) const;

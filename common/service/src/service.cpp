@@ -1,0 +1,294 @@
+#include "roamer/service/service.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <thread>
+
+#include "roamer/config/vehicle_yaml.h"
+#include "roamer/service/log.h"
+#include "roamer/service/systemd_notify.h"
+#include "roamer/transport/topics.h"
+#include "roamer_msgs/Health.h"
+#include "roamer_msgs/HealthPubSubTypes.h"
+
+namespace roamer::service {
+
+// ---------------------------------------------------------------- HealthReport / RateMeter
+void HealthReport::Increment(const std::string& c, uint64_t n) {
+  std::lock_guard<std::mutex> l(mu_);
+  counters_[c] += n;
+}
+void HealthReport::Set(const std::string& c, uint64_t v) {
+  std::lock_guard<std::mutex> l(mu_);
+  counters_[c] = v;
+}
+void HealthReport::SetRate(const std::string& name, double hz) {
+  std::lock_guard<std::mutex> l(mu_);
+  rates_[name] = hz;
+}
+void HealthReport::SetDegraded(const std::string& detail) {
+  std::lock_guard<std::mutex> l(mu_);
+  state_ = msg::SERVICE_DEGRADED;
+  detail_ = detail;
+}
+void HealthReport::SetRunning(const std::string& detail) {
+  std::lock_guard<std::mutex> l(mu_);
+  state_ = msg::SERVICE_RUNNING;
+  detail_ = detail;
+}
+uint64_t HealthReport::Get(const std::string& c) const {
+  std::lock_guard<std::mutex> l(mu_);
+  auto it = counters_.find(c);
+  return it == counters_.end() ? 0 : it->second;
+}
+HealthReport::Snapshot HealthReport::Take() const {
+  std::lock_guard<std::mutex> l(mu_);
+  Snapshot s;
+  s.state = state_;
+  s.detail = detail_;
+  s.counters.assign(counters_.begin(), counters_.end());
+  s.rates.assign(rates_.begin(), rates_.end());
+  return s;
+}
+
+double RateMeter::Sample(int64_t now_ns) {
+  const uint64_t c = count_.load();
+  double hz = 0.0;
+  if (last_ns_ != 0 && now_ns > last_ns_) hz = (c - last_count_) * 1e9 / static_cast<double>(now_ns - last_ns_);
+  last_count_ = c;
+  last_ns_ = now_ns;
+  return hz;
+}
+
+void Context::RequestStop(int exit_code) {
+  exit_code_.store(exit_code);
+  stop_->store(true);
+}
+
+// ---------------------------------------------------------------- RunService
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void OnSignal(int) { g_stop.store(true); }
+
+void InstallSignalHandlers() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+}
+
+struct Args {
+  std::string config, vehicle, profiles;
+  int domain = -1;
+  std::vector<std::pair<std::string, std::string>> sets;
+  bool print_config = false;
+  double hang_after_s = -1.0;
+};
+
+[[noreturn]] void Usage(const ServiceInfo& info, int code) {
+  std::fprintf(code ? stderr : stdout,
+               "%s — %s\n"
+               "usage: roamer_%s [--config FILE] [--vehicle FILE] [--profiles FILE] [--domain N]\n"
+               "                 [--set key=value ...] [--print-config] [--fault-hang-after S]\n",
+               info.name.c_str(), info.description.c_str(), info.name.c_str());
+  std::exit(code);
+}
+
+Args ParseArgs(int argc, char** argv, const ServiceInfo& info) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "roamer_%s: %s needs a value\n", info.name.c_str(), k.c_str());
+        std::exit(1);
+      }
+      return argv[++i];
+    };
+    if (k == "--config") a.config = value();
+    else if (k == "--vehicle") a.vehicle = value();
+    else if (k == "--profiles") a.profiles = value();
+    else if (k == "--domain") {
+      const std::string v = value();
+      char* end = nullptr;
+      a.domain = static_cast<int>(std::strtol(v.c_str(), &end, 10));
+      if (*end || v.empty()) {
+        std::fprintf(stderr, "roamer_%s: --domain expects an integer, got '%s'\n", info.name.c_str(), v.c_str());
+        std::exit(1);
+      }
+    } else if (k == "--set") {
+      const std::string kv = value();
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        std::fprintf(stderr, "roamer_%s: --set expects key=value, got '%s'\n", info.name.c_str(), kv.c_str());
+        std::exit(1);
+      }
+      a.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (k == "--print-config") a.print_config = true;
+    else if (k == "--fault-hang-after") a.hang_after_s = std::atof(value().c_str());
+    else if (k == "--help" || k == "-h") Usage(info, 0);
+    else {
+      std::fprintf(stderr, "roamer_%s: unknown argument '%s'\n", info.name.c_str(), k.c_str());
+      Usage(info, 1);
+    }
+  }
+  return a;
+}
+
+std::string DefaultConfigPath(const std::string& name) {
+  if (const char* d = std::getenv("ROAMER_CONFIG_DIR"); d && *d) return std::string(d) + "/" + name + ".yaml";
+  return "/etc/roamer/" + name + ".yaml";
+}
+
+std::string DirOf(const std::string& path) {
+  const size_t s = path.rfind('/');
+  return s == std::string::npos ? "." : path.substr(0, s);
+}
+
+LogLevel ParseLevel(const config::ParamReader& r, const std::string& s) {
+  if (s == "debug") return LogLevel::kDebug;
+  if (s == "info") return LogLevel::kInfo;
+  if (s == "warn") return LogLevel::kWarn;
+  if (s == "error") return LogLevel::kError;
+  r.Fail("service.log_level", "expected debug, info, warn or error, got '" + s + "'");
+}
+
+void PublishHealth(transport::Writer<msg::ServiceHealthPubSubType>& w, const std::string& name,
+                   const HealthReport::Snapshot& s, uint8_t state, double uptime_s, uint32_t seq) {
+  msg::ServiceHealth m;
+  FillHeader(m.header(), transport::HostNowNs(), seq, "");
+  m.service(name);
+  m.pid(static_cast<uint32_t>(::getpid()));
+  m.state(state);
+  m.detail(s.detail.substr(0, 127));
+  m.uptime_s(uptime_s);
+  for (const auto& [k, v] : s.rates) {
+    if (m.rates().size() >= 16) break;
+    msg::Rate r;
+    r.name(k.substr(0, 47));
+    r.hz(static_cast<float>(v));
+    m.rates().push_back(r);
+  }
+  for (const auto& [k, v] : s.counters) {
+    if (m.counters().size() >= 48) break;
+    msg::Counter c;
+    c.name(k.substr(0, 47));
+    c.value(v);
+    m.counters().push_back(c);
+  }
+  w.Write(m);
+}
+
+}  // namespace
+
+int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory& factory) {
+  InstallSignalHandlers();
+  SetLogIdentity(info.name);
+  const Args args = ParseArgs(argc, argv, info);
+  Context ctx;
+  ctx.name_ = info.name;
+  ctx.stop_ = &g_stop;
+  double health_period_s = 1.0;
+  std::unique_ptr<transport::Writer<msg::ServiceHealthPubSubType>> health_writer;
+  std::unique_ptr<Node> node;
+  try {
+    ctx.config_path_ = args.config.empty() ? DefaultConfigPath(info.name) : args.config;
+    ctx.config_ = std::make_unique<config::ParamReader>(config::ParamReader::FromFile(ctx.config_path_));
+    for (const auto& [k, v] : args.sets) ctx.config_->Override(k, v);
+    ctx.vehicle_path_ = args.vehicle.empty() ? DirOf(ctx.config_path_) + "/vehicle.yaml" : args.vehicle;
+    ctx.vehicle_ = config::LoadVehicleFile(ctx.vehicle_path_);
+
+    const config::ParamReader svc = ctx.config_->Child("service");
+    int domain_id = 0;
+    svc.Get("domain_id", &domain_id);
+    svc.Get("health_period_s", &health_period_s);
+    if (!(health_period_s > 0.0 && health_period_s <= 10.0)) svc.Fail("health_period_s", "must be in (0, 10]");
+    std::string level = "info";
+    svc.GetOr("log_level", &level);
+    SetLogLevel(ParseLevel(*ctx.config_, level));
+    std::string profiles;
+    svc.GetOr("profiles_file", &profiles);
+    if (!args.profiles.empty()) profiles = args.profiles;
+
+    if (args.print_config) {
+      // Validate the node's keys too: construct nothing on the bus, just read them.
+      std::printf("# %s: effective configuration from %s\n%s", info.name.c_str(), ctx.config_path_.c_str(),
+                  config::FormatEffective(*ctx.config_).c_str());
+      return 0;
+    }
+
+    transport::ParticipantOptions po;
+    po.name = "roamer_" + info.name;
+    po.profiles_file = profiles;
+    po.domain_id = args.domain >= 0 ? args.domain : domain_id;
+    if (args.domain >= 0) ::setenv("ROAMER_DOMAIN_ID", std::to_string(args.domain).c_str(), 1);
+    ctx.participant_ = transport::Participant::Create(po);
+    health_writer = ctx.participant_->CreateWriter<msg::ServiceHealthPubSubType>(transport::kTopicHealth,
+                                                                                 transport::kHealthWriter);
+    node = factory(ctx);
+    ctx.config_->Finish();
+  } catch (const std::exception& e) {
+    LogError(std::string("start-up failed: ") + e.what());
+    node.reset();
+    health_writer.reset();
+    ctx.participant_.reset();
+    return 1;
+  }
+
+  LogInfo("configuration " + ctx.config_path_ + " (vehicle " + ctx.vehicle_path_ + "), domain " +
+          std::to_string(ctx.participant_->domain_id()) + ", profiles " + ctx.participant_->profiles_file() +
+          ":\n" + config::FormatEffective(*ctx.config_));
+
+  SystemdNotifier notifier;
+  notifier.Ready();
+  LogInfo(std::string("ready") + (notifier.watchdog_usec() ? ", watchdog " + std::to_string(notifier.watchdog_usec() / 1000) + " ms" : ""));
+  const auto t_start = std::chrono::steady_clock::now();
+  auto next_health = t_start;
+  uint32_t health_seq = 0;
+  int exit_code = 0;
+  try {
+    while (!g_stop.load()) {
+      const auto now = std::chrono::steady_clock::now();
+      const double uptime_s = std::chrono::duration<double>(now - t_start).count();
+      if (args.hang_after_s >= 0.0 && uptime_s > args.hang_after_s) {
+        // Fault injection: a hung main loop. Signals still stop us; the watchdog is not pinged.
+        LogWarn("fault injection: main loop hangs now (no more watchdog pings)");
+        while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        break;
+      }
+      node->Spin();
+      notifier.MaybePingWatchdog(transport::HostNowNs());
+      if (now >= next_health) {
+        node->UpdateHealth(transport::HostNowNs());
+        PublishHealth(*health_writer, info.name, ctx.health_.Take(), ctx.health_.Take().state, uptime_s, health_seq++);
+        next_health = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                std::chrono::duration<double>(health_period_s));
+      }
+    }
+    exit_code = ctx.exit_code();
+  } catch (const std::exception& e) {
+    LogError(std::string("run-time failure: ") + e.what());
+    exit_code = 2;
+  }
+  notifier.Stopping();
+  LogInfo("stopping");
+  PublishHealth(*health_writer, info.name, ctx.health_.Take(), msg::SERVICE_STOPPING,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(), health_seq++);
+  node.reset();
+  health_writer.reset();
+  ctx.participant_.reset();
+  LogInfo("stopped, exit code " + std::to_string(exit_code));
+  return exit_code;
+}
+
+}  // namespace roamer::service

@@ -1,0 +1,39 @@
+#pragma once
+// Topic names and QoS profile names, written down once. The QoS itself lives in
+// deploy/profiles/roamer_profiles.xml; code only names a profile.
+namespace roamer::transport {
+
+// Topics (type in parentheses; see README "Topics").
+inline constexpr const char* kTopicImu = "roamer/imu";                        // Imu, 400 Hz
+inline constexpr const char* kTopicRadarVelocity = "roamer/radar_velocity";   // RadarVelocity, ~63 Hz
+inline constexpr const char* kTopicLidarOdometry = "roamer/lidar_odometry";   // LidarOdometry, 10 Hz
+inline constexpr const char* kTopicState = "roamer/state";                    // State, 400 Hz
+inline constexpr const char* kTopicStateSmoothed = "roamer/state_smoothed";   // State, optimisation rate
+inline constexpr const char* kTopicSensorStatus = "roamer/sensor_status";     // SensorStatus, >= 10 Hz
+inline constexpr const char* kTopicHealth = "roamer/health";                  // ServiceHealth, 1 Hz per service
+
+// QoS profiles (deploy/profiles/roamer_profiles.xml).
+inline constexpr const char* kParticipantProfile = "roamer_participant";
+inline constexpr const char* kImuWriter = "imu_writer";
+inline constexpr const char* kImuReader = "imu_reader";
+inline constexpr const char* kRadarWriter = "radar_writer";
+inline constexpr const char* kRadarReader = "radar_reader";
+inline constexpr const char* kLidarWriter = "lidar_writer";
+inline constexpr const char* kLidarReader = "lidar_reader";
+inline constexpr const char* kStateWriter = "state_writer";
+inline constexpr const char* kStateReader = "state_reader";                  // reliable (supervisor, recorder)
+inline constexpr const char* kStateReaderControl = "state_reader_control";  // best effort, latest only (planner/controller)
+inline constexpr const char* kStatusWriter = "status_writer";
+inline constexpr const char* kStatusReader = "status_reader";
+inline constexpr const char* kHealthWriter = "health_writer";
+inline constexpr const char* kHealthReader = "health_reader";
+// Supervisor readers: same topics with deadline and liveliness requested (QoS listeners fire).
+inline constexpr const char* kSupervisorImuReader = "supervisor_imu_reader";
+inline constexpr const char* kSupervisorRadarReader = "supervisor_radar_reader";
+inline constexpr const char* kSupervisorLidarReader = "supervisor_lidar_reader";
+inline constexpr const char* kSupervisorStateReader = "supervisor_state_reader";
+
+/// Type name registered for a known topic ("roamer::msg::Imu"), or nullptr if unknown.
+const char* TypeOfTopic(const char* topic);
+
+}  // namespace roamer::transport

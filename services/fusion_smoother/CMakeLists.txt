@@ -1,0 +1,3 @@
+roamer_executable(roamer_fusion_smoother
+  SOURCES main.cpp node.cpp
+  LIBS roamer_service)

@@ -1,0 +1,9 @@
+// roamer_fusion_smoother: Fusion smoother: Ceres fixed-lag smoother over IMU, LiDAR and radar -> State.
+#include "node.h"
+#include "roamer/service/service.h"
+
+int main(int argc, char** argv) {
+  return roamer::service::RunService(
+      argc, argv, {"fusion_smoother", "Fusion smoother: Ceres fixed-lag smoother over IMU, LiDAR and radar -> State"},
+      [](roamer::service::Context& ctx) { return std::make_unique<roamer::FusionSmootherNode>(ctx); });
+}

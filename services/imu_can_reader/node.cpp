@@ -1,0 +1,17 @@
+#include "node.h"
+
+#include <chrono>
+#include <thread>
+
+namespace roamer {
+
+ImuCanReaderNode::ImuCanReaderNode(service::Context& ctx) : ctx_(ctx) {}
+
+void ImuCanReaderNode::Spin() {
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ++spins_;
+}
+
+void ImuCanReaderNode::UpdateHealth(int64_t) { ctx_.health().Set("main_loop_iterations", spins_); }
+
+}  // namespace roamer

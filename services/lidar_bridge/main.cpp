@@ -1,0 +1,9 @@
+// roamer_lidar_bridge: LiDAR odometry bridge: external LIO poses -> relative poses in the IMU frame.
+#include "node.h"
+#include "roamer/service/service.h"
+
+int main(int argc, char** argv) {
+  return roamer::service::RunService(
+      argc, argv, {"lidar_bridge", "LiDAR odometry bridge: external LIO poses -> relative poses in the IMU frame"},
+      [](roamer::service::Context& ctx) { return std::make_unique<roamer::LidarBridgeNode>(ctx); });
+}

@@ -1,0 +1,3 @@
+roamer_executable(roamer_radar_driver
+  SOURCES main.cpp node.cpp
+  LIBS roamer_service)

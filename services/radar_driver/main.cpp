@@ -1,0 +1,9 @@
+// roamer_radar_driver: Radar driver: range-Doppler beams -> CA-CFAR -> consensus radial speed.
+#include "node.h"
+#include "roamer/service/service.h"
+
+int main(int argc, char** argv) {
+  return roamer::service::RunService(
+      argc, argv, {"radar_driver", "Radar driver: range-Doppler beams -> CA-CFAR -> consensus radial speed"},
+      [](roamer::service::Context& ctx) { return std::make_unique<roamer::RadarDriverNode>(ctx); });
+}
