@@ -1,0 +1,1 @@
+roamer_test(test_config SOURCES test_param_reader.cpp LIBS roamer_config_core LABELS unit)

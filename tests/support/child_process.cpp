@@ -1,0 +1,99 @@
+#include "roamer/testing/child_process.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace roamer::test {
+
+ChildProcess::ChildProcess(std::vector<std::string> argv, std::map<std::string, std::string> env,
+                           std::string log_path)
+    : log_path_(std::move(log_path)) {
+  pid_ = ::fork();
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ == 0) {
+    ::setpgid(0, 0);
+    // Die with the test runner even if it is SIGKILLed.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    const int fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::close(fd);
+    }
+    for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
+    std::vector<char*> args;
+    for (auto& a : argv) args.push_back(a.data());
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    std::_Exit(127);
+  }
+  ::setpgid(pid_, pid_);
+}
+
+ChildProcess::~ChildProcess() {
+  if (pid_ > 0 && !reaped_) Stop(2.0);
+}
+
+bool ChildProcess::Running() {
+  if (reaped_) return false;
+  int st = 0;
+  const pid_t r = ::waitpid(pid_, &st, WNOHANG);
+  if (r == pid_) {
+    reaped_ = true;
+    status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    return false;
+  }
+  return true;
+}
+
+void ChildProcess::Signal(int sig) {
+  if (!reaped_) ::kill(-pid_, sig);
+}
+
+int ChildProcess::Wait(double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (Running()) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return status_;
+}
+
+int ChildProcess::Stop(double grace_s) {
+  if (reaped_) return status_;
+  Signal(SIGCONT);  // a SIGSTOPped child cannot handle SIGTERM
+  Signal(SIGTERM);
+  if (Wait(grace_s) >= 0 || reaped_) return status_;
+  Signal(SIGKILL);
+  Wait(5.0);
+  return status_;
+}
+
+std::string ChildProcess::ReadLog() const {
+  std::ifstream in(log_path_);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int TestDomainId(int base) { return base + static_cast<int>(::getpid() % 50); }
+
+std::string BuildPath(const std::string& relative) {
+#ifdef ROAMER_BINARY_DIR
+  return std::string(ROAMER_BINARY_DIR) + "/" + relative;
+#else
+  return relative;
+#endif
+}
+
+}  // namespace roamer::test

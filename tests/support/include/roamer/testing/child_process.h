@@ -1,0 +1,45 @@
+#pragma once
+// A child process for integration tests: started in its own process group, output to a log file,
+// and killed (SIGTERM, then SIGKILL) when the object goes out of scope — also when an assertion
+// fails and the test unwinds. Every test that starts a service must hold it in one of these.
+#include <sys/types.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace roamer::test {
+
+class ChildProcess {
+ public:
+  /// Starts argv[0] (a path) with argv and extra environment variables; stdout+stderr → log_path.
+  ChildProcess(std::vector<std::string> argv, std::map<std::string, std::string> env, std::string log_path);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+  bool Running();
+  /// Sends a signal to the whole process group.
+  void Signal(int sig);
+  /// Waits up to timeout_s for exit; returns the exit status (WEXITSTATUS, or 128+signal), −1 on timeout.
+  int Wait(double timeout_s);
+  /// SIGTERM, wait up to grace_s, then SIGKILL; returns the exit status.
+  int Stop(double grace_s = 3.0);
+  const std::string& log_path() const { return log_path_; }
+  std::string ReadLog() const;
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -1;
+  bool reaped_ = false;
+  std::string log_path_;
+};
+
+/// A DDS domain id for a test: base + (pid % 50), so parallel test binaries do not collide.
+int TestDomainId(int base);
+
+/// Path of a built executable under the build tree (e.g. "services/radar_driver/roamer_radar_driver").
+std::string BuildPath(const std::string& relative);
+
+}  // namespace roamer::test
