@@ -1,0 +1,199 @@
+#include "roamer/radar/cfar.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace roamer::radar {
+
+const char* ToString(CfarEdgePolicy p) {
+  switch (p) {
+    case CfarEdgePolicy::kClip: return "clip";
+    case CfarEdgePolicy::kSkip: return "skip";
+  }
+  return "unknown";
+}
+
+bool ParseCfarEdgePolicy(const std::string& s, CfarEdgePolicy* out) {
+  if (s == "clip") { *out = CfarEdgePolicy::kClip; return true; }
+  if (s == "skip") { *out = CfarEdgePolicy::kSkip; return true; }
+  return false;
+}
+
+Status CfarParams::Validate() const {
+  if (guard_range < 0 || guard_doppler < 0)
+    return Status::Error("cfar guard cells must be >= 0");
+  if (ref_range < 0 || ref_doppler < 0 || (ref_range == 0 && ref_doppler == 0))
+    return Status::Error("cfar reference cells must be >= 0 and not both 0");
+  if (OuterHalfRange() > 1024 || OuterHalfDoppler() > 1024)
+    return Status::Error("cfar window half-width must be <= 1024 bins");
+  if (!(pfa > 0.0 && pfa < 1.0)) return Status::Error("cfar pfa must be in (0, 1)");
+  if (min_reference_cells < 1 || min_reference_cells > FullReferenceCells())
+    return Status::Error("cfar min_reference_cells must be in [1, " +
+                         std::to_string(FullReferenceCells()) + "]");
+  return Status::Ok();
+}
+
+double CaCfarAlpha(int n, double pfa) {
+  if (n <= 0) return 0.0;
+  return n * std::expm1(-std::log(pfa) / n);
+}
+
+namespace {
+
+struct Clipped {
+  int r0, r1, k0, k1;  // inclusive bounds
+  int Area() const { return (r1 - r0 + 1) * (k1 - k0 + 1); }
+};
+
+Clipped ClipRect(int r, int k, int hr, int hk, int n_range, int n_doppler) {
+  return {std::max(0, r - hr), std::min(n_range - 1, r + hr), std::max(0, k - hk),
+          std::min(n_doppler - 1, k + hk)};
+}
+
+bool FullWindowFits(const CfarParams& p, int n_range, int n_doppler, int r, int k) {
+  return r - p.OuterHalfRange() >= 0 && r + p.OuterHalfRange() < n_range &&
+         k - p.OuterHalfDoppler() >= 0 && k + p.OuterHalfDoppler() < n_doppler;
+}
+
+CellRect ClipRoi(const CellRect& roi, int n_range, int n_doppler) {
+  CellRect c;
+  c.r0 = std::max(0, roi.r0);
+  c.r1 = std::min(n_range, roi.r1);
+  c.k0 = std::max(0, roi.k0);
+  c.k1 = std::min(n_doppler, roi.k1);
+  return c;
+}
+
+}  // namespace
+
+int CfarReferenceCount(const CfarParams& p, int n_range, int n_doppler, int r, int k) {
+  if (p.edge == CfarEdgePolicy::kSkip)
+    return FullWindowFits(p, n_range, n_doppler, r, k) ? p.FullReferenceCells() : 0;
+  const Clipped outer =
+      ClipRect(r, k, p.OuterHalfRange(), p.OuterHalfDoppler(), n_range, n_doppler);
+  const Clipped guard = ClipRect(r, k, p.guard_range, p.guard_doppler, n_range, n_doppler);
+  return outer.Area() - guard.Area();
+}
+
+CaCfar::CaCfar(const CfarParams& params) : params_(params) {
+  const int n_full = std::max(0, params_.FullReferenceCells());
+  scale_.assign(n_full + 1, 0.0);
+  for (int n = std::max(1, params_.min_reference_cells); n <= n_full; ++n)
+    scale_[n] = CaCfarAlpha(n, params_.pfa) / n;
+  if (params_.edge == CfarEdgePolicy::kSkip) {
+    // Only full windows are tested; every other count means "not tested".
+    for (int n = 0; n < n_full; ++n) scale_[n] = 0.0;
+  }
+}
+
+int CaCfar::Detect(const float* map, int n_range, int n_doppler, const CellRect& roi_in,
+                   uint8_t* det) {
+  const CellRect roi = ClipRoi(roi_in, n_range, n_doppler);
+  if (roi.empty()) return 0;
+  const int hr = params_.OuterHalfRange(), hk = params_.OuterHalfDoppler();
+  const int gr = params_.guard_range, gk = params_.guard_doppler;
+
+  // Extended region: the ROI plus the window margin, clipped to the map.
+  const int e_r0 = std::max(0, roi.r0 - hr), e_r1 = std::min(n_range, roi.r1 + hr);
+  const int e_k0 = std::max(0, roi.k0 - hk), e_k1 = std::min(n_doppler, roi.k1 + hk);
+  const int w = e_k1 - e_k0 + 1;  // SAT row stride
+  const int h = e_r1 - e_r0 + 1;
+  sat_.resize(static_cast<size_t>(w) * h);
+  // sat(i, j) = Σ map over extended rows < i and columns < j (local coordinates).
+  std::fill(sat_.begin(), sat_.begin() + w, 0.0);
+  for (int i = 1; i < h; ++i) {
+    const float* src = map + static_cast<size_t>(e_r0 + i - 1) * n_doppler + e_k0;
+    const double* above = sat_.data() + static_cast<size_t>(i - 1) * w;
+    double* row = sat_.data() + static_cast<size_t>(i) * w;
+    row[0] = 0.0;
+    double run = 0.0;
+    for (int j = 1; j < w; ++j) {
+      run += src[j - 1];
+      row[j] = above[j] + run;
+    }
+  }
+  // Sum over map cells [ra, rb] × [ka, kb] (inclusive, inside the extended region).
+  auto rect_sum = [&](int ra, int rb, int ka, int kb) {
+    const double* top = sat_.data() + static_cast<size_t>(ra - e_r0) * w;
+    const double* bot = sat_.data() + static_cast<size_t>(rb + 1 - e_r0) * w;
+    const int a = ka - e_k0, b = kb + 1 - e_k0;
+    return bot[b] - bot[a] - top[b] + top[a];
+  };
+
+  // Interior block: cells whose full window lies inside the map share one N and one α/N, and
+  // their inner loop is branch-free (vectorisable).
+  const int in_r0 = std::max(roi.r0, hr), in_r1 = std::min(roi.r1, n_range - hr);
+  const int in_k0 = std::max(roi.k0, hk), in_k1 = std::min(roi.k1, n_doppler - hk);
+  const double full_scale = ScaleForCount(params_.FullReferenceCells());
+  int count = 0;
+  for (int r = roi.r0; r < roi.r1; ++r) {
+    const float* x = map + static_cast<size_t>(r) * n_doppler;
+    uint8_t* d = det + static_cast<size_t>(r) * n_doppler;
+    const bool interior_row = r >= in_r0 && r < in_r1;
+    int k = roi.k0;
+    auto edge_cell = [&](int kk) {
+      uint8_t hit = 0;
+      const int n = CfarReferenceCount(params_, n_range, n_doppler, r, kk);
+      const double scale = ScaleForCount(n);
+      if (scale > 0.0) {
+        const Clipped o = ClipRect(r, kk, hr, hk, n_range, n_doppler);
+        const Clipped g = ClipRect(r, kk, gr, gk, n_range, n_doppler);
+        const double s = rect_sum(o.r0, o.r1, o.k0, o.k1) - rect_sum(g.r0, g.r1, g.k0, g.k1);
+        hit = static_cast<double>(x[kk]) > scale * s ? 1 : 0;
+      }
+      d[kk] = hit;
+      count += hit;
+    };
+    if (interior_row && in_k1 > in_k0) {
+      for (; k < in_k0; ++k) edge_cell(k);
+      const double* ot = sat_.data() + static_cast<size_t>(r - hr - e_r0) * w - e_k0;
+      const double* ob = sat_.data() + static_cast<size_t>(r + hr + 1 - e_r0) * w - e_k0;
+      const double* gt = sat_.data() + static_cast<size_t>(r - gr - e_r0) * w - e_k0;
+      const double* gb = sat_.data() + static_cast<size_t>(r + gr + 1 - e_r0) * w - e_k0;
+      int row_count = 0;
+      for (int kk = in_k0; kk < in_k1; ++kk) {
+        const double so = ob[kk + hk + 1] - ob[kk - hk] - ot[kk + hk + 1] + ot[kk - hk];
+        const double sg = gb[kk + gk + 1] - gb[kk - gk] - gt[kk + gk + 1] + gt[kk - gk];
+        const uint8_t hit = static_cast<double>(x[kk]) > full_scale * (so - sg);
+        d[kk] = hit;
+        row_count += hit;
+      }
+      count += row_count;
+      k = in_k1;
+    }
+    for (; k < roi.k1; ++k) edge_cell(k);
+  }
+  return count;
+}
+
+int CaCfarDirect(const CfarParams& p, const float* map, int n_range, int n_doppler,
+                 const CellRect& roi_in, uint8_t* det) {
+  const CellRect roi = ClipRoi(roi_in, n_range, n_doppler);
+  CaCfar scales(p);  // only for the α/N table
+  int count = 0;
+  for (int r = roi.r0; r < roi.r1; ++r) {
+    for (int k = roi.k0; k < roi.k1; ++k) {
+      const int n = CfarReferenceCount(p, n_range, n_doppler, r, k);
+      const double scale = scales.ScaleForCount(n);
+      uint8_t hit = 0;
+      if (scale > 0.0) {
+        double s = 0.0;
+        for (int rr = r - p.OuterHalfRange(); rr <= r + p.OuterHalfRange(); ++rr) {
+          if (rr < 0 || rr >= n_range) continue;
+          for (int kk = k - p.OuterHalfDoppler(); kk <= k + p.OuterHalfDoppler(); ++kk) {
+            if (kk < 0 || kk >= n_doppler) continue;
+            if (std::abs(rr - r) <= p.guard_range && std::abs(kk - k) <= p.guard_doppler) continue;
+            s += map[static_cast<size_t>(rr) * n_doppler + kk];
+          }
+        }
+        hit = static_cast<double>(map[static_cast<size_t>(r) * n_doppler + k]) > scale * s;
+      }
+      det[static_cast<size_t>(r) * n_doppler + k] = hit;
+      count += hit;
+    }
+  }
+  return count;
+}
+
+}  // namespace roamer::radar
