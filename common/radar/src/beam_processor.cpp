@@ -24,6 +24,17 @@ int PreferBin(TieRule rule, int a, int b, int n_doppler) {
   }
 }
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void CountColumns(const uint8_t* __restrict mask, int nd, const CellRect& e,
+                  int* __restrict counts) {
+  for (int r = e.r0; r < e.r1; ++r) {
+    const uint8_t* row = mask + static_cast<size_t>(r) * nd;
+    for (int k = e.k0; k < e.k1; ++k) counts[k] += row[k];
+  }
+}
+
 }  // namespace
 
 PixelDetail ChooseColumn(const ConsensusParams& p, const int* counts, int k0, int k1,
@@ -140,10 +151,7 @@ RadarVelocityMeasurement BeamProcessor::Process(const RadarBeam& beam, BeamDetai
   for (int i = 0; i < np; ++i) {
     cfar_.Detect(beam.pixel(i), nr, nd, cfar_roi_, mask_.data());
     std::fill(counts_.begin(), counts_.end(), 0);
-    for (int r = envelope_.r0; r < envelope_.r1; ++r) {
-      const uint8_t* row = mask_.data() + static_cast<size_t>(r) * nd;
-      for (int k = envelope_.k0; k < envelope_.k1; ++k) counts_[k] += row[k];
-    }
+    CountColumns(mask_.data(), nd, envelope_, counts_.data());
     const PixelDetail d =
         ChooseColumn(params_.consensus, counts_.data(), envelope_.k0, envelope_.k1, nd);
     if (d.detections_in_envelope > 0) ++pixels_with_detections;

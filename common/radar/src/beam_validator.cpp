@@ -1,18 +1,28 @@
 #include "roamer/radar/beam_validator.h"
 
+#include <algorithm>
 #include <cfloat>
+#include <cstdint>
 #include <cmath>
 
 namespace roamer::radar {
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 int64_t FirstInvalidPower(const float* power, size_t n) {
-  // Branch-free scan in blocks (vectorisable); the exact index is searched only on failure.
-  // !(v >= 0 && v <= FLT_MAX) is true for NaN, ±Inf and negative values.
+  // On the IEEE-754 bit pattern: a float is a finite non-negative number iff its bits are below
+  // 0x7F800000 (+Inf), or it is −0 (0x80000000). Integer compares vectorise where the float
+  // compares with && did not. Blocks keep the common (all valid) case branch-free; the exact
+  // index is searched only in a failing block.
   constexpr size_t kBlock = 4096;
+  const uint32_t* bits = reinterpret_cast<const uint32_t*>(power);
   for (size_t b = 0; b < n; b += kBlock) {
     const size_t e = std::min(n, b + kBlock);
-    int bad = 0;
-    for (size_t i = b; i < e; ++i) bad |= !(power[i] >= 0.0f && power[i] <= FLT_MAX);
+    uint32_t bad = 0;
+    for (size_t i = b; i < e; ++i)
+      bad |= static_cast<uint32_t>(bits[i] >= 0x7F800000u) &
+             static_cast<uint32_t>(bits[i] != 0x80000000u);
     if (bad) {
       for (size_t i = b; i < e; ++i)
         if (!(power[i] >= 0.0f && power[i] <= FLT_MAX)) return static_cast<int64_t>(i);

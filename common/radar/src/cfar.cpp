@@ -65,6 +65,80 @@ CellRect ClipRoi(const CellRect& roi, int n_range, int n_doppler) {
   return c;
 }
 
+
+// The two hot loops, compiled for AVX2 and for the baseline ISA with run-time dispatch (GCC
+// target_clones), so the binary stays portable. __restrict: the uint8 detection stores could
+// otherwise alias the doubles and block vectorisation.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define ROAMER_RADAR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define ROAMER_RADAR_CLONES
+#endif
+
+// sat(i, j) = Σ map over extended rows < i and columns < j. Rows are built four at a time so the
+// four running sums form independent dependency chains (a single prefix sum is latency-bound).
+ROAMER_RADAR_CLONES
+void BuildSat(const float* __restrict map, int n_doppler, int e_r0, int e_k0, int w, int h,
+              double* __restrict sat) {
+  std::fill(sat, sat + w, 0.0);
+  int i = 1;
+  for (; i + 3 < h; i += 4) {
+    const float* s0 = map + static_cast<size_t>(e_r0 + i - 1) * n_doppler + e_k0;
+    const float* s1 = s0 + n_doppler;
+    const float* s2 = s1 + n_doppler;
+    const float* s3 = s2 + n_doppler;
+    const double* above = sat + static_cast<size_t>(i - 1) * w;
+    double* r0 = sat + static_cast<size_t>(i) * w;
+    double* r1 = r0 + w;
+    double* r2 = r1 + w;
+    double* r3 = r2 + w;
+    r0[0] = r1[0] = r2[0] = r3[0] = 0.0;
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+    for (int j = 1; j < w; ++j) {
+      a0 += s0[j - 1];
+      a1 += s1[j - 1];
+      a2 += s2[j - 1];
+      a3 += s3[j - 1];
+      const double v0 = above[j] + a0;
+      const double v1 = v0 + a1;
+      const double v2 = v1 + a2;
+      r0[j] = v0;
+      r1[j] = v1;
+      r2[j] = v2;
+      r3[j] = v2 + a3;
+    }
+  }
+  for (; i < h; ++i) {
+    const float* src = map + static_cast<size_t>(e_r0 + i - 1) * n_doppler + e_k0;
+    const double* above = sat + static_cast<size_t>(i - 1) * w;
+    double* row = sat + static_cast<size_t>(i) * w;
+    row[0] = 0.0;
+    double run = 0.0;
+    for (int j = 1; j < w; ++j) {
+      run += src[j - 1];
+      row[j] = above[j] + run;
+    }
+  }
+}
+
+// One row of interior cells (full window inside the map): window sum minus guard sum, each from
+// 4 table corners; ot/ob/gt/gb are the table rows above/below the window and guard, offset so
+// that index k + offset addresses map column k.
+ROAMER_RADAR_CLONES
+int InteriorRow(const float* __restrict x, uint8_t* __restrict d, const double* __restrict ot,
+                const double* __restrict ob, const double* __restrict gt,
+                const double* __restrict gb, int k0, int k1, int hk, int gk, double scale) {
+  int hits = 0;
+  for (int k = k0; k < k1; ++k) {
+    const double so = ob[k + hk + 1] - ob[k - hk] - ot[k + hk + 1] + ot[k - hk];
+    const double sg = gb[k + gk + 1] - gb[k - gk] - gt[k + gk + 1] + gt[k - gk];
+    const uint8_t hit = static_cast<double>(x[k]) > scale * (so - sg);
+    d[k] = hit;
+    hits += hit;
+  }
+  return hits;
+}
+
 }  // namespace
 
 int CfarReferenceCount(const CfarParams& p, int n_range, int n_doppler, int r, int k) {
@@ -100,19 +174,7 @@ int CaCfar::Detect(const float* map, int n_range, int n_doppler, const CellRect&
   const int w = e_k1 - e_k0 + 1;  // SAT row stride
   const int h = e_r1 - e_r0 + 1;
   sat_.resize(static_cast<size_t>(w) * h);
-  // sat(i, j) = Σ map over extended rows < i and columns < j (local coordinates).
-  std::fill(sat_.begin(), sat_.begin() + w, 0.0);
-  for (int i = 1; i < h; ++i) {
-    const float* src = map + static_cast<size_t>(e_r0 + i - 1) * n_doppler + e_k0;
-    const double* above = sat_.data() + static_cast<size_t>(i - 1) * w;
-    double* row = sat_.data() + static_cast<size_t>(i) * w;
-    row[0] = 0.0;
-    double run = 0.0;
-    for (int j = 1; j < w; ++j) {
-      run += src[j - 1];
-      row[j] = above[j] + run;
-    }
-  }
+  BuildSat(map, n_doppler, e_r0, e_k0, w, h, sat_.data());
   // Sum over map cells [ra, rb] × [ka, kb] (inclusive, inside the extended region).
   auto rect_sum = [&](int ra, int rb, int ka, int kb) {
     const double* top = sat_.data() + static_cast<size_t>(ra - e_r0) * w;
@@ -151,14 +213,8 @@ int CaCfar::Detect(const float* map, int n_range, int n_doppler, const CellRect&
       const double* ob = sat_.data() + static_cast<size_t>(r + hr + 1 - e_r0) * w - e_k0;
       const double* gt = sat_.data() + static_cast<size_t>(r - gr - e_r0) * w - e_k0;
       const double* gb = sat_.data() + static_cast<size_t>(r + gr + 1 - e_r0) * w - e_k0;
-      int row_count = 0;
-      for (int kk = in_k0; kk < in_k1; ++kk) {
-        const double so = ob[kk + hk + 1] - ob[kk - hk] - ot[kk + hk + 1] + ot[kk - hk];
-        const double sg = gb[kk + gk + 1] - gb[kk - gk] - gt[kk + gk + 1] + gt[kk - gk];
-        const uint8_t hit = static_cast<double>(x[kk]) > full_scale * (so - sg);
-        d[kk] = hit;
-        row_count += hit;
-      }
+      const int row_count =
+          InteriorRow(x, d, ot, ob, gt, gb, in_k0, in_k1, hk, gk, full_scale);
       count += row_count;
       k = in_k1;
     }
