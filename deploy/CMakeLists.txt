@@ -1,5 +1,30 @@
-# Installs Fast DDS XML profiles and systemd units.
+# Installs the Fast DDS XML profiles and the systemd units. The units are configured at install
+# time, so `cmake --install build --prefix P` yields units whose paths point into P.
 file(GLOB ROAMER_PROFILES ${CMAKE_CURRENT_SOURCE_DIR}/profiles/*.xml)
 install(FILES ${ROAMER_PROFILES} DESTINATION ${ROAMER_SHARE_INSTALL_DIR}/profiles)
-file(GLOB ROAMER_UNITS ${CMAKE_CURRENT_SOURCE_DIR}/systemd/*.service ${CMAKE_CURRENT_SOURCE_DIR}/systemd/*.target)
-install(FILES ${ROAMER_UNITS} DESTINATION lib/systemd/system)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/systemd/roamer.target DESTINATION lib/systemd/system)
+install(FILES ${CMAKE_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} OPTIONAL)
+
+find_program(FASTDDS_TOOL fastdds PATHS /usr/bin)
+if(NOT FASTDDS_TOOL)
+  set(FASTDDS_TOOL /usr/bin/fastdds)
+endif()
+file(GLOB ROAMER_UNIT_TEMPLATES ${CMAKE_CURRENT_SOURCE_DIR}/systemd/*.service.in)
+install(CODE "
+  set(P \"\${CMAKE_INSTALL_PREFIX}\")
+  set(CMAKE_INSTALL_FULL_BINDIR \"\${P}/${CMAKE_INSTALL_BINDIR}\")
+  if(P STREQUAL \"/usr\")
+    set(ROAMER_CONFIG_FULL_DIR \"/etc/roamer\")
+  else()
+    set(ROAMER_CONFIG_FULL_DIR \"\${P}/${ROAMER_CONFIG_INSTALL_DIR}\")
+  endif()
+  set(ROAMER_SHARE_FULL_DIR \"\${P}/${ROAMER_SHARE_INSTALL_DIR}\")
+  set(ROAMER_DOC_DIR \"\${P}/${CMAKE_INSTALL_DOCDIR}\")
+  set(FASTDDS_TOOL \"${FASTDDS_TOOL}\")
+  foreach(t ${ROAMER_UNIT_TEMPLATES})
+    get_filename_component(n \${t} NAME_WLE)
+    set(dst \"\$ENV{DESTDIR}\${P}/lib/systemd/system/\${n}\")
+    message(STATUS \"Installing: \${dst}\")
+    configure_file(\${t} \${dst} @ONLY)
+  endforeach()
+")

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs the build tree into a temporary prefix and checks what a vehicle computer receives.
+set -euo pipefail
+build=$1
+prefix=$(mktemp -d /tmp/roamer_install.XXXXXX)
+trap 'rm -rf "$prefix"' EXIT
+cmake --install "$build" --prefix "$prefix" > "$prefix.log" 2>&1 || { cat "$prefix.log"; exit 1; }
+fail=0
+need() { [[ -e "$prefix/$1" ]] || { echo "missing after install: $1"; fail=1; }; }
+for s in radar_driver imu_can_reader lidar_bridge fusion_smoother supervisor; do
+  need "bin/roamer_$s"
+  need "etc/roamer/$s.yaml"
+  unit="roamer-${s//_/-}.service"
+  need "lib/systemd/system/$unit"
+  grep -q "^ExecStart=$prefix/bin/roamer_$s " "$prefix/lib/systemd/system/$unit" || { echo "$unit: ExecStart not in prefix"; fail=1; }
+  grep -q "^Type=notify" "$prefix/lib/systemd/system/$unit" || { echo "$unit: not Type=notify"; fail=1; }
+  grep -q "^WatchdogSec=" "$prefix/lib/systemd/system/$unit" || { echo "$unit: no WatchdogSec"; fail=1; }
+  grep -q "^PartOf=roamer.target" "$prefix/lib/systemd/system/$unit" || { echo "$unit: not PartOf the target"; fail=1; }
+done
+need lib/systemd/system/roamer.target
+need lib/systemd/system/roamer-shm-clean.service
+need etc/roamer/vehicle.yaml
+need share/roamer/profiles/roamer_profiles.xml
+need bin/roamer_topic
+[[ $fail == 0 ]] || exit 1
+if command -v systemd-analyze >/dev/null; then
+  out=$(systemd-analyze verify "$prefix"/lib/systemd/system/roamer*.service "$prefix"/lib/systemd/system/roamer.target 2>&1) || { echo "$out"; exit 1; }
+  if [[ -n "$out" ]]; then echo "systemd-analyze verify:"; echo "$out"; exit 1; fi
+  echo "systemd-analyze verify: units OK"
+else
+  echo "systemd-analyze not installed: unit verification skipped"
+fi
+# Every installed service validates its installed config (--print-config exits 0).
+for s in radar_driver imu_can_reader lidar_bridge fusion_smoother supervisor; do
+  ROAMER_PROFILES="$prefix/share/roamer/profiles/roamer_profiles.xml" \
+    "$prefix/bin/roamer_$s" --config "$prefix/etc/roamer/$s.yaml" --print-config > /dev/null || { echo "roamer_$s rejects its installed config"; exit 1; }
+done
+echo "install OK: $prefix"
