@@ -1,0 +1,710 @@
+#include "roamer/sim/radar_beam_synthesizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstring>
+
+#include "radar_rng.h"
+#include "roamer/core/time.h"
+
+namespace roamer::sim {
+
+using radar_rng::Key;
+using radar_rng::Rng;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+double DbToLin(double db) { return std::pow(10.0, db / 10.0); }
+
+// atan on [-1, 1], minimax polynomial, |error| < 1e-5 rad (far below the 0.01° pattern table).
+inline float AtanUnit(float z) {
+  const float z2 = z * z;
+  return z * (0.99997726f +
+              z2 * (-0.33262347f + z2 * (0.19354346f + z2 * (-0.11643287f + z2 * (0.05265332f + z2 * -0.01172120f)))));
+}
+inline float FastAtan2(float y, float x) {
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  if (ax == 0.0f && ay == 0.0f) return 0.0f;
+  float a = ax >= ay ? AtanUnit(ay / ax) : static_cast<float>(M_PI_2) - AtanUnit(ax / ay);
+  if (x < 0.0f) a = static_cast<float>(M_PI) - a;
+  return y < 0.0f ? -a : a;
+}
+
+// Power response |W(x)|² / |W(0)|² of an N-point window at x bins from the peak (DTFT).
+std::vector<double> WindowSamples(RadarWindow type, int n, double sll_db) {
+  std::vector<double> w(n);
+  if (type == RadarWindow::kHann) {
+    for (int i = 0; i < n; ++i) w[i] = 0.5 - 0.5 * std::cos(2.0 * M_PI * (i + 0.5) / n);
+    return w;
+  }
+  // Taylor window (n̄ = 4), Carrara/Doerry formulation.
+  const int nbar = 4;
+  const double A = std::acosh(std::pow(10.0, -sll_db / 20.0)) / M_PI;
+  const double s2 = nbar * nbar / (A * A + (nbar - 0.5) * (nbar - 0.5));
+  std::vector<double> F(nbar, 0.0);
+  for (int m = 1; m < nbar; ++m) {
+    double num = 1.0, den = 1.0;
+    for (int i = 1; i < nbar; ++i) {
+      num *= 1.0 - (m * m) / (s2 * (A * A + (i - 0.5) * (i - 0.5)));
+      if (i != m) den *= 1.0 - static_cast<double>(m * m) / (i * i);
+    }
+    F[m] = ((m % 2 == 1) ? 1.0 : -1.0) * num / (2.0 * den);
+  }
+  for (int i = 0; i < n; ++i) {
+    const double x = (i + 0.5 - 0.5 * n) / n;
+    double v = 1.0;
+    for (int m = 1; m < nbar; ++m) v += 2.0 * F[m] * std::cos(2.0 * M_PI * m * x);
+    w[i] = v;
+  }
+  return w;
+}
+
+double WindowPower(const std::vector<double>& w, double x_bins) {
+  std::complex<double> s = 0.0, s0 = 0.0;
+  const int n = static_cast<int>(w.size());
+  for (int i = 0; i < n; ++i) {
+    s += w[i] * std::polar(1.0, -2.0 * M_PI * i * x_bins / n);
+    s0 += w[i];
+  }
+  return std::norm(s) / std::norm(s0);
+}
+
+// Response of the window to a return spread uniformly over one cell, at integer offsets 0..K:
+// clutter and the bilinear split of point returns both fill cells, so the cell average is the
+// right kernel. Returned relative to the cell's own (offset 0) response.
+std::vector<float> CellKernel(RadarWindow type, int n, double sll_db, int K) {
+  const std::vector<double> w = WindowSamples(type, n, sll_db);
+  constexpr int kSub = 16;
+  std::vector<double> k(K + 1, 0.0);
+  for (int i = 0; i <= K; ++i) {
+    for (int s = 0; s < kSub; ++s) k[i] += WindowPower(w, i - 0.5 + (s + 0.5) / kSub) / kSub;
+  }
+  std::vector<float> out(K + 1);
+  for (int i = 0; i <= K; ++i) out[i] = static_cast<float>(k[i] / k[0]);
+  return out;
+}
+
+// Thread-private accumulation map: cells with returns are added here (and listed), then added
+// onto the noise in one sparse pass and cleared again, so no per-beam 6 MB memset is needed.
+struct Scratch {
+  std::vector<float> acc;
+  std::vector<uint32_t> touched;
+  void Reset(size_t cells) {
+    if (acc.size() != cells) {
+      acc.assign(cells, 0.0f);
+      touched.clear();
+    }
+  }
+  inline void Add(uint32_t cell, float v) {
+    float& a = acc[cell];
+    if (a == 0.0f) touched.push_back(cell);
+    a += v;
+  }
+};
+thread_local Scratch t_scratch;
+
+}  // namespace
+
+ScheduledBeam ScheduleBeam(const RadarSweep& sweep, uint64_t n, int64_t t0_ns) {
+  ScheduledBeam b;
+  b.index = n;
+  b.t_s = static_cast<double>(n) * sweep.beam_period_s;
+  b.stamp_ns = t0_ns + SecondsToNs(b.t_s);
+  b.azimuth_rad = sweep.AzimuthOfBeam(n);
+  b.elevation_rad = sweep.elevation_rad;
+  return b;
+}
+
+uint64_t BeamCount(const RadarSweep& sweep, double duration_s) {
+  if (!(duration_s >= 0.0) || !(sweep.beam_period_s > 0.0)) return 0;
+  return static_cast<uint64_t>(std::floor(duration_s / sweep.beam_period_s + 1e-9)) + 1;
+}
+
+RadarKinematics RadarMotion(const TruthState& s, const Pose3& T_imu_radar) {
+  RadarKinematics k;
+  k.T_world_radar = s.T_world_imu * T_imu_radar;
+  const Vec3 v_world_radar = s.v_world_mps + s.T_world_imu.R * s.omega_imu_radps.cross(T_imu_radar.p);
+  k.v_radar_mps = k.T_world_radar.R.transpose() * v_world_radar;
+  return k;
+}
+
+struct BeamSynthesizer::Impl {
+  VehicleParams vehicle;
+  RadarWaveform wf;
+  RadarSimParams p;
+  const TerrainModel& terrain;
+  RadarScene scene;
+  uint64_t seed;
+  Status status;
+
+  // Noise bank: 2^n exponential variates (mean 1).
+  std::vector<float> bank;
+  uint64_t bank_mask = 0;
+  // Per-pixel fixed floor offset [dB] and slow-variation phases.
+  std::vector<double> pixel_offset_db, phase_a, phase_b;
+  double phase_common = 0.0;
+  std::vector<float> row_tilt;  // per range bin, linear factor
+
+  // Two-way pixel pattern tables over [-π, π].
+  static constexpr double kLutStep = 0.0002;  // rad (0.011°)
+  int lut_half = 0;
+  std::vector<float> gain_az, gain_el;
+  // Window kernels (cell-averaged), index |offset|.
+  std::vector<float> kr, kd;
+  float kr_first = 0.0f, kd_first = 0.0f;  // largest sidelobe beyond the main lobe
+  float kernel_max_side = 0.0f;
+
+  // Cached terrain grid.
+  double gx0 = 0, gy0 = 0, gstep = 1;
+  int gnx = 0, gny = 0;
+  std::vector<float> gh, grefl;
+  double refl_max = 4.0;  // bound of the terrain reflectivity (from the grid when cached)
+  // Leakage per range bin (linear, re the nominal floor) and its Doppler skirt.
+  std::vector<float> leak_r, band_r, ridge_r, skirt;
+
+  double K = 0.0;  // radar constant: P = K σ / R^n  [noise units · m^n / m²]
+  double max_range_m = 0.0;
+  double thr = 0.0;  // smallest contribution written [linear]
+
+  Impl(const VehicleParams& v, const RadarSimParams& prm, const TerrainModel& t, const RadarScene& sc,
+       uint64_t sd)
+      : vehicle(v), wf(v.radar_waveform), p(prm), terrain(t), scene(sc), seed(sd) {
+    status = p.Validate();
+    if (status) status = wf.Validate();
+    if (!status) return;
+    if ((uint64_t{1} << p.noise_bank_log2) < 2ull * wf.n_doppler) {
+      status = Status::Error("noise bank smaller than two Doppler rows");
+      return;
+    }
+    if (static_cast<uint64_t>(wf.cells_per_beam()) > 0xFFFFFFFFull) {
+      status = Status::Error("beam too large for 32-bit cell indices");
+      return;
+    }
+    BuildNoise();
+    BuildPatterns();
+    kr = CellKernel(p.range_window, 2 * wf.n_range, p.range_window_sll_db, p.sidelobe_extent_bins);
+    kd = CellKernel(p.doppler_window, wf.n_doppler, p.doppler_window_sll_db, p.sidelobe_extent_bins);
+    for (int i = 2; i <= p.sidelobe_extent_bins; ++i) {
+      kr_first = std::max(kr_first, kr[i]);
+      kd_first = std::max(kd_first, kd[i]);
+    }
+    kernel_max_side = std::max(kr_first, kd_first);
+    max_range_m = wf.n_range * wf.range_res_m;
+    K = p.noise_floor_power * DbToLin(p.snr_1m2_at_10m_db) * std::pow(10.0, p.range_exponent);
+    thr = p.min_contribution_rel_noise * p.noise_floor_power;
+    BuildTerrainGrid();
+    BuildLeakage();
+  }
+
+  void BuildLeakage() {
+    leak_r.resize(wf.n_range);
+    band_r.resize(wf.n_range);
+    ridge_r.resize(wf.n_range);
+    for (int r = 0; r < wf.n_range; ++r) {
+      leak_r[r] = static_cast<float>(DbToLin(p.leakage_zero_range_db - p.leakage_range_decay_db_per_bin * r));
+      band_r[r] = static_cast<float>(DbToLin(p.leakage_band_db - p.leakage_range_decay_db_per_bin * r));
+      ridge_r[r] = static_cast<float>(DbToLin(p.zero_doppler_ridge_db - p.zero_doppler_ridge_decay_db_per_bin * r));
+    }
+    skirt.resize(wf.n_doppler);
+    for (int k = 0; k < wf.n_doppler; ++k) {
+      const int dk = k - wf.n_doppler / 2;
+      skirt[k] = static_cast<float>(1.0 / (1.0 + std::pow(dk / std::max(p.leakage_doppler_skirt_bins, 1e-3), 2)));
+    }
+  }
+
+  void BuildNoise() {
+    const uint64_t n = uint64_t{1} << p.noise_bank_log2;
+    bank.resize(n);
+    bank_mask = n - 1;
+    Rng rng(Key(seed, radar_rng::kNoiseBank));
+    for (uint64_t i = 0; i < n; ++i) bank[i] = static_cast<float>(rng.Exponential());
+    Rng pr(Key(seed, radar_rng::kPixelFloor));
+    const int np = wf.pixels();
+    pixel_offset_db.resize(np);
+    phase_a.resize(np);
+    phase_b.resize(np);
+    for (int i = 0; i < np; ++i) {
+      pixel_offset_db[i] = p.noise_pixel_sigma_db * pr.Normal();
+      phase_a[i] = pr.Uniform(0.0, 2.0 * M_PI);
+      phase_b[i] = pr.Uniform(0.0, 2.0 * M_PI);
+    }
+    phase_common = pr.Uniform(0.0, 2.0 * M_PI);
+    // The floor rises towards zero range (1/f and phase noise of the chirp), decaying over
+    // ~20 bins.
+    row_tilt.resize(wf.n_range);
+    for (int r = 0; r < wf.n_range; ++r)
+      row_tilt[r] = static_cast<float>(DbToLin(p.noise_range_tilt_db * std::exp(-r / 20.0)));
+  }
+
+  void BuildPatterns() {
+    lut_half = static_cast<int>(std::ceil(M_PI / kLutStep));
+    gain_az.assign(2 * lut_half + 1, 0.0f);
+    gain_el.assign(2 * lut_half + 1, 0.0f);
+    const double bw_az = p.antenna_beamwidth_scale * wf.pixel_width_rad;
+    const double bw_el = p.antenna_beamwidth_scale * wf.pixel_height_rad;
+    const double sl_az = DbToLin(p.antenna_az_sidelobe_db), sl_el = DbToLin(p.antenna_el_sidelobe_db);
+    for (int i = -lut_half; i <= lut_half; ++i) {
+      const double d = std::abs(i * kLutStep);
+      // Two-way main lobe: Gaussian with −3 dB full width = bw; sidelobe plateau falling as
+      // 1/(1 + (Δ/4bw)²) (an ESA's far sidelobes); nothing behind the array (|Δ| > 90°).
+      auto g = [&](double bw, double sl) {
+        if (d > M_PI / 2) return 0.0;
+        const double main = std::exp(-4.0 * std::log(2.0) * (d / bw) * (d / bw));
+        if (!p.antenna_sidelobes_enabled) return main < 1e-9 ? 0.0 : main;
+        return std::max(main, sl / (1.0 + std::pow(d / (4.0 * bw), 2)));
+      };
+      gain_az[i + lut_half] = static_cast<float>(g(bw_az, sl_az));
+      gain_el[i + lut_half] = static_cast<float>(g(bw_el, sl_el));
+    }
+  }
+
+  inline float Lut(const std::vector<float>& t, float d) const {
+    const float x = d * (1.0f / static_cast<float>(kLutStep));
+    const int i = static_cast<int>(x + (x >= 0.0f ? 0.5f : -0.5f));
+    if (i < -lut_half || i > lut_half) return 0.0f;
+    return t[i + lut_half];
+  }
+
+  void BuildTerrainGrid() {
+    const double margin = max_range_m + 10.0;
+    gstep = p.terrain_grid_step_m;
+    gx0 = scene.x_min_m() - margin;
+    gy0 = scene.y_min_m() - margin;
+    const double nx = (scene.x_max_m() + margin - gx0) / gstep + 2;
+    const double ny = (scene.y_max_m() + margin - gy0) / gstep + 2;
+    // Beyond 32 M nodes (256 MB) the terrain is queried directly instead.
+    if (!(nx * ny <= 32e6)) return;
+    gnx = static_cast<int>(nx);
+    gny = static_cast<int>(ny);
+    gh.resize(static_cast<size_t>(gnx) * gny);
+    grefl.resize(gh.size());
+    double rmax = 1.0;
+    for (int j = 0; j < gny; ++j) {
+      for (int i = 0; i < gnx; ++i) {
+        const double x = gx0 + i * gstep, y = gy0 + j * gstep;
+        gh[static_cast<size_t>(j) * gnx + i] = static_cast<float>(terrain.Height(x, y));
+        const double rf = std::max(0.0, terrain.Reflectivity(x, y));
+        grefl[static_cast<size_t>(j) * gnx + i] = static_cast<float>(rf);
+        rmax = std::max(rmax, rf);
+      }
+    }
+    refl_max = rmax;
+  }
+
+  // Height, upward normal (from the local slope) and reflectivity at (x, y).
+  inline void Ground(double x, double y, double* h, Vec3* n, double* refl) const {
+    const double fx = (x - gx0) / gstep, fy = (y - gy0) / gstep;
+    const int i = static_cast<int>(std::floor(fx)), j = static_cast<int>(std::floor(fy));
+    if (gnx > 0 && i >= 0 && j >= 0 && i + 1 < gnx && j + 1 < gny) {
+      const double tx = fx - i, ty = fy - j;
+      const size_t k = static_cast<size_t>(j) * gnx + i;
+      const double h00 = gh[k], h10 = gh[k + 1], h01 = gh[k + gnx], h11 = gh[k + gnx + 1];
+      *h = (1 - ty) * ((1 - tx) * h00 + tx * h10) + ty * ((1 - tx) * h01 + tx * h11);
+      const double dhdx = ((1 - ty) * (h10 - h00) + ty * (h11 - h01)) / gstep;
+      const double dhdy = ((1 - tx) * (h01 - h00) + tx * (h11 - h10)) / gstep;
+      *n = Vec3(-dhdx, -dhdy, 1.0).normalized();
+      *refl = grefl[tx < 0.5 ? (ty < 0.5 ? k : k + gnx) : (ty < 0.5 ? k + 1 : k + gnx + 1)];
+      return;
+    }
+    *h = terrain.Height(x, y);
+    const double e = 0.25;
+    const double dhdx = (terrain.Height(x + e, y) - terrain.Height(x - e, y)) / (2 * e);
+    const double dhdy = (terrain.Height(x, y + e) - terrain.Height(x, y - e)) / (2 * e);
+    *n = Vec3(-dhdx, -dhdy, 1.0).normalized();
+    *refl = terrain.Reflectivity(x, y);
+  }
+  double HeightAt(double x, double y) const {
+    double h, r;
+    Vec3 n;
+    Ground(x, y, &h, &n, &r);
+    return h;
+  }
+
+  double FloorDb(int pixel, double t_s) const {
+    const double w = 2.0 * M_PI / p.noise_temporal_period_s;
+    return pixel_offset_db[pixel] +
+           p.noise_temporal_amp_db * (0.5 * std::sin(w * t_s + phase_a[pixel]) +
+                                      0.25 * std::sin(2.7 * w * t_s + phase_b[pixel]) +
+                                      0.4 * std::sin(0.31 * w * t_s + phase_common));
+  }
+
+  struct Ctx {
+    RadarKinematics kin;
+    Mat3 R_radar_world;
+    float az_c[16], el_c[16];
+    int cols, rows, nr, nd;
+    float inv_rres, inv_dres;
+  };
+
+  // Adds power at fractional range bin fr and Doppler bin fk (bilinear split), for one pixel.
+  inline void AddPoint(Scratch& s, const Ctx& c, int pixel, double fr, double fk, float pw) const {
+    const int r0 = static_cast<int>(std::floor(fr));
+    const int k0 = static_cast<int>(std::floor(fk));
+    const float wr = static_cast<float>(fr - r0), wk = static_cast<float>(fk - k0);
+    const uint32_t base = static_cast<uint32_t>(pixel) * c.nr;
+    for (int a = 0; a < 2; ++a) {
+      const int r = r0 + a;
+      if (r < 0 || r >= c.nr) continue;
+      const float fa = a ? wr : 1.0f - wr;
+      for (int b = 0; b < 2; ++b) {
+        int k = (k0 + b) % c.nd;
+        if (k < 0) k += c.nd;
+        const float v = pw * fa * (b ? wk : 1.0f - wk);
+        if (v > 0.0f) s.Add((base + r) * c.nd + k, v);
+      }
+    }
+  }
+
+  void AddClutter(Scratch& s, const Ctx& c, double beam_az, double beam_el) const {
+    const Vec3 pR = c.kin.T_world_radar.p;
+    const Vec3 uc = c.kin.T_world_radar.R * RadarBearing(beam_az, beam_el);
+    const double psi_c = std::atan2(uc.y(), uc.x());
+    const double gamma = DbToLin(p.clutter_gamma_db);
+    const double sin_crit = std::sin(p.clutter_critical_grazing_deg * kDeg);
+    const double dd = p.ground_range_step_m;
+    const double n_exp = p.range_exponent;
+    const bool r4 = n_exp == 4.0;
+    const float vx = static_cast<float>(c.kin.v_radar_mps.x()), vy = static_cast<float>(c.kin.v_radar_mps.y()),
+                vz = static_cast<float>(c.kin.v_radar_mps.z());
+    const Mat3& Rt = c.R_radar_world;
+    const int np = c.rows * c.cols;
+    // Azimuth lines: fine inside the main fan, coarse in the sidelobe fan on both sides.
+    struct Line { double dpsi, width; };
+    std::vector<Line> lines;
+    const double fs = p.ground_azimuth_step_deg * kDeg, half = p.ground_main_fan_half_deg * kDeg;
+    for (double d = -half + 0.5 * fs; d < half; d += fs) lines.push_back({d, fs});
+    if (p.antenna_sidelobes_enabled) {
+      const double cs = p.ground_far_azimuth_step_deg * kDeg, far = p.ground_far_fan_half_deg * kDeg;
+      for (double d = half + 0.5 * cs; d < far; d += cs) {
+        lines.push_back({d, cs});
+        lines.push_back({-d, cs});
+      }
+    }
+    for (const Line& L : lines) {
+      const double psi = psi_c + L.dpsi;
+      const double cx = std::cos(psi), cy = std::sin(psi);
+      // Upper bound of the pattern along this line (any pixel, allowing 4° of roll/pixel
+      // offset), and the range beyond which even σ0 = γ·refl_max at normal incidence is below
+      // the write threshold: the line stops there.
+      const float gmax_line = Lut(gain_az, static_cast<float>(std::max(0.0, std::abs(L.dpsi) - 4.0 * kDeg)));
+      if (gmax_line <= 0.0f) continue;
+      const double a_coef = K * gamma * refl_max * L.width * dd * gmax_line;  // 1/nz ≤ 1.5
+      const double r_cut = std::pow(a_coef * 1.5 / thr, 1.0 / (n_exp - 1.0));
+      const double d_end = std::min(max_range_m, r_cut);
+      double max_tan = -1e9;
+      for (double dh = p.ground_min_range_m; dh < d_end; dh += dd) {
+        const double x = pR.x() + dh * cx, y = pR.y() + dh * cy;
+        double h, refl;
+        Vec3 n;
+        Ground(x, y, &h, &n, &refl);
+        const double dz = h - pR.z();
+        const double tan_el = dz / dh;
+        if (tan_el < max_tan) continue;  // behind a crest: shadowed
+        max_tan = tan_el;
+        const double R = std::sqrt(dh * dh + dz * dz);
+        if (R >= max_range_m) break;
+        const Vec3 dw(dh * cx, dh * cy, dz);
+        const double sin_graz = -(dw.dot(n)) / R;
+        if (sin_graz <= 0.0) continue;  // facing away
+        double sigma0 = gamma * refl * sin_graz;
+        if (sin_graz < sin_crit) sigma0 *= (sin_graz / sin_crit) * (sin_graz / sin_crit);
+        const double area = dh * L.width * dd / n.z();
+        const double Pb = K * sigma0 * area / (r4 ? (R * R) * (R * R) : std::pow(R, n_exp));
+        if (Pb * gmax_line < thr) continue;
+        const Vec3 u = Rt * (dw / R);
+        const float az = FastAtan2(static_cast<float>(u.y()), static_cast<float>(u.x()));
+        const float el = FastAtan2(static_cast<float>(u.z()),
+                                   std::sqrt(static_cast<float>(u.x() * u.x() + u.y() * u.y())));
+        float ga[16], ge[16], gamax = 0.0f, gemax = 0.0f;
+        for (int k = 0; k < c.cols; ++k) gamax = std::max(gamax, ga[k] = Lut(gain_az, az - c.az_c[k]));
+        for (int k = 0; k < c.rows; ++k) gemax = std::max(gemax, ge[k] = Lut(gain_el, el - c.el_c[k]));
+        const float P = static_cast<float>(Pb);
+        if (P * gamax * gemax < thr) continue;
+        const float vd = -(static_cast<float>(u.x()) * vx + static_cast<float>(u.y()) * vy +
+                           static_cast<float>(u.z()) * vz);
+        int kk = static_cast<int>(std::lround(vd * c.inv_dres)) + c.nd / 2;
+        kk %= c.nd;
+        if (kk < 0) kk += c.nd;
+        const float fr = static_cast<float>(R) * c.inv_rres;
+        const int r0 = static_cast<int>(fr);
+        const float w1 = fr - r0;
+        for (int pix = 0; pix < np; ++pix) {
+          const float pw = P * ga[pix % c.cols] * ge[pix / c.cols];
+          if (pw < thr) continue;
+          const uint32_t cell = (static_cast<uint32_t>(pix) * c.nr + r0) * c.nd + kk;
+          s.Add(cell, pw * (1.0f - w1));
+          if (r0 + 1 < c.nr) s.Add(cell + c.nd, pw * w1);
+        }
+      }
+    }
+  }
+
+  // Fraction of the direct path from the radar to q that is clear of the terrain: 1 if visible,
+  // a diffraction floor of −15 dB if a crest is in the way (tree tops, partial views).
+  double Visibility(const Vec3& pR, const Vec3& q) const {
+    constexpr int kSteps = 12;
+    for (int i = 1; i < kSteps; ++i) {
+      const double t = static_cast<double>(i) / kSteps;
+      const Vec3 m = pR + t * (q - pR);
+      if (HeightAt(m.x(), m.y()) > m.z() + 0.05) return 0.03;
+    }
+    return 1.0;
+  }
+
+  // A point reflector at world position q with relative radial speed vd and power P (before the
+  // pattern), spread over its physical extent in range.
+  void AddReflector(Scratch& s, const Ctx& c, const Vec3& q, double radius, double vd, double P) const {
+    const Vec3 d = q - c.kin.T_world_radar.p;
+    const double R = d.norm();
+    if (R < 0.3 || R >= max_range_m) return;
+    const Vec3 u = c.R_radar_world * (d / R);
+    if (u.x() <= 0.0) return;
+    const float az = static_cast<float>(std::atan2(u.y(), u.x()));
+    const float el = static_cast<float>(std::asin(std::clamp(u.z(), -1.0, 1.0)));
+    const double fk = vd / wf.doppler_res_mps + c.nd / 2;
+    const int n_ext = std::max(1, static_cast<int>(std::ceil(2.0 * radius / wf.range_res_m)));
+    for (int pix = 0; pix < c.rows * c.cols; ++pix) {
+      const double pw = P * Lut(gain_az, az - c.az_c[pix % c.cols]) * Lut(gain_el, el - c.el_c[pix / c.cols]);
+      if (pw < thr) continue;
+      for (int e = 0; e < n_ext; ++e) {
+        const double rr = n_ext == 1 ? R : R - radius + 2.0 * radius * (e + 0.5) / n_ext;
+        AddPoint(s, c, pix, rr / wf.range_res_m, fk, static_cast<float>(pw / n_ext));
+      }
+    }
+  }
+
+  void AddObjects(Scratch& s, const Ctx& c, uint64_t beam_index, double t_s) const {
+    const Vec3 pR = c.kin.T_world_radar.p;
+    const Vec3& vR = c.kin.v_radar_mps;
+    if (p.objects_enabled) {
+      const auto& refl = scene.reflectors();
+      for (size_t i = 0; i < refl.size(); ++i) {
+        const StaticReflector& o = refl[i];
+        const Vec3 d = o.p_world_m - pR;
+        const double R2 = d.squaredNorm();
+        if (R2 >= max_range_m * max_range_m || R2 < 0.09) continue;
+        const double R = std::sqrt(R2);
+        const Vec3 u = c.R_radar_world * (d / R);
+        if (u.x() <= 0.0) continue;
+        // Swerling fluctuation, drawn per (beam, object): 1 → exponential, 3 → chi-square 4 dof.
+        Rng rng(Key(seed, radar_rng::kObjects, Key(beam_index, i)));
+        const ObjectKindParams& kp = o.kind == 0 ? p.rock : o.kind == 1 ? p.bush : o.kind == 2 ? p.tree : p.post;
+        double F = 1.0;
+        if (kp.swerling == 1) F = rng.Exponential();
+        if (kp.swerling == 3) F = 0.5 * (rng.Exponential() + rng.Exponential());
+        const double P = K * o.rcs_m2 * F / std::pow(R, p.range_exponent);
+        if (P < thr) continue;
+        const double vis = Visibility(pR, o.p_world_m);
+        AddReflector(s, c, o.p_world_m, o.radius_m, -u.dot(vR), P * vis);
+      }
+    }
+    if (p.movers_enabled) {
+      const auto& mv = scene.movers();
+      for (size_t i = 0; i < mv.size(); ++i) {
+        const MovingReflector& m = mv[i];
+        if (t_s < m.t_start_s || t_s > m.t_end_s) continue;
+        const Vec3 q = m.p0_world_m + (t_s - m.t_start_s) * m.v_world_mps;
+        const Vec3 d = q - pR;
+        const double R = d.norm();
+        if (R >= max_range_m || R < 0.3) continue;
+        const Vec3 u = c.R_radar_world * (d / R);
+        if (u.x() <= 0.0) continue;
+        Rng rng(Key(seed, radar_rng::kObjects, Key(beam_index, (uint64_t{1} << 40) + i)));
+        const double P = K * m.rcs_m2 * rng.Exponential() / std::pow(R, p.range_exponent);
+        if (P < thr) continue;
+        const Vec3 v_obj_R = c.R_radar_world * m.v_world_mps;
+        AddReflector(s, c, q, 0.5, u.dot(v_obj_R - vR), P * Visibility(pR, q));
+      }
+    }
+  }
+
+  void Synthesize(const TruthState& st, uint64_t beam_index, double beam_az, double beam_el, int64_t stamp_ns,
+                  RadarBeam* out) const {
+    out->stamp_ns = stamp_ns;
+    out->seq = static_cast<uint32_t>(beam_index);
+    out->azimuth_rad = beam_az;
+    out->elevation_rad = beam_el;
+    if (!status) {
+      out->n_range = out->n_doppler = out->n_pixels = 0;
+      out->power.clear();
+      return;
+    }
+    Ctx c;
+    c.kin = RadarMotion(st, vehicle.T_imu_radar);
+    c.R_radar_world = c.kin.T_world_radar.R.transpose();
+    c.rows = wf.pixel_rows;
+    c.cols = wf.pixel_cols;
+    c.nr = wf.n_range;
+    c.nd = wf.n_doppler;
+    c.inv_rres = static_cast<float>(1.0 / wf.range_res_m);
+    c.inv_dres = static_cast<float>(1.0 / wf.doppler_res_mps);
+    const int np = wf.pixels();
+    for (int k = 0; k < c.cols && k < 16; ++k) c.az_c[k] = static_cast<float>(wf.PixelAzimuth(beam_az, k));
+    for (int k = 0; k < c.rows && k < 16; ++k)
+      c.el_c[k] = static_cast<float>(wf.PixelElevation(beam_el, k * c.cols));
+    out->n_range = c.nr;
+    out->n_doppler = c.nd;
+    out->n_pixels = np;
+    out->power.resize(wf.cells_per_beam());
+    const double t_s = st.t_s;
+
+    // 1. Thermal noise: each row copied from a random place of the bank (forwards or
+    //    backwards), scaled by the floor of its pixel, range and time.
+    std::vector<float> floor_px(np);
+    for (int i = 0; i < np; ++i)
+      floor_px[i] = static_cast<float>(p.noise_floor_power * DbToLin(FloorDb(i, t_s)));
+    if (p.noise_enabled) {
+      Rng rng(Key(seed, radar_rng::kNoiseRows, beam_index));
+      const uint64_t span = bank.size() - c.nd;
+      for (int i = 0; i < np; ++i) {
+        for (int r = 0; r < c.nr; ++r) {
+          float* row = out->pixel(i) + static_cast<size_t>(r) * c.nd;
+          const uint64_t z = rng.Next();
+          const float* src = bank.data() + (z >> 1) % span;
+          const float scale = floor_px[i] * row_tilt[r];
+          if (z & 1) {
+            for (int k = 0; k < c.nd; ++k) row[k] = src[k] * scale;
+          } else {
+            for (int k = 0; k < c.nd; ++k) row[k] = src[c.nd - 1 - k] * scale;
+          }
+        }
+      }
+    } else {
+      std::fill(out->power.begin(), out->power.end(), 0.0f);
+    }
+
+    Scratch& s = t_scratch;
+    s.Reset(wf.cells_per_beam());
+    // 2. Ground clutter (mean power), then exponential speckle per cell: each cell is the sum of
+    //    many random-phase scatterers (Rayleigh amplitude).
+    if (p.clutter_enabled) {
+      AddClutter(s, c, beam_az, beam_el);
+      if (p.speckle_enabled) {
+        Rng rng(Key(seed, radar_rng::kSpeckle, beam_index));
+        const uint64_t off = rng.Next();
+        for (size_t j = 0; j < s.touched.size(); ++j) s.acc[s.touched[j]] *= bank[(off + j) & bank_mask];
+      }
+    }
+    // 3. Static objects and movers (their own fluctuation).
+    AddObjects(s, c, beam_index, t_s);
+
+    // 4. Everything onto the noise, with the window response of strong cells.
+    float* P = out->power.data();
+    const int Kx = p.sidelobe_extent_bins;
+    const float side_thr = static_cast<float>(p.sidelobe_apply_rel_noise * p.noise_floor_power) /
+                           std::max(kernel_max_side, 1e-12f);
+    const float main_thr = static_cast<float>(thr) / std::max(std::max(kr[1], kd[1]), 1e-12f);
+    for (uint32_t cell : s.touched) {
+      const float v = s.acc[cell];
+      s.acc[cell] = 0.0f;
+      P[cell] += v;
+      if (!p.window_sidelobes_enabled || v < main_thr) continue;
+      const int k = static_cast<int>(cell % c.nd);
+      const int r = static_cast<int>((cell / c.nd) % c.nr);
+      float* pix = P + (cell - (static_cast<uint32_t>(r) * c.nd + k));
+      const int ext = v >= side_thr ? Kx : 1;
+      for (int i = 1; i <= ext; ++i) {
+        const float dr = v * kr[i];
+        if (r - i >= 0) pix[(r - i) * c.nd + k] += dr;
+        if (r + i < c.nr) pix[(r + i) * c.nd + k] += dr;
+        const float dk = v * kd[i];
+        pix[r * c.nd + (k - i + c.nd) % c.nd] += dk;
+        pix[r * c.nd + (k + i) % c.nd] += dk;
+      }
+    }
+    s.touched.clear();
+
+    // 5. Leakage: TX→RX coupling at zero range with its phase-noise skirt in Doppler and a band
+    //    across all Doppler; a ridge at the zero-Doppler column over all ranges (static
+    //    reflections of the vehicle and radome, DC offset of the slow-time FFT).
+    if (p.leakage_enabled) AddLeakage(P, c, beam_index);
+    // 6. Interference from another emitter: a range row or Doppler column raised in some pixels.
+    if (p.interference_enabled) AddInterference(P, c, beam_index, floor_px);
+  }
+
+  void AddLeakage(float* P, const Ctx& c, uint64_t beam_index) const {
+    Rng rng(Key(seed, radar_rng::kLeakage, beam_index));
+    const int k0 = c.nd / 2;
+    const float nf = static_cast<float>(p.noise_floor_power);
+    const float t = static_cast<float>(thr);
+    const float ridge_side = kd[1];
+    for (int i = 0; i < c.rows * c.cols; ++i) {
+      float* pix = P + static_cast<size_t>(i) * c.nr * c.nd;
+      // The coupling is coherent (no speckle) but drifts a little from beam to beam; the band and
+      // the ridge are noise-like and get exponential variates from the bank.
+      const float jitter = static_cast<float>(DbToLin(0.7 * rng.Normal()));
+      const uint64_t off = rng.Next();
+      for (int r = 0; r < c.nr; ++r) {
+        float* row = pix + static_cast<size_t>(r) * c.nd;
+        const size_t o = off + static_cast<size_t>(r) * c.nd;
+        const float band = nf * band_r[r];
+        if (band >= t) {
+          for (int k = 0; k < c.nd; ++k) row[k] += band * bank[(o + k) & bank_mask];
+        }
+        const float leak = nf * leak_r[r] * jitter;
+        if (leak * skirt[k0] >= t) {
+          for (int k = 0; k < c.nd; ++k) {
+            const float v = leak * skirt[k];
+            if (v >= t) row[k] += v;
+          }
+        }
+        const float ridge = nf * ridge_r[r];
+        if (ridge >= t) {
+          row[k0] += ridge * bank[(o + 7) & bank_mask];
+          row[k0 - 1] += ridge * ridge_side * bank[(o + 11) & bank_mask];
+          row[k0 + 1] += ridge * ridge_side * bank[(o + 13) & bank_mask];
+        }
+      }
+    }
+  }
+
+  void AddInterference(float* P, const Ctx& c, uint64_t beam_index, const std::vector<float>& floor_px) const {
+    Rng rng(Key(seed, radar_rng::kInterference, beam_index));
+    if (rng.Uniform() >= p.interference_probability) return;
+    const bool is_row = rng.Uniform() < 0.5;
+    const int idx = static_cast<int>(rng.Next() % static_cast<uint64_t>(is_row ? c.nr : c.nd));
+    const int width = 1 + static_cast<int>(rng.Next() % 2);
+    const double inr = DbToLin(rng.Uniform(p.interference_inr_min_db, p.interference_inr_max_db));
+    const int np = c.rows * c.cols;
+    const int forced = static_cast<int>(rng.Next() % static_cast<uint64_t>(np));  // at least one
+    for (int i = 0; i < np; ++i) {
+      const bool hit = rng.Uniform() < p.interference_pixel_probability || i == forced;
+      if (!hit) continue;
+      float* pix = P + static_cast<size_t>(i) * c.nr * c.nd;
+      const double lvl = inr * floor_px[i];
+      for (int w = 0; w < width; ++w) {
+        if (is_row) {
+          const int r = idx + w;
+          if (r >= c.nr) break;
+          for (int k = 0; k < c.nd; ++k) pix[r * c.nd + k] += static_cast<float>(lvl * rng.Exponential());
+        } else {
+          const int k = (idx + w) % c.nd;
+          for (int r = 0; r < c.nr; ++r) pix[r * c.nd + k] += static_cast<float>(lvl * rng.Exponential());
+        }
+      }
+    }
+  }
+};
+
+BeamSynthesizer::BeamSynthesizer(const VehicleParams& vehicle, const RadarSimParams& params,
+                                 const TerrainModel& terrain, const RadarScene& scene, uint64_t seed)
+    : impl_(std::make_unique<Impl>(vehicle, params, terrain, scene, seed)) {}
+
+BeamSynthesizer::~BeamSynthesizer() = default;
+
+const Status& BeamSynthesizer::status() const { return impl_->status; }
+
+void BeamSynthesizer::Synthesize(const TruthState& s, uint64_t beam_index, double beam_az_rad, double beam_el_rad,
+                                 int64_t stamp_ns, RadarBeam* out) const {
+  impl_->Synthesize(s, beam_index, beam_az_rad, beam_el_rad, stamp_ns, out);
+}
+
+double BeamSynthesizer::NoiseFloor(int pixel, double t_s) const {
+  if (!impl_->status || pixel < 0 || pixel >= impl_->wf.pixels()) return 0.0;
+  return impl_->p.noise_floor_power * DbToLin(impl_->FloorDb(pixel, t_s));
+}
+
+}  // namespace roamer::sim
