@@ -1,0 +1,4 @@
+# Supervision core (no DDS): per-sensor state machines and the LiDAR consistency check.
+roamer_library(roamer_supervision
+  SOURCES src/sensor_monitor.cpp src/lidar_consistency.cpp
+  PUBLIC_LIBS roamer_core)

@@ -1,0 +1,2 @@
+roamer_test(test_supervision SOURCES test_sensor_monitor.cpp test_lidar_consistency.cpp
+  LIBS roamer_supervision LABELS unit)
