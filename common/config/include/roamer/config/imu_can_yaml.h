@@ -1,0 +1,33 @@
+#pragma once
+// Loader for config/imu_can_reader.yaml: the frame source, the Xsens CAN message set and the
+// sensor clock mapping of the IMU/CAN reader.
+#include <string>
+
+#include "roamer/can/candump_replay_source.h"
+#include "roamer/can/sensor_clock.h"
+#include "roamer/can/socketcan_source.h"
+#include "roamer/can/xsens.h"
+#include "roamer/config/param_reader.h"
+#include "roamer/core/status.h"
+
+namespace roamer::config {
+
+/// Everything the imu_can_reader service needs besides the common `service:` keys.
+struct ImuCanReaderParams {
+  std::string source = "socketcan";      ///< "socketcan" or "candump"
+  can::SocketCanParams socketcan;        ///< used if source == "socketcan" (ids from xsens)
+  can::CandumpReplayParams candump;      ///< used if source == "candump"
+  bool stop_at_end = true;               ///< candump: stop the service when the log is done
+  can::XsensCanConfig xsens;             ///< message ids, id length, scales, tick, rate
+  can::SensorClockParams clock;          ///< SampleTime → host clock estimator
+
+  Status Validate() const;
+};
+
+/// Reads the non-`service` keys of an imu_can_reader file (the caller Finish()es the reader).
+/// CAN ids may be written in hex ("0x034") or decimal. Throws ConfigError naming file and key.
+ImuCanReaderParams LoadImuCanReader(const ParamReader& r);
+/// Convenience for tests and tools: loads and Finish()es a whole file (ignoring `service:`).
+ImuCanReaderParams LoadImuCanReaderFile(const std::string& path);
+
+}  // namespace roamer::config
