@@ -1,0 +1,75 @@
+// PosePriorFactor and VelocityBiasPriorFactor (one translation unit: both are small).
+#include <Eigen/Cholesky>
+
+#include "roamer/estimation/lidar_relative_pose_factor.h"  // SqrtInformation6
+#include "roamer/estimation/pose_manifold.h"
+#include "roamer/estimation/pose_prior_factor.h"
+#include "roamer/estimation/velocity_bias_prior_factor.h"
+
+namespace roamer::estimation {
+
+Result<std::unique_ptr<PosePriorFactor>> PosePriorFactor::Create(const Pose3& T_world_imu_prior,
+                                                                 const Mat6& covariance_p_theta) {
+  using R = Result<std::unique_ptr<PosePriorFactor>>;
+  if (!T_world_imu_prior.R.allFinite() || !T_world_imu_prior.p.allFinite()) {
+    return R::Error("pose prior has non-finite entries");
+  }
+  Result<Mat6> S = SqrtInformation6(covariance_p_theta);
+  if (!S) return R::Error("pose prior: " + S.reason);
+  return R::Ok(std::unique_ptr<PosePriorFactor>(new PosePriorFactor(
+      {NormalizeRotation(T_world_imu_prior.R), T_world_imu_prior.p}, *S)));
+}
+
+bool PosePriorFactor::Evaluate(double const* const* parameters, double* residuals,
+                               double** jacobians) const {
+  const Pose3 T = PoseFromBlock(parameters[0]);
+  Vec6 r;
+  r.head<3>() = T.p - prior_.p;
+  r.tail<3>() = LogSO3(prior_.R.transpose() * T.R);
+  Eigen::Map<Vec6>{residuals} = sqrt_info_ * r;
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
+    Eigen::Matrix<double, 6, 7, Eigen::RowMajor> J = Eigen::Matrix<double, 6, 7, Eigen::RowMajor>::Zero();
+    J.leftCols<3>() = sqrt_info_.leftCols<3>();
+    J.block<6, 3>(0, 3) = sqrt_info_.rightCols<3>() * RightJacobianInverseSO3(r.tail<3>());
+    Eigen::Map<Eigen::Matrix<double, 6, 7, Eigen::RowMajor>>{jacobians[0]} = J;
+  }
+  return true;
+}
+
+Result<std::unique_ptr<VelocityBiasPriorFactor>> VelocityBiasPriorFactor::Create(
+    const Vec3& v_world_prior_mps, const Vec3& accel_bias_prior_mps2,
+    const Vec3& gyro_bias_prior_radps, const Mat9x9& covariance) {
+  using R = Result<std::unique_ptr<VelocityBiasPriorFactor>>;
+  Vec9 prior;
+  prior << v_world_prior_mps, accel_bias_prior_mps2, gyro_bias_prior_radps;
+  if (!prior.allFinite() || !covariance.allFinite()) {
+    return R::Error("velocity/bias prior has non-finite entries");
+  }
+  if ((covariance - covariance.transpose()).norm() > 1e-9 * (1.0 + covariance.norm())) {
+    return R::Error("velocity/bias prior: covariance is not symmetric");
+  }
+  const Eigen::LLT<Mat9x9> llt(covariance);
+  if (llt.info() != Eigen::Success) {
+    return R::Error("velocity/bias prior: covariance is not positive definite");
+  }
+  const Mat9x9 S = llt.matrixL().solve(Mat9x9::Identity());
+  return R::Ok(std::unique_ptr<VelocityBiasPriorFactor>(new VelocityBiasPriorFactor(prior, S)));
+}
+
+bool VelocityBiasPriorFactor::Evaluate(double const* const* parameters, double* residuals,
+                                       double** jacobians) const {
+  Vec9 x;
+  x << Eigen::Map<const Vec3>(parameters[0]), Eigen::Map<const Vec6>(parameters[1]);
+  Eigen::Map<Vec9>{residuals} = sqrt_info_ * (x - prior_);
+  if (jacobians != nullptr) {
+    if (jacobians[0] != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, 9, 3, Eigen::RowMajor>>{jacobians[0]} = sqrt_info_.leftCols<3>();
+    }
+    if (jacobians[1] != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, 9, 6, Eigen::RowMajor>>{jacobians[1]} = sqrt_info_.rightCols<6>();
+    }
+  }
+  return true;
+}
+
+}  // namespace roamer::estimation
