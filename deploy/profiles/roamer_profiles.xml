@@ -113,6 +113,16 @@
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
     </data_reader>
 
+    <!-- The supervisor's copy of the newest state: a (re)started smoother receives it at once. -->
+    <data_writer profile_name="state_backup_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+    </data_writer>
+    <data_reader profile_name="state_backup_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+    </data_reader>
+
     <!-- Supervisor readers: request deadline and liveliness so that the middleware reports a
          silent or killed writer (on_requested_deadline_missed, on_liveliness_changed). -->
     <data_reader profile_name="supervisor_imu_reader">

@@ -11,6 +11,8 @@ inline constexpr const char* kTopicState = "roamer/state";                    //
 inline constexpr const char* kTopicStateSmoothed = "roamer/state_smoothed";   // State, optimisation rate
 inline constexpr const char* kTopicSensorStatus = "roamer/sensor_status";     // SensorStatus, >= 10 Hz
 inline constexpr const char* kTopicHealth = "roamer/health";                  // ServiceHealth, 1 Hz per service
+/// The supervisor's copy of the newest State (transient local): a restarted smoother starts from it.
+inline constexpr const char* kTopicStateBackup = "roamer/state_backup";       // State, 10 Hz
 
 // QoS profiles (deploy/profiles/roamer_profiles.xml).
 inline constexpr const char* kParticipantProfile = "roamer_participant";
@@ -27,6 +29,8 @@ inline constexpr const char* kStatusWriter = "status_writer";
 inline constexpr const char* kStatusReader = "status_reader";
 inline constexpr const char* kHealthWriter = "health_writer";
 inline constexpr const char* kHealthReader = "health_reader";
+inline constexpr const char* kStateBackupWriter = "state_backup_writer";
+inline constexpr const char* kStateBackupReader = "state_backup_reader";
 // Supervisor readers: same topics with deadline and liveliness requested (QoS listeners fire).
 inline constexpr const char* kSupervisorImuReader = "supervisor_imu_reader";
 inline constexpr const char* kSupervisorRadarReader = "supervisor_radar_reader";
