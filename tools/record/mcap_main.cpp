@@ -146,12 +146,13 @@ int Replay(const std::string& path, int domain, double rate, const std::string& 
     std::fprintf(stderr, "roamer_mcap: nothing to replay\n");
     return 1;
   }
-  // Discovery takes a moment: without this the first messages go to nobody.
+  // Discovery takes a moment: without this the first messages go to nobody. Wait until every
+  // writer has a reader (a recorder subscribes to all), or the timeout.
   const auto wait_until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
   while (!g_stop.load() && std::chrono::steady_clock::now() < wait_until) {
-    bool any = false;
-    for (const auto& [id, p] : pubs) any |= p->MatchedReaders() > 0;
-    if (any) break;
+    bool all = true;
+    for (const auto& [id, p] : pubs) all &= p->MatchedReaders() > 0;
+    if (all) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::fprintf(stderr, "roamer_mcap: replaying %s on domain %d at rate %g\n", path.c_str(),

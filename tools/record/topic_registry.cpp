@@ -21,6 +21,7 @@ Result<std::vector<uint8_t>> EncodeCdr(const typename PubSubT::type& msg) {
   PubSubT type;
   auto* data = const_cast<typename PubSubT::type*>(&msg);  // the Fast DDS API takes void*
   SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
+  std::memset(payload.data, 0, payload.max_size);  // padding is skipped, not written
   try {
     if (!type.serialize(data, &payload)) return R::Error("CDR serialisation failed");
   } catch (const std::exception& e) {
@@ -71,6 +72,9 @@ class TypedSubscription : public RawSubscription {
     auto* data = const_cast<typename PubSubT::type*>(&m);
     const uint32_t need = type_.getSerializedSizeProvider(data)();
     if (payload_.max_size < need) payload_.reserve(need);
+    // fastcdr skips alignment padding without writing it: zero the buffer so the stored bytes
+    // depend on the sample only, not on the previous one.
+    std::memset(payload_.data, 0, payload_.max_size);
     payload_.length = 0;
     try {
       if (!type_.serialize(data, &payload_)) return;
