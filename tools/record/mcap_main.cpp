@@ -152,7 +152,13 @@ int Replay(const std::string& path, int domain, double rate, const std::string& 
   while (!g_stop.load() && std::chrono::steady_clock::now() < wait_until) {
     bool all = true;
     for (const auto& [id, p] : pubs) all &= p->MatchedReaders() > 0;
-    if (all) break;
+    if (all) {
+      // A writer sees the match before the reader has finished matching the writer; a reliable
+      // volatile sample written in between is lost (seen: first IMU sample missing in 1 of 5
+      // runs). Give the other side a moment.
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      break;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::fprintf(stderr, "roamer_mcap: replaying %s on domain %d at rate %g\n", path.c_str(),
