@@ -1,0 +1,113 @@
+#pragma once
+// Marginalisation of states leaving the fixed-lag window into a linear prior (the Schur
+// complement on the linearised system), as sliding-window estimators do (VINS-Fusion's
+// MarginalizationInfo/MarginalizationFactor; Leutenegger et al. 2015, OKVIS, Sec. IV-D).
+//
+// Given the residual blocks r_k(x) that touch a dropped block, linearised at the current x̄:
+//   r_k(x̄ ⊞ δ) ≈ r_k + J_k δ      (J_k in tangent coordinates; robust loss applied as Ceres'
+//                                    Corrector does: J ← √ρ'(I − α r rᵀ/|r|²) J, r ← √ρ'/(1−α) r)
+//   H = Σ J_kᵀ J_k,  b = Σ J_kᵀ r_k,  ordered [kept (r); dropped (m)]
+//   H* = H_rr − H_rm H_mm⁺ H_mr,  b* = b_r − H_rm H_mm⁺ b_m        (H_mm⁺: eigen pseudo-inverse)
+// The prior ½|J* δ_r + r*|² reproduces ½ δᵀH*δ + b*ᵀδ up to a constant: with H* = V Λ Vᵀ,
+//   J* = Λ^½ Vᵀ,  r* = Λ^-½ Vᵀ b*   (eigenvalues ≤ threshold are set to 0, as VINS does; the
+//   thresholds are MarginalizationOptions).
+// MarginalizationFactor evaluates r = J* (x ⊟ x̄) + r*, with ⊟ the manifold Minus (pose:
+// [p − p̄; Log(q̄⁻¹q)]); its Jacobian is J* · ∂(x ⊟ x̄)/∂δ = J* · blockdiag(I, J_r⁻¹(Log(q̄⁻¹q)))
+// for a pose, stored with the pose_manifold.h [tangent; 0] convention.
+//
+// Which manifold: a parameter block of ambient size 7 is a pose (PoseManifold, tangent 6), every
+// other block is Euclidean. That is this library's block layout (pose_manifold.h); no other
+// 7-sized block exists.
+//
+// Ownership: AddResidualBlock TAKES OWNERSHIP of the cost function and the loss function (both
+// may be deleted when the MarginalizationInfo is destroyed; pass nullptr for no loss). The
+// smoother therefore creates them fresh for marginalisation (never a pointer a ceres::Problem
+// also owns, never a shared loss instance). The parameter block pointers are only read, during
+// Marginalize(); MarginalizationFactor keeps no pointer into the info (it copies J*, r*, x̄), so
+// the info may be destroyed right after the factor is built.
+#include <memory>
+#include <vector>
+
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+
+#include <Eigen/Core>
+
+#include "roamer/core/status.h"
+
+namespace roamer::estimation {
+
+struct MarginalizationOptions {
+  /// Eigenvalues of H_mm and H* at or below max(absolute, relative · λ_max) are treated as 0.
+  double eigenvalue_threshold_absolute = 1e-8;  ///< VINS-Fusion's eps [information units]
+  double eigenvalue_threshold_relative = 1e-14; ///< against the largest eigenvalue (round-off)
+};
+
+class MarginalizationInfo {
+ public:
+  explicit MarginalizationInfo(MarginalizationOptions options = {}) : options_(options) {}
+  MarginalizationInfo(const MarginalizationInfo&) = delete;
+  MarginalizationInfo& operator=(const MarginalizationInfo&) = delete;
+
+  /// Adds one residual block (takes ownership of cost_function and loss_function). drop_indices
+  /// lists which entries of parameter_blocks are marginalised; a block dropped by any residual
+  /// is dropped everywhere.
+  void AddResidualBlock(ceres::CostFunction* cost_function, ceres::LossFunction* loss_function,
+                        std::vector<double*> parameter_blocks, std::vector<int> drop_indices);
+
+  /// Evaluates every added block at the current parameter values, builds and Schur-complements
+  /// the system and factorises the prior. Fails (and leaves no prior) on a cost function that
+  /// returns false or non-finite values, inconsistent block sizes, bad drop indices, nothing to
+  /// drop or nothing kept. Call once.
+  Status Marginalize();
+
+  /// The blocks the prior acts on, in the order MarginalizationFactor expects them.
+  std::vector<double*> KeptBlocks() const { return kept_blocks_; }
+  bool marginalized() const { return marginalized_; }
+
+  // The prior (valid after a successful Marginalize()).
+  const Eigen::MatrixXd& linearized_jacobian() const { return J_lin_; }   ///< J* (n × n)
+  const Eigen::VectorXd& linearized_residual() const { return r_lin_; }   ///< r* (n)
+  const Eigen::MatrixXd& information() const { return H_; }               ///< H* = J*ᵀJ*
+  const Eigen::VectorXd& gradient() const { return b_; }                  ///< b* = J*ᵀr*
+  const std::vector<int>& kept_ambient_sizes() const { return kept_ambient_; }
+  const std::vector<int>& kept_tangent_sizes() const { return kept_tangent_; }
+  /// Values x̄ of the kept blocks when Marginalize() ran.
+  const std::vector<std::vector<double>>& linearization_point() const { return x0_; }
+  int rank() const { return rank_; }  ///< number of non-zero eigenvalues of H*
+
+ private:
+  struct Residual {
+    std::unique_ptr<ceres::CostFunction> cost;
+    std::unique_ptr<ceres::LossFunction> loss;
+    std::vector<double*> blocks;
+    std::vector<int> drop;
+  };
+  MarginalizationOptions options_;
+  std::vector<Residual> residuals_;
+  bool marginalized_ = false;
+  std::vector<double*> kept_blocks_;
+  std::vector<int> kept_ambient_, kept_tangent_;
+  std::vector<std::vector<double>> x0_;
+  Eigen::MatrixXd J_lin_, H_;
+  Eigen::VectorXd r_lin_, b_;
+  int rank_ = 0;
+};
+
+/// The linear prior left by a marginalisation; parameter blocks = info.KeptBlocks().
+class MarginalizationFactor final : public ceres::CostFunction {
+ public:
+  /// Copies the prior out of a successfully marginalised info.
+  explicit MarginalizationFactor(const MarginalizationInfo& info);
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  std::vector<int> ambient_, tangent_, offset_;
+  std::vector<std::vector<double>> x0_;
+  Eigen::MatrixXd J_lin_;
+  Eigen::VectorXd r_lin_;
+};
+
+}  // namespace roamer::estimation

@@ -1,0 +1,273 @@
+#include "roamer/estimation/marginalization.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <unordered_map>
+
+#include <Eigen/Eigenvalues>
+
+#include "roamer/core/lie.h"
+#include "roamer/estimation/pose_manifold.h"
+
+namespace roamer::estimation {
+
+namespace {
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+int TangentSizeOf(int ambient) { return ambient == kPoseAmbientSize ? kPoseTangentSize : ambient; }
+
+// Ceres' Corrector (internal/ceres/corrector.cc): makes the robustified cost's Gauss-Newton
+// approximation exact to second order for one residual block (Triggs et al., "Bundle
+// Adjustment — A Modern Synthesis", Sec. 4.3).
+void ApplyLoss(const ceres::LossFunction& loss, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+  const double sq_norm = r->squaredNorm();
+  double rho[3];
+  loss.Evaluate(sq_norm, rho);
+  const double sqrt_rho1 = std::sqrt(std::max(rho[1], 0.0));
+  if (sq_norm == 0.0 || rho[2] <= 0.0) {
+    *J *= sqrt_rho1;
+    *r *= sqrt_rho1;
+    return;
+  }
+  const double D = 1.0 + 2.0 * sq_norm * rho[2] / rho[1];
+  const double alpha = 1.0 - std::sqrt(D);
+  const double alpha_sq_norm = alpha / sq_norm;
+  *J = sqrt_rho1 * (*J - alpha_sq_norm * (*r) * (r->transpose() * (*J)));
+  *r *= sqrt_rho1 / (1.0 - alpha);
+}
+
+// Symmetric eigen decomposition with the thresholds; returns eigenvalues (thresholded to 0).
+Eigen::VectorXd ThresholdedEigen(const Eigen::MatrixXd& A, const MarginalizationOptions& o,
+                                 Eigen::MatrixXd* V) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (A + A.transpose()));
+  *V = es.eigenvectors();
+  Eigen::VectorXd lambda = es.eigenvalues();
+  const double lmax = lambda.size() > 0 ? std::max(lambda.maxCoeff(), 0.0) : 0.0;
+  const double thr =
+      std::max(o.eigenvalue_threshold_absolute, o.eigenvalue_threshold_relative * lmax);
+  for (int i = 0; i < lambda.size(); ++i) {
+    if (!(lambda[i] > thr)) lambda[i] = 0.0;
+  }
+  return lambda;
+}
+}  // namespace
+
+void MarginalizationInfo::AddResidualBlock(ceres::CostFunction* cost_function,
+                                           ceres::LossFunction* loss_function,
+                                           std::vector<double*> parameter_blocks,
+                                           std::vector<int> drop_indices) {
+  residuals_.push_back({std::unique_ptr<ceres::CostFunction>(cost_function),
+                        std::unique_ptr<ceres::LossFunction>(loss_function),
+                        std::move(parameter_blocks), std::move(drop_indices)});
+}
+
+Status MarginalizationInfo::Marginalize() {
+  if (marginalized_) return Status::Error("Marginalize() already ran");
+  if (residuals_.empty()) return Status::Error("no residual blocks to marginalise");
+
+  // Blocks, their sizes, dropped or kept, in first-appearance order.
+  struct BlockInfo {
+    int ambient = 0;
+    bool dropped = false;
+    int offset = -1;  // tangent offset in H
+  };
+  std::unordered_map<double*, BlockInfo> info;
+  std::vector<double*> order;
+  for (size_t k = 0; k < residuals_.size(); ++k) {
+    const Residual& res = residuals_[k];
+    if (!res.cost) return Status::Error("residual " + std::to_string(k) + " has no cost function");
+    const std::vector<int32_t>& sizes = res.cost->parameter_block_sizes();
+    if (sizes.size() != res.blocks.size()) {
+      return Status::Error("residual " + std::to_string(k) + ": " +
+                           std::to_string(res.blocks.size()) + " blocks given, cost function has " +
+                           std::to_string(sizes.size()));
+    }
+    for (size_t i = 0; i < res.blocks.size(); ++i) {
+      if (res.blocks[i] == nullptr) {
+        return Status::Error("residual " + std::to_string(k) + ": null parameter block");
+      }
+      auto [it, inserted] = info.try_emplace(res.blocks[i]);
+      if (inserted) {
+        it->second.ambient = sizes[i];
+        order.push_back(res.blocks[i]);
+      } else if (it->second.ambient != sizes[i]) {
+        return Status::Error("residual " + std::to_string(k) + ": parameter block used with sizes " +
+                             std::to_string(it->second.ambient) + " and " +
+                             std::to_string(sizes[i]));
+      }
+    }
+    for (int d : res.drop) {
+      if (d < 0 || d >= static_cast<int>(res.blocks.size())) {
+        return Status::Error("residual " + std::to_string(k) + ": drop index " +
+                             std::to_string(d) + " out of range");
+      }
+      info[res.blocks[d]].dropped = true;
+    }
+  }
+  int n_kept = 0, n_drop = 0;
+  std::vector<double*> kept;
+  for (double* b : order) {
+    if (!info[b].dropped) {
+      info[b].offset = n_kept;
+      n_kept += TangentSizeOf(info[b].ambient);
+      kept.push_back(b);
+    }
+  }
+  for (double* b : order) {
+    if (info[b].dropped) {
+      info[b].offset = n_kept + n_drop;
+      n_drop += TangentSizeOf(info[b].ambient);
+    }
+  }
+  if (n_drop == 0) return Status::Error("no parameter block is marked for dropping");
+  if (n_kept == 0) return Status::Error("every parameter block is dropped: nothing keeps a prior");
+
+  // Linearise: H = Σ JᵀJ, b = Σ Jᵀr in tangent coordinates.
+  const int n = n_kept + n_drop;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  PoseManifold pose_manifold;
+  for (size_t k = 0; k < residuals_.size(); ++k) {
+    const Residual& res = residuals_[k];
+    const int m = res.cost->num_residuals();
+    const size_t nb = res.blocks.size();
+    std::vector<RowMat> J_amb(nb);
+    std::vector<double*> jp(nb);
+    int cols = 0;
+    for (size_t i = 0; i < nb; ++i) {
+      J_amb[i].setZero(m, info[res.blocks[i]].ambient);
+      jp[i] = J_amb[i].data();
+      cols += TangentSizeOf(info[res.blocks[i]].ambient);
+    }
+    Eigen::VectorXd r(m);
+    std::vector<const double*> xp(res.blocks.begin(), res.blocks.end());
+    if (!res.cost->Evaluate(xp.data(), r.data(), jp.data())) {
+      return Status::Error("residual " + std::to_string(k) + ": cost function evaluation failed");
+    }
+    // Tangent Jacobian of the whole block row, [J_1 ... J_nb].
+    Eigen::MatrixXd J(m, cols);
+    int c = 0;
+    for (size_t i = 0; i < nb; ++i) {
+      const int amb = info[res.blocks[i]].ambient;
+      const int tan = TangentSizeOf(amb);
+      if (amb == kPoseAmbientSize) {
+        RowMat P(amb, tan);
+        pose_manifold.PlusJacobian(res.blocks[i], P.data());
+        J.middleCols(c, tan) = J_amb[i] * P;
+      } else {
+        J.middleCols(c, tan) = J_amb[i];
+      }
+      c += tan;
+    }
+    if (!r.allFinite() || !J.allFinite()) {
+      return Status::Error("residual " + std::to_string(k) + ": non-finite residual or Jacobian");
+    }
+    if (res.loss) ApplyLoss(*res.loss, &r, &J);
+    // Scatter into H, g.
+    c = 0;
+    for (size_t i = 0; i < nb; ++i) {
+      const BlockInfo& bi = info[res.blocks[i]];
+      const int ti = TangentSizeOf(bi.ambient);
+      g.segment(bi.offset, ti) += J.middleCols(c, ti).transpose() * r;
+      int c2 = 0;
+      for (size_t j = 0; j < nb; ++j) {
+        const BlockInfo& bj = info[res.blocks[j]];
+        const int tj = TangentSizeOf(bj.ambient);
+        H.block(bi.offset, bj.offset, ti, tj) +=
+            J.middleCols(c, ti).transpose() * J.middleCols(c2, tj);
+        c2 += tj;
+      }
+      c += ti;
+    }
+  }
+
+  // Schur complement onto the kept blocks.
+  Eigen::MatrixXd V;
+  const Eigen::VectorXd lm = ThresholdedEigen(H.bottomRightCorner(n_drop, n_drop), options_, &V);
+  Eigen::VectorXd lm_inv(lm.size());
+  for (int i = 0; i < lm.size(); ++i) lm_inv[i] = lm[i] > 0.0 ? 1.0 / lm[i] : 0.0;
+  const Eigen::MatrixXd Hmm_inv = V * lm_inv.asDiagonal() * V.transpose();
+  const Eigen::MatrixXd Hrm = H.topRightCorner(n_kept, n_drop);
+  Eigen::MatrixXd Hs = H.topLeftCorner(n_kept, n_kept) - Hrm * Hmm_inv * Hrm.transpose();
+  const Eigen::VectorXd bs = g.head(n_kept) - Hrm * Hmm_inv * g.tail(n_drop);
+  Hs = 0.5 * (Hs + Hs.transpose());
+
+  // Factorise H* = J*ᵀJ*.
+  Eigen::MatrixXd U;
+  const Eigen::VectorXd ls = ThresholdedEigen(Hs, options_, &U);
+  Eigen::VectorXd s(ls.size()), s_inv(ls.size());
+  rank_ = 0;
+  for (int i = 0; i < ls.size(); ++i) {
+    s[i] = std::sqrt(ls[i]);
+    s_inv[i] = ls[i] > 0.0 ? 1.0 / s[i] : 0.0;
+    rank_ += ls[i] > 0.0 ? 1 : 0;
+  }
+  J_lin_ = s.asDiagonal() * U.transpose();
+  r_lin_ = s_inv.asDiagonal() * U.transpose() * bs;
+  if (!J_lin_.allFinite() || !r_lin_.allFinite()) {
+    return Status::Error("marginalisation produced a non-finite prior");
+  }
+  H_ = J_lin_.transpose() * J_lin_;
+  b_ = J_lin_.transpose() * r_lin_;
+
+  kept_blocks_ = kept;
+  kept_ambient_.clear();
+  kept_tangent_.clear();
+  x0_.clear();
+  for (double* b : kept) {
+    const int amb = info[b].ambient;
+    kept_ambient_.push_back(amb);
+    kept_tangent_.push_back(TangentSizeOf(amb));
+    x0_.emplace_back(b, b + amb);
+  }
+  marginalized_ = true;
+  return Status::Ok();
+}
+
+MarginalizationFactor::MarginalizationFactor(const MarginalizationInfo& info)
+    : ambient_(info.kept_ambient_sizes()),
+      tangent_(info.kept_tangent_sizes()),
+      x0_(info.linearization_point()),
+      J_lin_(info.linearized_jacobian()),
+      r_lin_(info.linearized_residual()) {
+  int offset = 0;
+  for (size_t k = 0; k < ambient_.size(); ++k) {
+    mutable_parameter_block_sizes()->push_back(ambient_[k]);
+    offset_.push_back(offset);
+    offset += tangent_[k];
+  }
+  set_num_residuals(offset);
+}
+
+bool MarginalizationFactor::Evaluate(double const* const* parameters, double* residuals,
+                                     double** jacobians) const {
+  const int n = num_residuals();
+  Eigen::VectorXd dx(n);
+  std::vector<Mat3> Jr_inv(ambient_.size());
+  for (size_t k = 0; k < ambient_.size(); ++k) {
+    if (ambient_[k] == kPoseAmbientSize) {
+      const Vec6 d = PoseMinus(parameters[k], x0_[k].data());
+      dx.segment<6>(offset_[k]) = d;
+      Jr_inv[k] = RightJacobianInverseSO3(d.tail<3>());
+    } else {
+      for (int i = 0; i < ambient_[k]; ++i) dx[offset_[k] + i] = parameters[k][i] - x0_[k][i];
+    }
+  }
+  Eigen::Map<Eigen::VectorXd>{residuals, n} = J_lin_ * dx + r_lin_;
+  if (jacobians == nullptr) return true;
+  for (size_t k = 0; k < ambient_.size(); ++k) {
+    if (jacobians[k] == nullptr) continue;
+    Eigen::Map<RowMat> J(jacobians[k], n, ambient_[k]);
+    J.setZero();
+    if (ambient_[k] == kPoseAmbientSize) {
+      J.leftCols<3>() = J_lin_.middleCols<3>(offset_[k]);
+      J.middleCols<3>(3) = J_lin_.middleCols<3>(offset_[k] + 3) * Jr_inv[k];
+    } else {
+      J = J_lin_.middleCols(offset_[k], ambient_[k]);
+    }
+  }
+  return true;
+}
+
+}  // namespace roamer::estimation
