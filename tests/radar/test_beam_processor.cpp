@@ -323,3 +323,34 @@ TEST(RadarProcessorParams, ValidateCatchesBadValues) {
 
 }  // namespace
 }  // namespace roamer::radar
+
+namespace roamer::radar {
+namespace {
+
+TEST(BeamProcessor, ZeroDopplerNotchRemovesTheRidgeFromVoting) {
+  RadarWaveform wf = SmallWaveform();
+  RadarProcessorParams p = TestParams();
+  p.consensus.pool_radius_bins = 0;
+  SyntheticBeamSpec spec;
+  spec.v_radar_mps = Vec3(5.0, 0.0, 0.0);
+  spec.target_probability = 0.15;
+  RadarBeam beam;
+  SynthesizeBeam(wf, spec, 0.0, 0.0, 1, 1, 21, &beam);
+  // A strong ridge along zero Doppler (bin 64) over many range bins in every pixel.
+  for (int i = 0; i < wf.pixels(); ++i)
+    for (int r = 2; r < 70; ++r) beam.pixel(i)[r * wf.n_doppler + 64] += 500.0f;
+  BeamProcessor plain(p, wf);
+  const auto m0 = plain.Process(beam);
+  EXPECT_EQ(m0.doppler_bin, 64);  // the ridge wins without a notch
+  p.trim.zero_doppler_notch_bins = 2;  // bins 63, 64, 65 excluded
+  BeamProcessor notched(p, wf);
+  BeamDetails d;
+  const auto m1 = notched.Process(beam, &d);
+  ASSERT_TRUE(m1.valid) << ToString(m1.reason);
+  EXPECT_NEAR(m1.radial_speed_mps, -5.0, 0.3);
+  for (int i = 0; i < wf.pixels(); ++i)
+    for (int k = 63; k <= 65; ++k) EXPECT_EQ(d.column_counts[i * wf.n_doppler + k], 0);
+}
+
+}  // namespace
+}  // namespace roamer::radar

@@ -146,12 +146,15 @@ RadarVelocityMeasurement BeamProcessor::Process(const RadarBeam& beam, BeamDetai
     details->pixels.assign(np, PixelDetail{});
     details->column_counts.assign(static_cast<size_t>(np) * nd, 0);
   }
+  const int notch = params_.trim.zero_doppler_notch_bins;
   std::vector<int> pixel_bins(np, -1);
   int pixels_with_detections = 0;
   for (int i = 0; i < np; ++i) {
     cfar_.Detect(beam.pixel(i), nr, nd, cfar_roi_, mask_.data());
     std::fill(counts_.begin(), counts_.end(), 0);
     CountColumns(mask_.data(), nd, envelope_, counts_.data());
+    for (int k = std::max(0, nd / 2 - notch + 1); k < std::min(nd, nd / 2 + notch); ++k)
+      counts_[k] = 0;
     const PixelDetail d =
         ChooseColumn(params_.consensus, counts_.data(), envelope_.k0, envelope_.k1, nd);
     if (d.detections_in_envelope > 0) ++pixels_with_detections;

@@ -32,6 +32,8 @@ Status TrimParams::Validate() const {
   if (!std::isfinite(min_radial_speed_mps) || !std::isfinite(max_radial_speed_mps) ||
       !(max_radial_speed_mps > min_radial_speed_mps))
     return Status::Error("trim: need min_radial_speed_mps < max_radial_speed_mps");
+  if (zero_doppler_notch_bins < 0 || zero_doppler_notch_bins > 64)
+    return Status::Error("trim: zero_doppler_notch_bins must be in [0, 64]");
   return Status::Ok();
 }
 

@@ -5,7 +5,7 @@
 //   2. CA-CFAR (cfar.h) on the envelope plus the window margin only — the reference cells outside
 //      the envelope are still read, so every detection inside the envelope is the one a full-map
 //      CFAR would give (or on the whole map if trim.cfar_envelope_only is false, e.g. to render);
-//   3. per pixel: the Doppler column inside the envelope with the most detections (tie rule
+//   3. per pixel: the Doppler column inside the envelope (outside the optional zero-Doppler notch) with the most detections (tie rule
 //      configurable); a pixel with fewer than min_detections_per_pixel detections in that column
 //      abstains;
 //   4. consensus: the mode of the voting pixels' bins, where a pixel bin b_i supports candidate
@@ -44,6 +44,10 @@ struct TrimParams {
   double max_range_m = 100.0;            ///< farthest range used for voting [m]
   double min_radial_speed_mps = -20.0;   ///< lowest radial speed used for voting [m/s]
   double max_radial_speed_mps = 5.0;     ///< highest radial speed used for voting [m/s]
+  /// Doppler columns with |k − n_doppler/2| < this do not vote (0 = no notch, 1 = the zero bin,
+  /// 2 = zero ± 1 …): rejects the zero-Doppler leakage ridge, at the cost of not measuring
+  /// speeds inside the notch (a standing vehicle then gives kNoDetections/kTooFewPixels).
+  int zero_doppler_notch_bins = 0;
   bool cfar_envelope_only = true;        ///< run CFAR only on the envelope (+ window margin)
   Status Validate() const;
   /// The envelope as a cell rectangle of `wf` (may be empty if it misses the map entirely).

@@ -1,0 +1,116 @@
+#include "roamer/config/radar_yaml.h"
+
+namespace roamer::config {
+
+namespace {
+
+std::string Resolve(const std::string& base_dir, const std::string& p) {
+  if (p.empty() || p[0] == '/' || base_dir.empty()) return p;
+  return base_dir + "/" + p;
+}
+
+std::string DirOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+}  // namespace
+
+Status RadarDriverParams::Validate() const {
+  if (auto s = processing.Validate(); !s) return s;
+  return source.Validate();
+}
+
+radar::RadarProcessorParams LoadRadarProcessor(const ParamReader& radar) {
+  radar::RadarProcessorParams p;
+  const ParamReader cfar = radar.Child("cfar");
+  cfar.Get("guard_range", &p.cfar.guard_range);
+  cfar.Get("guard_doppler", &p.cfar.guard_doppler);
+  cfar.Get("ref_range", &p.cfar.ref_range);
+  cfar.Get("ref_doppler", &p.cfar.ref_doppler);
+  cfar.Get("pfa", &p.cfar.pfa);
+  std::string edge;
+  cfar.Get("edge", &edge);
+  if (!radar::ParseCfarEdgePolicy(edge, &p.cfar.edge))
+    cfar.Fail("edge", "expected clip or skip, got '" + edge + "'");
+  cfar.Get("min_reference_cells", &p.cfar.min_reference_cells);
+  if (auto s = p.cfar.Validate(); !s) cfar.Fail("", s.reason);
+
+  const ParamReader trim = radar.Child("trim");
+  trim.Get("min_range_m", &p.trim.min_range_m);
+  trim.Get("max_range_m", &p.trim.max_range_m);
+  trim.Get("min_radial_speed_mps", &p.trim.min_radial_speed_mps);
+  trim.Get("max_radial_speed_mps", &p.trim.max_radial_speed_mps);
+  trim.Get("zero_doppler_notch_bins", &p.trim.zero_doppler_notch_bins);
+  trim.Get("cfar_envelope_only", &p.trim.cfar_envelope_only);
+  if (auto s = p.trim.Validate(); !s) trim.Fail("", s.reason);
+
+  const ParamReader c = radar.Child("consensus");
+  c.Get("min_detections_per_pixel", &p.consensus.min_detections_per_pixel);
+  std::string tie;
+  c.Get("pixel_tie", &tie);
+  if (!radar::ParseTieRule(tie, &p.consensus.pixel_tie))
+    c.Fail("pixel_tie", "expected lowest_bin, highest_bin, largest_speed or abstain, got '" +
+                            tie + "'");
+  c.Get("pool_radius_bins", &p.consensus.pool_radius_bins);
+  c.Get("min_votes", &p.consensus.min_votes);
+  c.Get("min_pixels", &p.consensus.min_pixels);
+  c.Get("consensus_tie", &tie);
+  if (!radar::ParseTieRule(tie, &p.consensus.consensus_tie))
+    c.Fail("consensus_tie", "expected lowest_bin, highest_bin, largest_speed or abstain, got '" +
+                                tie + "'");
+  if (auto s = p.consensus.Validate(); !s) c.Fail("", s.reason);
+  return p;
+}
+
+radar::RadarSourceParams LoadRadarSource(const ParamReader& s, const std::string& base_dir) {
+  radar::RadarSourceParams p;
+  std::string kind;
+  s.Get("kind", &kind);
+  if (!radar::ParseBeamSourceKind(kind, &p.kind))
+    s.Fail("kind", "expected simulation, beam_file or tcp, got '" + kind + "'");
+  s.GetOr("rate_factor", &p.rate_factor);
+  s.GetOr("dataset_dir", &p.dataset_dir);
+  s.GetOr("beam_file", &p.beam_file);
+  int64_t start = static_cast<int64_t>(p.start_beam), max = static_cast<int64_t>(p.max_beams);
+  s.GetOr("start_beam", &start);
+  s.GetOr("max_beams", &max);
+  if (start < 0) s.Fail("start_beam", "must be >= 0");
+  if (max < 0) s.Fail("max_beams", "must be >= 0");
+  p.start_beam = static_cast<uint64_t>(start);
+  p.max_beams = static_cast<uint64_t>(max);
+  s.GetOr("stop_at_end", &p.stop_at_end);
+  s.GetOr("restamp_to_now", &p.restamp_to_now);
+  s.GetOr("tcp_bind_address", &p.tcp_bind_address);
+  s.GetOr("tcp_port", &p.tcp_port);
+  p.dataset_dir = Resolve(base_dir, p.dataset_dir);
+  p.beam_file = Resolve(base_dir, p.beam_file);
+  if (auto st = p.Validate(); !st) s.Fail("", st.reason);
+  return p;
+}
+
+RadarDriverParams LoadRadarDriver(const ParamReader& r, const std::string& base_dir) {
+  RadarDriverParams p;
+  p.processing = LoadRadarProcessor(r.Child("radar"));
+  p.source = LoadRadarSource(r.Child("source"), base_dir);
+  return p;
+}
+
+RadarDriverParams LoadRadarDriverFile(const std::string& path) {
+  const ParamReader r = ParamReader::FromFile(path);
+  RadarDriverParams p = LoadRadarDriver(r, DirOf(path));
+  // The skeleton's keys, read here so that Finish() checks the whole file.
+  if (r.Has("service")) {
+    const ParamReader s = r.Child("service");
+    double d = 0.0;
+    int i = 0;
+    std::string str;
+    s.GetOr("domain_id", &i);
+    s.GetOr("health_period_s", &d);
+    s.GetOr("log_level", &str);
+  }
+  r.Finish();
+  return p;
+}
+
+}  // namespace roamer::config

@@ -1,0 +1,35 @@
+#pragma once
+// Where the radar driver's beams come from (the sources themselves live in the service layer:
+// services/radar_driver/beam_source.h). Plain Params: in-class defaults + Validate().
+#include <cstdint>
+#include <string>
+
+#include "roamer/core/status.h"
+
+namespace roamer::radar {
+
+enum class BeamSourceKind : uint8_t {
+  kSimulation = 0,  ///< synthesise beams from a simulated-drive dataset (roamer_sim)
+  kBeamFile = 1,    ///< replay a .rbeam file (roamer/formats/beam_file.h)
+  kTcp = 2,         ///< beam records over TCP from an adapter (services/radar_driver/README.md)
+};
+const char* ToString(BeamSourceKind k);
+bool ParseBeamSourceKind(const std::string& s, BeamSourceKind* out);
+
+struct RadarSourceParams {
+  BeamSourceKind kind = BeamSourceKind::kSimulation;
+  /// Replay pacing for simulation and beam_file: 1 = real time (beam stamps), 2 = twice as
+  /// fast, 0 = as fast as possible.
+  double rate_factor = 1.0;
+  std::string dataset_dir;        ///< simulation: dataset folder (OpenDataset)
+  std::string beam_file;          ///< beam_file: path of the .rbeam file
+  uint64_t start_beam = 0;        ///< simulation/beam_file: first beam index
+  uint64_t max_beams = 0;         ///< simulation/beam_file: stop after this many (0 = all)
+  bool stop_at_end = true;        ///< finite sources: stop the service when done
+  bool restamp_to_now = false;    ///< replace stamps by host time at emission (live demo)
+  std::string tcp_bind_address = "127.0.0.1";  ///< tcp: listen address
+  int tcp_port = 5601;            ///< tcp: listen port (0 = any free port, logged)
+  Status Validate() const;
+};
+
+}  // namespace roamer::radar
