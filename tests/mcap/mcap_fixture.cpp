@@ -95,11 +95,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s\n", topic.c_str(), cdr.reason.c_str());
       std::exit(1);
     }
-    mcap::OutgoingMessage m{channel_ids[topic], seq, static_cast<uint64_t>(log_time),
-                            static_cast<uint64_t>(stamp), cdr->data(), cdr->size()};
+    mcap::OutgoingMessage m{
+        channel_ids[topic],           seq,         static_cast<uint64_t>(log_time),
+        static_cast<uint64_t>(stamp), cdr->data(), cdr->size()};
     if (!(*w)->WriteMessage(m)) std::exit(1);
-    std::fprintf(js, "%s  {\"topic\": %s, \"log_time\": \"%" PRId64 "\", \"publish_time\": \"%" PRId64
-                     "\", \"sequence\": %u, \"fields\": [",
+    std::fprintf(js,
+                 "%s  {\"topic\": %s, \"log_time\": \"%" PRId64 "\", \"publish_time\": \"%" PRId64
+                 "\", \"sequence\": %u, \"fields\": [",
                  first ? "" : ",\n", JsonStr(topic).c_str(), log_time, stamp, seq);
     first = false;
     for (size_t k = 0; k < fields.size(); ++k)

@@ -26,8 +26,8 @@ IdlLoader MapLoader(std::map<std::string, std::string> files) {
 
 TEST(IdlResolve, ProjectIdlFilesFlattenWithTheHeaderOnce) {
   const auto load = DirectoryIdlLoader(std::string(ROAMER_SOURCE_DIR) + "/idl");
-  for (const char* f : {"Imu.idl", "RadarVelocity.idl", "LidarOdometry.idl", "State.idl",
-                        "Health.idl"}) {
+  for (const char* f :
+       {"Imu.idl", "RadarVelocity.idl", "LidarOdometry.idl", "State.idl", "Health.idl"}) {
     auto text = ResolveIdlIncludes(f, load);
     ASSERT_TRUE(text) << text.reason;
     EXPECT_EQ(Count(*text, "#include"), 0u) << f;
@@ -38,10 +38,10 @@ TEST(IdlResolve, ProjectIdlFilesFlattenWithTheHeaderOnce) {
 }
 
 TEST(IdlResolve, DiamondIncludesOnceAndCyclesAndMissingFilesAreErrors) {
-  auto ok = ResolveIdlIncludes(
-      "a.idl", MapLoader({{"a.idl", "#include \"b.idl\"\n#include <c.idl>\nA\n"},
-                          {"b.idl", "  #include \"c.idl\"\nB\n"},
-                          {"c.idl", "C\n"}}));
+  auto ok =
+      ResolveIdlIncludes("a.idl", MapLoader({{"a.idl", "#include \"b.idl\"\n#include <c.idl>\nA\n"},
+                                             {"b.idl", "  #include \"c.idl\"\nB\n"},
+                                             {"c.idl", "C\n"}}));
   ASSERT_TRUE(ok) << ok.reason;
   EXPECT_EQ(*ok, "C\nB\nA\n");
 

@@ -115,8 +115,8 @@ TEST(McapCorrupt, SpecificErrorsNameTheProblem) {
     ASSERT_EQ(bad[chunk], 0x06);
     bad[chunk + 1 + 6] = 0x7F;
     auto r = McapReader::FromBytes(bad);
-    EXPECT_TRUE(Contains(r.reason, "Chunk record at offset " + std::to_string(chunk) +
-                                       " has length"))
+    EXPECT_TRUE(
+        Contains(r.reason, "Chunk record at offset " + std::to_string(chunk) + " has length"))
         << r.reason;
   }
   {

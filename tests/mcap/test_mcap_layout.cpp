@@ -63,11 +63,11 @@ TEST(McapLayout, TinyFileMatchesTheHandComputedLayout) {
   const size_t msg = records + 61;
   EXPECT_EQ(b[msg], 0x05);  // Message
   EXPECT_EQ(Le(b, msg + 1, 8), 23u);
-  EXPECT_EQ(Le(b, msg + 9, 2), 0u);    // channel
-  EXPECT_EQ(Le(b, msg + 11, 4), 7u);   // sequence
-  EXPECT_EQ(Le(b, msg + 15, 8), 1u);   // log_time
-  EXPECT_EQ(Le(b, msg + 23, 8), 2u);   // publish_time
-  EXPECT_EQ(b[msg + 31], 0xAB);        // data
+  EXPECT_EQ(Le(b, msg + 9, 2), 0u);   // channel
+  EXPECT_EQ(Le(b, msg + 11, 4), 7u);  // sequence
+  EXPECT_EQ(Le(b, msg + 15, 8), 1u);  // log_time
+  EXPECT_EQ(Le(b, msg + 23, 8), 2u);  // publish_time
+  EXPECT_EQ(b[msg + 31], 0xAB);       // data
 
   EXPECT_EQ(b[168], 0x07);  // MessageIndex right after the chunk
   EXPECT_EQ(Le(b, 169, 8), 22u);
@@ -85,11 +85,11 @@ TEST(McapLayout, TinyFileMatchesTheHandComputedLayout) {
   EXPECT_EQ(b[243], 0x04);
   EXPECT_EQ(b[273], 0x0B);
   EXPECT_EQ(Le(b, 274, 8), 56u);
-  EXPECT_EQ(Le(b, 282, 8), 1u);   // message_count
-  EXPECT_EQ(Le(b, 290, 2), 1u);   // schema_count
-  EXPECT_EQ(Le(b, 292, 4), 1u);   // channel_count
-  EXPECT_EQ(Le(b, 304, 4), 1u);   // chunk_count
-  EXPECT_EQ(b[338], 0x08);        // ChunkIndex
+  EXPECT_EQ(Le(b, 282, 8), 1u);  // message_count
+  EXPECT_EQ(Le(b, 290, 2), 1u);  // schema_count
+  EXPECT_EQ(Le(b, 292, 4), 1u);  // channel_count
+  EXPECT_EQ(Le(b, 304, 4), 1u);  // chunk_count
+  EXPECT_EQ(b[338], 0x08);       // ChunkIndex
   EXPECT_EQ(Le(b, 339, 8), 74u);
   EXPECT_EQ(Le(b, 363, 8), 26u);   // chunk_start_offset
   EXPECT_EQ(Le(b, 371, 8), 142u);  // chunk_length incl. opcode and length

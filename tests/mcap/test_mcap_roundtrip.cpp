@@ -115,7 +115,7 @@ TEST(McapRoundTrip, FileWriterAndReader) {
 TEST(McapRoundTrip, WriterRejectsMisuse) {
   std::vector<uint8_t> bytes;
   auto w = test::MemoryWriter(&bytes);
-  EXPECT_FALSE(w->AddChannel(5, "t", "cdr"));  // unknown schema
+  EXPECT_FALSE(w->AddChannel(5, "t", "cdr"));               // unknown schema
   EXPECT_FALSE(w->WriteMessage({3, 0, 0, 0, nullptr, 0}));  // unknown channel
   const uint16_t ch = *w->AddChannel(0, "t", "cdr");
   EXPECT_FALSE(w->WriteMessage({ch, 0, 0, 0, nullptr, 4}));  // null data with size

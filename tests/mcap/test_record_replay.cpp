@@ -74,7 +74,8 @@ TEST(RecordReplay, ReplayedFixtureIsRecordedByteForByte) {
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   const std::string fixture = dir + "/fixture.mcap", recorded = dir + "/recorded.mcap";
   std::remove(recorded.c_str());
-  ASSERT_EQ(Wait(Spawn({kBin + "/tests/mcap/mcap_fixture", fixture, dir + "/expected.json"}), 30), 0);
+  ASSERT_EQ(Wait(Spawn({kBin + "/tests/mcap/mcap_fixture", fixture, dir + "/expected.json"}), 30),
+            0);
   const std::string domain = std::to_string(100 + getpid() % 100);
 
   const pid_t rec = Spawn({kBin + "/tools/record/roamer_record", "--domain", domain, "--out",
@@ -103,6 +104,7 @@ TEST(RecordReplay, ReplayedFixtureIsRecordedByteForByte) {
   for (const auto& [topic, msgs] : a) {
     ASSERT_TRUE(b.count(topic)) << topic << " not recorded";
     ASSERT_EQ(b.at(topic).size(), msgs.size()) << topic;
-    for (size_t k = 0; k < msgs.size(); ++k) EXPECT_TRUE(b.at(topic)[k] == msgs[k]) << topic << " #" << k;
+    for (size_t k = 0; k < msgs.size(); ++k)
+      EXPECT_TRUE(b.at(topic)[k] == msgs[k]) << topic << " #" << k;
   }
 }

@@ -1,7 +1,8 @@
 // roamer_mcap: look into and replay MCAP recordings.
 //   roamer_mcap info FILE [--recover]
 //       profile, library, chunks, time range, and per topic: type, encoding, count, rate.
-//   roamer_mcap replay FILE [--domain N] [--rate X] [--topics a,b] [--wait-subscribers S] [--profiles XML]
+//   roamer_mcap replay FILE [--domain N] [--rate X] [--topics a,b] [--wait-subscribers S]
+//   [--profiles XML]
 //       publishes the recorded messages back onto a DDS domain, paced by their log times divided
 //       by X (default 1; 0 = as fast as possible). Channels whose topic or schema is not one of
 //       ours are skipped with a note; a payload that does not decode as its type is dropped and
@@ -66,7 +67,8 @@ int Info(const std::string& path, bool recover) {
   std::printf("file:      %s\n", path.c_str());
   std::printf("library:   %s\n", r->library().c_str());
   std::printf("profile:   \"%s\"\n", r->profile().c_str());
-  std::printf("chunks:    %" PRIu64 "   summary: %s\n", r->chunk_count(), r->has_summary() ? "yes" : "no");
+  std::printf("chunks:    %" PRIu64 "   summary: %s\n", r->chunk_count(),
+              r->has_summary() ? "yes" : "no");
   if (r->truncated()) std::printf("TRUNCATED: %s\n", r->truncation_note().c_str());
   const auto& msgs = r->messages();
   std::printf("messages:  %zu\n", msgs.size());
@@ -75,7 +77,8 @@ int Info(const std::string& path, bool recover) {
     std::printf("start:     %s\nend:       %s\nduration:  %.3f s\n", FormatTime(t0).c_str(),
                 FormatTime(t1).c_str(), (t1 - t0) * 1e-9);
   }
-  std::printf("\n%-24s %-28s %-8s %10s %10s\n", "topic", "schema", "encoding", "messages", "rate_hz");
+  std::printf("\n%-24s %-28s %-8s %10s %10s\n", "topic", "schema", "encoding", "messages",
+              "rate_hz");
   for (const auto& t : r->Topics()) {
     const double span = (t.last_log_time_ns - t.first_log_time_ns) * 1e-9;
     const double hz = (t.message_count > 1 && span > 0) ? (t.message_count - 1) / span : 0.0;
@@ -98,7 +101,8 @@ int Replay(const std::string& path, int domain, double rate, const std::string& 
     size_t start = 0;
     while (start <= topics_arg.size()) {
       size_t comma = topics_arg.find(',', start);
-      std::string t = topics_arg.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      std::string t =
+          topics_arg.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
       if (!t.empty()) wanted[t] = true;
       if (comma == std::string::npos) break;
       start = comma + 1;
@@ -121,7 +125,8 @@ int Replay(const std::string& path, int domain, double rate, const std::string& 
       const record::TopicInfo* info = record::FindTopic(ch.topic);
       auto schema = r->schemas().find(ch.schema_id);
       if (!info) {
-        std::fprintf(stderr, "roamer_mcap: skipping channel '%s': not a ROAMER topic\n", ch.topic.c_str());
+        std::fprintf(stderr, "roamer_mcap: skipping channel '%s': not a ROAMER topic\n",
+                     ch.topic.c_str());
         continue;
       }
       if (ch.message_encoding != "cdr" || schema == r->schemas().end() ||
@@ -140,7 +145,8 @@ int Replay(const std::string& path, int domain, double rate, const std::string& 
   for (const auto& [topic, unused] : wanted) {
     bool found = false;
     for (const auto& [id, info] : infos) found |= info->topic == topic;
-    if (!found) std::fprintf(stderr, "roamer_mcap: topic '%s' is not in %s\n", topic.c_str(), path.c_str());
+    if (!found)
+      std::fprintf(stderr, "roamer_mcap: topic '%s' is not in %s\n", topic.c_str(), path.c_str());
   }
   if (pubs.empty()) {
     std::fprintf(stderr, "roamer_mcap: nothing to replay\n");
@@ -172,7 +178,8 @@ int Replay(const std::string& path, int domain, double rate, const std::string& 
     auto p = pubs.find(m.channel_id);
     if (p == pubs.end()) continue;
     if (rate > 0) {
-      const auto due = wall0 + std::chrono::nanoseconds(static_cast<int64_t>((m.log_time_ns - log0) / rate));
+      const auto due =
+          wall0 + std::chrono::nanoseconds(static_cast<int64_t>((m.log_time_ns - log0) / rate));
       std::this_thread::sleep_until(due);
     }
     if (Status s = p->second->Publish(m.data, m.size); s) {
@@ -186,8 +193,8 @@ int Replay(const std::string& path, int domain, double rate, const std::string& 
   // Let reliable writers deliver their last samples before the participant goes away.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   for (const auto& [id, info] : infos)
-    std::fprintf(stderr, "  %-24s %8" PRIu64 " sent %8" PRIu64 " dropped\n", info->topic.c_str(), sent[id],
-                 dropped[id]);
+    std::fprintf(stderr, "  %-24s %8" PRIu64 " sent %8" PRIu64 " dropped\n", info->topic.c_str(),
+                 sent[id], dropped[id]);
   pubs.clear();
   participant.reset();
   return 0;

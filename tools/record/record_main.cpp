@@ -31,7 +31,8 @@ void OnSignal(int) { g_stop.store(true); }
   std::fprintf(code ? stderr : stdout,
                "usage: roamer_record --out FILE.mcap [--domain N] [--topics a,b,...|all] "
                "[--duration S] [--profiles XML]\n  topics:");
-  for (const auto& t : record::KnownTopics()) std::fprintf(code ? stderr : stdout, " %s", t.topic.c_str());
+  for (const auto& t : record::KnownTopics())
+    std::fprintf(code ? stderr : stdout, " %s", t.topic.c_str());
   std::fprintf(code ? stderr : stdout, "\n");
   std::exit(code);
 }
@@ -41,7 +42,8 @@ std::vector<std::string> Split(const std::string& s) {
   size_t start = 0;
   while (start <= s.size()) {
     const size_t comma = s.find(',', start);
-    const std::string item = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string item =
+        s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (!item.empty()) out.push_back(item);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -142,7 +144,8 @@ int main(int argc, char** argv) {
     if (!schema_ids.count(t->type_name)) {
       auto text = record::SchemaText(*t);
       if (!text) {
-        std::fprintf(stderr, "roamer_record: schema of %s: %s\n", t->type_name.c_str(), text.reason.c_str());
+        std::fprintf(stderr, "roamer_record: schema of %s: %s\n", t->type_name.c_str(),
+                     text.reason.c_str());
         return 1;
       }
       auto id = (*writer)->AddSchema(t->type_name, "omgidl", *text);
@@ -175,22 +178,23 @@ int main(int argc, char** argv) {
     for (size_t k = 0; k < topics.size(); ++k) {
       const uint16_t channel = channel_ids[k];
       TopicStats* st = &stats[k];
-      subs.push_back(topics[k]->subscribe(*participant, [&mu, &writer, channel, st](const record::RawSample& s) {
-        mcap::OutgoingMessage m;
-        m.channel_id = channel;
-        m.sequence = s.seq;
-        m.log_time_ns = static_cast<uint64_t>(std::max<int64_t>(0, s.reception_ns));
-        m.publish_time_ns = static_cast<uint64_t>(std::max<int64_t>(0, s.stamp_ns));
-        m.data = s.cdr;
-        m.size = s.size;
-        std::lock_guard<std::mutex> lock(mu);
-        if (s.stamp_ns < 0) ++st->negative_stamps;
-        if ((*writer)->WriteMessage(m)) {
-          ++st->written;
-        } else {
-          ++st->write_errors;
-        }
-      }));
+      subs.push_back(topics[k]->subscribe(
+          *participant, [&mu, &writer, channel, st](const record::RawSample& s) {
+            mcap::OutgoingMessage m;
+            m.channel_id = channel;
+            m.sequence = s.seq;
+            m.log_time_ns = static_cast<uint64_t>(std::max<int64_t>(0, s.reception_ns));
+            m.publish_time_ns = static_cast<uint64_t>(std::max<int64_t>(0, s.stamp_ns));
+            m.data = s.cdr;
+            m.size = s.size;
+            std::lock_guard<std::mutex> lock(mu);
+            if (s.stamp_ns < 0) ++st->negative_stamps;
+            if ((*writer)->WriteMessage(m)) {
+              ++st->written;
+            } else {
+              ++st->write_errors;
+            }
+          }));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "roamer_record: %s\n", e.what());
@@ -232,7 +236,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "  %-24s %8llu messages", topics[k]->topic.c_str(),
                  static_cast<unsigned long long>(stats[k].written));
     if (stats[k].write_errors)
-      std::fprintf(stderr, "  (%llu write errors)", static_cast<unsigned long long>(stats[k].write_errors));
+      std::fprintf(stderr, "  (%llu write errors)",
+                   static_cast<unsigned long long>(stats[k].write_errors));
     if (stats[k].negative_stamps)
       std::fprintf(stderr, "  (%llu negative stamps stored as 0)",
                    static_cast<unsigned long long>(stats[k].negative_stamps));
@@ -240,7 +245,7 @@ int main(int argc, char** argv) {
     total += stats[k].written;
     if (stats[k].write_errors) rc = 1;
   }
-  std::fprintf(stderr, "roamer_record: wrote %llu messages to %s\n", static_cast<unsigned long long>(total),
-               out.c_str());
+  std::fprintf(stderr, "roamer_record: wrote %llu messages to %s\n",
+               static_cast<unsigned long long>(total), out.c_str());
   return rc;
 }

@@ -55,8 +55,8 @@ namespace {
 template <typename PubSubT>
 class TypedSubscription : public RawSubscription {
  public:
-  TypedSubscription(transport::Participant& p, const std::string& topic,
-                    const std::string& profile, RawSampleCallback cb)
+  TypedSubscription(transport::Participant& p, const std::string& topic, const std::string& profile,
+                    RawSampleCallback cb)
       : cb_(std::move(cb)) {
     reader_ = p.CreateReader<PubSubT>(
         topic, profile, [this](const typename PubSubT::type& m, const transport::SampleMeta& meta) {
@@ -178,9 +178,9 @@ Result<std::string> SchemaText(const TopicInfo& info) {
 }
 
 // The codec is used with these types only.
-#define ROAMER_CDR_CODEC(T)                                                                  \
-  template Result<std::vector<uint8_t>> EncodeCdr<roamer::msg::T>(                           \
-      const roamer::msg::T::type& msg);                                                      \
+#define ROAMER_CDR_CODEC(T)                                        \
+  template Result<std::vector<uint8_t>> EncodeCdr<roamer::msg::T>( \
+      const roamer::msg::T::type& msg);                            \
   template Status DecodeCdr<roamer::msg::T>(const uint8_t*, size_t, roamer::msg::T::type*);
 ROAMER_CDR_CODEC(ImuPubSubType)
 ROAMER_CDR_CODEC(RadarVelocityPubSubType)

@@ -25,8 +25,7 @@ struct Resolver {
     const std::optional<std::string> text = load(name);
     if (!text) {
       error = includer.empty() ? "IDL file '" + name + "' not found"
-                               : "IDL file '" + name + "' (included by " + includer +
-                                     ") not found";
+                               : "IDL file '" + name + "' (included by " + includer + ") not found";
       return false;
     }
     stack.push_back(name);

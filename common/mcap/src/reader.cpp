@@ -41,10 +41,7 @@ bool IsUnknown(uint8_t op) { return op >= 0x10; }
 class ReaderImpl {
  public:
   ReaderImpl(McapReader* out, const ReaderOptions& options)
-      : out_(out),
-        options_(options),
-        data_(out->bytes_->data()),
-        size_(out->bytes_->size()) {}
+      : out_(out), options_(options), data_(out->bytes_->data()), size_(out->bytes_->size()) {}
 
   Status Run();
 
@@ -67,8 +64,8 @@ class ReaderImpl {
   bool Corrupt(std::string why) { return Fail(Failure::kCorrupt, std::move(why)); }
   bool FieldError(const Record& r, const char* field) {
     return Corrupt(OpcodeName(r.opcode) + " record at " + At(r.pos) + ": field '" + field +
-                   "' runs past the end of the record (content length " +
-                   std::to_string(r.length) + ")");
+                   "' runs past the end of the record (content length " + std::to_string(r.length) +
+                   ")");
   }
 
   bool ReadFileRecord(uint64_t pos, Record* r);
@@ -146,7 +143,8 @@ bool ReaderImpl::ParseSchema(const Record& r) {
   if (!b.Str(&s.name)) return FieldError(r, "name");
   if (!b.Str(&s.encoding)) return FieldError(r, "encoding");
   if (!b.Str(&s.data)) return FieldError(r, "data");
-  if (s.id == 0) return true;  // spec: "A Schema record with an id of zero is invalid and should be ignored"
+  if (s.id == 0)
+    return true;  // spec: "A Schema record with an id of zero is invalid and should be ignored"
   auto it = out_->schemas_.find(s.id);
   if (it != out_->schemas_.end()) {
     const SchemaInfo& o = it->second;
@@ -248,8 +246,7 @@ bool ReaderImpl::ParseChunk(const Record& r) {
     Record in;
     in.opcode = records[pos];
     in.pos = abs;
-    for (int i = 0; i < 8; ++i)
-      in.length |= static_cast<uint64_t>(records[pos + 1 + i]) << (8 * i);
+    for (int i = 0; i < 8; ++i) in.length |= static_cast<uint64_t>(records[pos + 1 + i]) << (8 * i);
     if (in.length > records_size - pos - kRecordPrefixSize)
       return Corrupt("Chunk at " + At(r.pos) + ": " + OpcodeName(in.opcode) + " record at " +
                      At(abs) + " has length " + std::to_string(in.length) +
@@ -257,9 +254,15 @@ bool ReaderImpl::ParseChunk(const Record& r) {
     in.content = records + pos + kRecordPrefixSize;
     bool ok = true;
     switch (static_cast<Opcode>(in.opcode)) {
-      case Opcode::kSchema: ok = ParseSchema(in); break;
-      case Opcode::kChannel: ok = ParseChannel(in); break;
-      case Opcode::kMessage: ok = ParseMessage(in, records_pos); break;
+      case Opcode::kSchema:
+        ok = ParseSchema(in);
+        break;
+      case Opcode::kChannel:
+        ok = ParseChannel(in);
+        break;
+      case Opcode::kMessage:
+        ok = ParseMessage(in, records_pos);
+        break;
       default:
         if (!IsUnknown(in.opcode))
           return Corrupt("Chunk at " + At(r.pos) + ": " + OpcodeName(in.opcode) + " record at " +
@@ -350,8 +353,7 @@ bool ReaderImpl::ParseStatistics(const Record& r) {
   const std::string where = "Statistics record at " + At(r.pos) + ": ";
   if (message_count != out_->messages_.size())
     return Corrupt(where + "says " + std::to_string(message_count) +
-                   " messages, the data section holds " +
-                   std::to_string(out_->messages_.size()));
+                   " messages, the data section holds " + std::to_string(out_->messages_.size()));
   if (chunk_count != out_->chunk_count_)
     return Corrupt(where + "says " + std::to_string(chunk_count) +
                    " chunks, the data section holds " + std::to_string(out_->chunk_count_));
@@ -400,8 +402,8 @@ bool ReaderImpl::ParseChunkIndex(const Record& r) {
     offsets.U64(&off);
     auto mi = message_indexes_.find(off);
     if (mi == message_indexes_.end() || mi->second != id)
-      return Corrupt(where + "points to a MessageIndex for channel " + std::to_string(id) +
-                     " at " + At(off) + ", which the data section does not hold");
+      return Corrupt(where + "points to a MessageIndex for channel " + std::to_string(id) + " at " +
+                     At(off) + ", which the data section does not hold");
   }
   ++chunk_index_count_;
   return true;
@@ -457,8 +459,8 @@ bool ReaderImpl::ParseFooter(const Record& r) {
 bool ReaderImpl::CheckClosingMagic(uint64_t pos) {
   const uint64_t left = size_ - pos;
   if (left < kMagicSize)
-    return Fail(Failure::kTruncated, "file ends inside the closing magic at " + At(pos) +
-                                         ": truncated file");
+    return Fail(Failure::kTruncated,
+                "file ends inside the closing magic at " + At(pos) + ": truncated file");
   if (std::memcmp(data_ + pos, kMagic, kMagicSize) != 0)
     return Corrupt("bad closing magic at " + At(pos) + ": corrupt file");
   if (left > kMagicSize)
@@ -467,10 +469,9 @@ bool ReaderImpl::CheckClosingMagic(uint64_t pos) {
 }
 
 Status ReaderImpl::Finish() {
-  std::stable_sort(out_->messages_.begin(), out_->messages_.end(),
-                   [](const MessageView& a, const MessageView& b) {
-                     return a.log_time_ns < b.log_time_ns;
-                   });
+  std::stable_sort(
+      out_->messages_.begin(), out_->messages_.end(),
+      [](const MessageView& a, const MessageView& b) { return a.log_time_ns < b.log_time_ns; });
   return Status::Ok();
 }
 
@@ -505,8 +506,8 @@ Status ReaderImpl::Run() {
   bool footer_reached = false;
   for (;;) {
     if (pos == size_) {
-      Fail(Failure::kTruncated, "file ends at " + At(pos) +
-                                    " without a DataEnd/Footer record: truncated file");
+      Fail(Failure::kTruncated,
+           "file ends at " + At(pos) + " without a DataEnd/Footer record: truncated file");
       return fail();
     }
     if (!ReadFileRecord(pos, &r)) return fail();
@@ -515,10 +516,18 @@ Status ReaderImpl::Run() {
     const bool was_after_chunk = after_chunk_;
     after_chunk_ = false;
     switch (op) {
-      case Opcode::kSchema: ok = ParseSchema(r); break;
-      case Opcode::kChannel: ok = ParseChannel(r); break;
-      case Opcode::kMessage: ok = ParseMessage(r, 0); break;
-      case Opcode::kChunk: ok = ParseChunk(r); break;
+      case Opcode::kSchema:
+        ok = ParseSchema(r);
+        break;
+      case Opcode::kChannel:
+        ok = ParseChannel(r);
+        break;
+      case Opcode::kMessage:
+        ok = ParseMessage(r, 0);
+        break;
+      case Opcode::kChunk:
+        ok = ParseChunk(r);
+        break;
       case Opcode::kMessageIndex:
         after_chunk_ = was_after_chunk;
         ok = ParseMessageIndex(r);
@@ -526,8 +535,12 @@ Status ReaderImpl::Run() {
       case Opcode::kAttachment:
       case Opcode::kMetadata:
         break;  // not used by this project; skipped
-      case Opcode::kDataEnd: ok = ParseDataEnd(r); break;
-      case Opcode::kFooter: footer_reached = true; break;
+      case Opcode::kDataEnd:
+        ok = ParseDataEnd(r);
+        break;
+      case Opcode::kFooter:
+        footer_reached = true;
+        break;
       default:
         if (!IsUnknown(r.opcode) || IsSummaryOnly(r.opcode))
           ok = Corrupt(OpcodeName(r.opcode) + " record at " + At(r.pos) +
@@ -561,10 +574,18 @@ Status ReaderImpl::Run() {
                    " follows the summary offset section: corrupt file");
     } else {
       switch (op) {
-        case Opcode::kSchema: ok = ParseSchema(r); break;
-        case Opcode::kChannel: ok = ParseChannel(r); break;
-        case Opcode::kStatistics: ok = ParseStatistics(r); break;
-        case Opcode::kChunkIndex: ok = ParseChunkIndex(r); break;
+        case Opcode::kSchema:
+          ok = ParseSchema(r);
+          break;
+        case Opcode::kChannel:
+          ok = ParseChannel(r);
+          break;
+        case Opcode::kStatistics:
+          ok = ParseStatistics(r);
+          break;
+        case Opcode::kChunkIndex:
+          ok = ParseChunkIndex(r);
+          break;
         case Opcode::kAttachmentIndex:
         case Opcode::kMetadataIndex:
           break;
@@ -589,8 +610,7 @@ Status ReaderImpl::Run() {
   return Finish();
 }
 
-Result<McapReader> McapReader::FromBytes(std::vector<uint8_t> bytes,
-                                         const ReaderOptions& options) {
+Result<McapReader> McapReader::FromBytes(std::vector<uint8_t> bytes, const ReaderOptions& options) {
   McapReader reader;
   reader.bytes_ = std::make_shared<const std::vector<uint8_t>>(std::move(bytes));
   ReaderImpl impl(&reader, options);
