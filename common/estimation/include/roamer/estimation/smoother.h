@@ -1,0 +1,155 @@
+#pragma once
+// FixedLagSmoother: the ROAMER estimator (paper, "State Estimation using Factor Graphs") on Ceres.
+// PX4-EKF2-style API: feed samples with Add*(), read LatestState() or take the callbacks; the
+// core knows nothing of DDS, files or clocks.
+//
+// Graph. State per node: pose T_world_imu (double[7], PoseManifold), velocity v_world (double[3]),
+// bias [b_a; b_g] (double[6]). Factors: IMU preintegration between consecutive nodes; LiDAR
+// relative pose between the nodes at the scan times (Huber); radar forward-velocity or
+// radial-speed per beam (Huber); zero velocity + zero relative motion at standstill; priors at
+// initialisation; the marginalisation prior (Schur complement, VINS-Fusion style) of everything
+// that left the window.
+//
+// Node policy (SmootherParams::node_policy):
+//  * kGrid (default): a node every node_period_s (0.1 s) on a fixed grid, plus a node at the exact
+//    time of each LiDAR scan (both ends of the relative pose). Why: the LiDAR factor relates two
+//    poses, and a relative pose tied through two partial preintegrations would need a 4-node
+//    factor and correlate the LiDAR noise with the IMU's; a node per scan is exact and costs
+//    only 10 nodes/s. A free grid node closer than min_node_gap_s to a scan time is replaced by
+//    the scan node (a grid node ties no measurement to its time), so the nodes do not bunch up.
+//    The grid keeps nodes (and thus the IMU-rate output's base) coming when LiDAR is absent (RI,
+//    dropout). 1.5 s lag → ~15–30 nodes: each solve is a few ms on one core.
+//  * kPerImu: the paper's node per IMU sample (Graph-MSF); LiDAR scan times snap to the nearest
+//    IMU node (≤ half a sample period, as the paper adds measurements to the closest node).
+//    Solves every solve_period_s. 600 nodes in the window: kept for comparison (bench_smoother).
+// Radar beams (~63 Hz) never get nodes: each is tied to its exact time through the partial
+// preintegration from the preceding node (ImuPartialDelta), with ω = gyro interpolated at the beam
+// time. Standstill zero-velocity factors sit on nodes.
+//
+// Time order. Measurements are buffered and processed in sample-time order up to the newest IMU
+// stamp (IMU is the clock). A measurement older than the newest node but inside the window is a
+// late measurement: it is inserted at its time (a LiDAR scan may add nodes between existing ones,
+// splitting the IMU factor there). One older than the oldest node (already marginalised) is
+// dropped and counted. Solving happens when a new grid node is created, so nothing waits for
+// LiDAR: a LiDAR dropout adds no latency; SetLidarAvailable(false) only changes the reported mode.
+// SetLidarDegraded() withholds the LiDAR factors whose scan lies in the flagged interval
+// (removed if already in the window, rejected if they arrive later), until SetLidarDegraded(false).
+//
+// Determinism: Ceres runs single-threaded with a fixed iteration cap and no wall-clock limit, so
+// the same inputs in the same order give bit-identical outputs.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "roamer/core/measurements.h"
+#include "roamer/core/vehicle.h"
+#include "roamer/estimation/estimator_state.h"
+#include "roamer/estimation/smoother_params.h"
+
+namespace roamer::estimation {
+
+/// Counters for the health topic and tests.
+struct SmootherCounters {
+  uint64_t imu_received = 0;
+  uint64_t imu_dropped_invalid = 0;       ///< NaN/inf values
+  uint64_t imu_dropped_out_of_order = 0;  ///< stamp not after the previous sample
+  uint64_t imu_gaps = 0;                  ///< consecutive samples more than 5 periods apart
+  uint64_t lidar_received = 0;
+  uint64_t lidar_used = 0;                ///< LiDAR factors added
+  uint64_t lidar_late_inserted = 0;       ///< scan end older than the newest node when processed
+  uint64_t lidar_too_old_dropped = 0;     ///< scan start before the oldest node of the window
+  uint64_t lidar_withheld = 0;            ///< in a degraded interval (or LiDAR not in the mode)
+  uint64_t lidar_invalid = 0;             ///< NaN, non-positive interval, bad covariance
+  uint64_t radar_received = 0;
+  uint64_t radar_used = 0;                ///< radar factors added
+  uint64_t radar_not_valid = 0;           ///< beams flagged invalid by the DSP (no velocity)
+  uint64_t radar_late_inserted = 0;       ///< beam older than the newest node when processed
+  uint64_t radar_too_old_dropped = 0;
+  uint64_t radar_invalid = 0;             ///< NaN or implausible speed
+  uint64_t nodes_created = 0;
+  uint64_t nodes_marginalised = 0;
+  uint64_t marginalisation_failures = 0;  ///< prior not formed (previous prior kept)
+  uint64_t standstill_nodes = 0;
+  uint64_t solves = 0;
+  uint64_t solve_failures = 0;            ///< Ceres reported failure (state kept)
+  uint64_t repropagations = 0;
+  double last_solve_time_s = 0.0;         ///< wall time of the last solve (incl. covariance) [s]
+  double max_solve_time_s = 0.0;
+  double total_solve_time_s = 0.0;
+  double last_covariance_time_s = 0.0;
+};
+
+/// One optimisation's result: the smoothed newest node and the solve's cost.
+struct SmoothedOutput {
+  EstimatorState state;        ///< newest node after the solve (flags has kFlagSmoothed)
+  double solve_time_s = 0.0;   ///< wall time of problem build + solve + covariance [s]
+  int iterations = 0;
+  int nodes = 0;               ///< nodes in the window
+  int residual_blocks = 0;
+};
+
+class FixedLagSmoother {
+ public:
+  using StateCallback = std::function<void(const EstimatorState&)>;
+  using SmoothedCallback = std::function<void(const SmoothedOutput&)>;
+
+  /// params and vehicle must be valid (Validate()); invalid values are a programmer error here,
+  /// the loaders report them with the key.
+  FixedLagSmoother(const SmootherParams& params, const VehicleParams& vehicle);
+  ~FixedLagSmoother();
+  FixedLagSmoother(const FixedLagSmoother&) = delete;
+  FixedLagSmoother& operator=(const FixedLagSmoother&) = delete;
+
+  /// The clock of the estimator: buffers, initialises, creates nodes, processes the buffered
+  /// measurements up to this stamp, solves, and emits the IMU-rate state.
+  void AddImu(const ImuSample& s);
+  /// Relative pose between two scans (IMU frame). Buffered until the IMU passes its stamp.
+  void AddLidar(const LidarOdometryMeasurement& m);
+  /// One beam's speed (valid or not; invalid beams are counted and feed only standstill logic).
+  void AddRadar(const RadarVelocityMeasurement& m);
+
+  /// LiDAR dropout (false) / back (true): affects the reported mode and flags only; the smoother
+  /// never waits for LiDAR.
+  void SetLidarAvailable(bool available);
+  /// LiDAR degraded from since_ns on (true), or recovered at until_ns (false): LiDAR factors with a
+  /// scan end in a degraded interval are withheld.
+  void SetLidarDegraded(bool degraded, int64_t stamp_ns);
+  void SetRadarAvailable(bool available);
+
+  /// Restart in motion from a prior state (e.g. the supervisor's last State). Its covariance is
+  /// multiplied by params.restart_covariance_inflation; the first node is placed at the prior's
+  /// stamp if the IMU buffer covers it, else at the first IMU sample after it with the pose
+  /// extrapolated at constant velocity and the position variance grown by (|v|·gap)². Returns
+  /// false (and does nothing) if already initialised or the prior is not finite.
+  bool InitialiseFromState(const EstimatorState& prior);
+
+  bool initialised() const;
+  /// Why the smoother is not initialised yet (empty once initialised).
+  std::string InitialisationStatus() const;
+  /// The newest IMU-rate state (propagated from the newest optimised node).
+  std::optional<EstimatorState> LatestState() const;
+  /// The newest node after the last solve.
+  std::optional<EstimatorState> LatestSmoothedState() const;
+  /// Called with every IMU-rate state (inside AddImu).
+  void SetStateCallback(StateCallback cb);
+  /// Called after every solve (inside AddImu).
+  void SetSmoothedCallback(SmoothedCallback cb);
+
+  const SmootherCounters& counters() const;
+  const SmootherParams& params() const;
+  OutputMode mode() const;
+  /// Nodes currently in the window (diagnostics, tests).
+  int window_nodes() const;
+  /// Stamps of the nodes in the window (diagnostics, tests).
+  std::vector<int64_t> window_stamps() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace roamer::estimation

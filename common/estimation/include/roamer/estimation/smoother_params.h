@@ -1,0 +1,93 @@
+#pragma once
+// Parameters of the fixed-lag smoother and its helpers (in-class defaults = config/fusion_smoother.yaml).
+// Filled by roamer/config/estimation_yaml.h; the core never parses files.
+#include <cstdint>
+#include <string>
+
+#include "roamer/core/status.h"
+#include "roamer/estimation/estimator_state.h"
+
+namespace roamer::estimation {
+
+/// Static initialisation from a rest segment (paper, "Initialization").
+struct InitializerParams {
+  double duration_s = 1.0;              ///< rest segment length used for the estimate [s]
+  double max_accel_std_mps2 = 0.08;     ///< per-axis std of specific force allowed at rest [m/s²]
+  double max_gyro_std_radps = 0.01;     ///< per-axis std of angular rate allowed at rest [rad/s]
+  double max_gyro_mean_radps = 0.05;    ///< a larger mean rate is motion, not bias [rad/s]
+  double min_gravity_mps2 = 9.0;        ///< plausible range of |mean specific force| [m/s²]
+  double max_gravity_mps2 = 10.6;
+  Status Validate() const;
+};
+
+/// Standstill detection: IMU variance low AND (when radar is fused) radar reading ~zero.
+struct StandstillParams {
+  bool enabled = true;
+  double window_s = 0.3;                ///< IMU window evaluated at each node [s]
+  double max_accel_std_mps2 = 0.05;     ///< per-axis std of specific force [m/s²]
+  double max_gyro_std_radps = 0.008;    ///< per-axis std of angular rate [rad/s]
+  double max_radar_speed_mps = 0.12;    ///< |radial speed| of every valid beam in the window [m/s]
+  double radar_window_s = 0.3;          ///< radar beams considered [s]
+  double zero_velocity_sigma_mps = 0.005;     ///< zero-velocity factor sigma [m/s]
+  double zero_motion_sigma_rad = 1e-4;        ///< no-rotation between standstill nodes [rad]
+  double zero_motion_sigma_m = 1e-3;          ///< no-translation between standstill nodes [m]
+  Status Validate() const;
+};
+
+enum class NodePolicy : uint8_t {
+  kGrid = 0,       ///< a node every node_period_s plus one at each LiDAR scan time
+  kPerImu = 1,     ///< the paper's node per IMU sample (LiDAR snapped to the nearest sample)
+};
+enum class RadarFactorType : uint8_t {
+  kForward = 0,    ///< the paper's forward-velocity factor (v_fwd = −v_d / cos az)
+  kRadial = 1,     ///< full radial speed along the beam bearing
+};
+enum class LinearSolver : uint8_t { kDenseSchur = 0, kSparseNormalCholesky = 1, kDenseQr = 2 };
+
+struct SmootherParams {
+  FusionMode mode = FusionMode::kLRI;
+  RadarFactorType radar_factor = RadarFactorType::kRadial;
+  NodePolicy node_policy = NodePolicy::kGrid;
+  double node_period_s = 0.1;           ///< grid node spacing [s]
+  double min_node_gap_s = 0.02;         ///< a LiDAR node this close to a free grid node replaces it [s]
+  double solve_period_s = 0.1;          ///< optimise at most this often (per-IMU policy) [s]
+  double lag_s = 1.5;                   ///< fixed lag: nodes older than newest − lag are marginalised [s]
+
+  // Solver (deterministic: a fixed iteration cap, never a wall-clock limit).
+  int max_iterations = 4;
+  LinearSolver linear_solver = LinearSolver::kDenseSchur;
+  bool compute_covariance = true;       ///< covariance of the newest node after each solve
+
+  // Robust losses (paper, "Implementation Details": Huber on LiDAR and radar).
+  double lidar_huber_scale = 1.0;       ///< on the whitened 6-d residual norm [σ]
+  double radar_huber_scale = 1.0;       ///< on the whitened scalar residual [σ]
+  double radar_sigma_mps = 0.1;         ///< radar speed noise [m/s]
+  double lidar_cov_scale = 1.0;         ///< multiplies the covariance the odometry reports
+  double radar_max_abs_speed_mps = 40;  ///< beams reading more are rejected as implausible [m/s]
+
+  // Priors at initialisation.
+  double prior_roll_pitch_sigma_rad = 0.02;
+  double prior_yaw_sigma_rad = 1e-3;    ///< yaw is unobservable: fixes the gauge [rad]
+  double prior_position_sigma_m = 1e-3; ///< position gauge [m]
+  double prior_velocity_sigma_mps = 0.02;     ///< at rest after static initialisation [m/s]
+  double prior_accel_bias_sigma_mps2 = 0.05;  ///< accel bias is unobservable at rest [m/s²]
+  double prior_gyro_bias_sigma_radps = 0.002; ///< after averaging the rest segment [rad/s]
+  double restart_covariance_inflation = 4.0;  ///< multiplies a restart prior's covariance
+
+  // Preintegration re-linearisation: repropagate when the bias estimate moved further.
+  double repropagate_accel_bias_mps2 = 0.02;
+  double repropagate_gyro_bias_radps = 0.002;
+
+  InitializerParams init;
+  StandstillParams standstill;
+
+  bool UsesLidar() const { return mode != FusionMode::kRI; }
+  bool UsesRadar() const { return mode != FusionMode::kLI; }
+  Status Validate() const;
+};
+
+const char* ToString(NodePolicy p);
+const char* ToString(RadarFactorType t);
+const char* ToString(LinearSolver s);
+
+}  // namespace roamer::estimation

@@ -1,0 +1,96 @@
+#include "roamer/estimation/smoother_params.h"
+
+#include <cmath>
+#include <string>
+
+namespace roamer::estimation {
+
+namespace {
+bool Pos(double v) { return std::isfinite(v) && v > 0.0; }
+Status Bad(const std::string& key, const std::string& why) { return Status::Error(key + ": " + why); }
+}  // namespace
+
+const char* ToString(FusionMode m) {
+  switch (m) {
+    case FusionMode::kLI: return "LI";
+    case FusionMode::kRI: return "RI";
+    case FusionMode::kLRI: return "LRI";
+  }
+  return "?";
+}
+
+const char* ToString(OutputMode m) {
+  switch (m) {
+    case OutputMode::kInitialising: return "initialising";
+    case OutputMode::kImuOnly: return "IMU";
+    case OutputMode::kLI: return "LI";
+    case OutputMode::kRI: return "RI";
+    case OutputMode::kLRI: return "LRI";
+  }
+  return "?";
+}
+
+const char* ToString(NodePolicy p) { return p == NodePolicy::kGrid ? "grid" : "per_imu"; }
+const char* ToString(RadarFactorType t) { return t == RadarFactorType::kForward ? "forward" : "radial"; }
+const char* ToString(LinearSolver s) {
+  switch (s) {
+    case LinearSolver::kDenseSchur: return "dense_schur";
+    case LinearSolver::kSparseNormalCholesky: return "sparse_normal_cholesky";
+    case LinearSolver::kDenseQr: return "dense_qr";
+  }
+  return "?";
+}
+
+Status InitializerParams::Validate() const {
+  if (!Pos(duration_s) || duration_s > 10.0) return Bad("duration_s", "must be in (0, 10]");
+  if (!Pos(max_accel_std_mps2)) return Bad("max_accel_std_mps2", "must be > 0");
+  if (!Pos(max_gyro_std_radps)) return Bad("max_gyro_std_radps", "must be > 0");
+  if (!Pos(max_gyro_mean_radps)) return Bad("max_gyro_mean_radps", "must be > 0");
+  if (!Pos(min_gravity_mps2) || !(max_gravity_mps2 > min_gravity_mps2)) {
+    return Bad("min_gravity_mps2", "need 0 < min_gravity_mps2 < max_gravity_mps2");
+  }
+  return Status::Ok();
+}
+
+Status StandstillParams::Validate() const {
+  if (!Pos(window_s)) return Bad("window_s", "must be > 0");
+  if (!Pos(max_accel_std_mps2)) return Bad("max_accel_std_mps2", "must be > 0");
+  if (!Pos(max_gyro_std_radps)) return Bad("max_gyro_std_radps", "must be > 0");
+  if (!Pos(max_radar_speed_mps)) return Bad("max_radar_speed_mps", "must be > 0");
+  if (!Pos(radar_window_s)) return Bad("radar_window_s", "must be > 0");
+  if (!Pos(zero_velocity_sigma_mps)) return Bad("zero_velocity_sigma_mps", "must be > 0");
+  if (!Pos(zero_motion_sigma_rad)) return Bad("zero_motion_sigma_rad", "must be > 0");
+  if (!Pos(zero_motion_sigma_m)) return Bad("zero_motion_sigma_m", "must be > 0");
+  return Status::Ok();
+}
+
+Status SmootherParams::Validate() const {
+  if (!Pos(node_period_s) || node_period_s > 1.0) return Bad("node_period_s", "must be in (0, 1]");
+  if (!(min_node_gap_s >= 0.0) || min_node_gap_s >= 0.5 * node_period_s) {
+    return Bad("min_node_gap_s", "must be in [0, node_period_s / 2)");
+  }
+  if (!Pos(solve_period_s)) return Bad("solve_period_s", "must be > 0");
+  if (!Pos(lag_s) || lag_s < 2.0 * node_period_s) return Bad("lag_s", "must be >= 2 node periods");
+  if (max_iterations < 1 || max_iterations > 100) return Bad("max_iterations", "must be in [1, 100]");
+  if (!Pos(lidar_huber_scale)) return Bad("lidar_huber_scale", "must be > 0");
+  if (!Pos(radar_huber_scale)) return Bad("radar_huber_scale", "must be > 0");
+  if (!Pos(radar_sigma_mps)) return Bad("radar_sigma_mps", "must be > 0");
+  if (!Pos(lidar_cov_scale)) return Bad("lidar_cov_scale", "must be > 0");
+  if (!Pos(radar_max_abs_speed_mps)) return Bad("radar_max_abs_speed_mps", "must be > 0");
+  if (!Pos(prior_roll_pitch_sigma_rad)) return Bad("prior.roll_pitch_sigma_rad", "must be > 0");
+  if (!Pos(prior_yaw_sigma_rad)) return Bad("prior.yaw_sigma_rad", "must be > 0");
+  if (!Pos(prior_position_sigma_m)) return Bad("prior.position_sigma_m", "must be > 0");
+  if (!Pos(prior_velocity_sigma_mps)) return Bad("prior.velocity_sigma_mps", "must be > 0");
+  if (!Pos(prior_accel_bias_sigma_mps2)) return Bad("prior.accel_bias_sigma_mps2", "must be > 0");
+  if (!Pos(prior_gyro_bias_sigma_radps)) return Bad("prior.gyro_bias_sigma_radps", "must be > 0");
+  if (!(restart_covariance_inflation >= 1.0)) {
+    return Bad("restart_covariance_inflation", "must be >= 1");
+  }
+  if (!Pos(repropagate_accel_bias_mps2)) return Bad("repropagate.accel_bias_mps2", "must be > 0");
+  if (!Pos(repropagate_gyro_bias_radps)) return Bad("repropagate.gyro_bias_radps", "must be > 0");
+  if (Status s = init.Validate(); !s) return Status::Error("init." + s.reason);
+  if (Status s = standstill.Validate(); !s) return Status::Error("standstill." + s.reason);
+  return Status::Ok();
+}
+
+}  // namespace roamer::estimation

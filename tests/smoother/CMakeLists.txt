@@ -1,0 +1,12 @@
+# Fixed-lag smoother tests: helpers (unit), synthetic drives (unit: self-generated analytic
+# trajectories, fixed seeds), benchmark. Dataset accuracy tests (A1's default_s1) join later.
+add_library(roamer_smoother_testsupport STATIC synthetic_drive.cpp harness.cpp)
+target_include_directories(roamer_smoother_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(roamer_smoother_testsupport PRIVATE ${ROAMER_WARNINGS})
+target_link_libraries(roamer_smoother_testsupport PUBLIC roamer_estimation)
+
+roamer_test(test_smoother_parts SOURCES test_smoother_parts.cpp
+  LIBS roamer_smoother_testsupport roamer_config roamer_formats LABELS unit)
+roamer_test(test_smoother SOURCES test_smoother.cpp
+  LIBS roamer_smoother_testsupport LABELS unit TIMEOUT 300)
+roamer_benchmark(bench_smoother SOURCES bench_smoother.cpp LIBS roamer_smoother_testsupport)

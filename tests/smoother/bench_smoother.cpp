@@ -1,0 +1,111 @@
+// bench_smoother: per-update solve time (p50, p99, max) and the whole run as a multiple of real
+// time, one core, on the synthetic drive of tests/smoother (60 s by default).
+//   bench_smoother [--policy grid|per_imu] [--mode LI|RI|LRI] [--radar radial|forward]
+//                  [--solver dense_schur|sparse_normal_cholesky|dense_qr] [--iterations N]
+//                  [--no-covariance] [--duration S] [--seed N]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "harness.h"
+#include "roamer/estimation/smoother.h"
+
+using namespace roamer;
+using namespace roamer::estimation;
+using namespace roamer::smoother_test;
+
+int main(int argc, char** argv) {
+  SmootherParams p;
+  double duration = 60.0;
+  uint32_t seed = 21;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "missing value for %s\n", a.c_str());
+        std::exit(1);
+      }
+      return argv[++i];
+    };
+    if (a == "--policy") {
+      p.node_policy = next() == "per_imu" ? NodePolicy::kPerImu : NodePolicy::kGrid;
+    } else if (a == "--mode") {
+      const std::string m = next();
+      p.mode = m == "LI" ? FusionMode::kLI : m == "RI" ? FusionMode::kRI : FusionMode::kLRI;
+    } else if (a == "--radar") {
+      p.radar_factor = next() == "forward" ? RadarFactorType::kForward : RadarFactorType::kRadial;
+    } else if (a == "--solver") {
+      const std::string s = next();
+      p.linear_solver = s == "sparse_normal_cholesky" ? LinearSolver::kSparseNormalCholesky
+                        : s == "dense_qr"             ? LinearSolver::kDenseQr
+                                                      : LinearSolver::kDenseSchur;
+    } else if (a == "--iterations") {
+      p.max_iterations = std::stoi(next());
+    } else if (a == "--no-covariance") {
+      p.compute_covariance = false;
+    } else if (a == "--duration") {
+      duration = std::stod(next());
+    } else if (a == "--seed") {
+      seed = static_cast<uint32_t>(std::stoul(next()));
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 1;
+    }
+  }
+  p.radar_sigma_mps = 0.05;
+  if (Status s = p.Validate(); !s) {
+    std::fprintf(stderr, "invalid params: %s\n", s.reason.c_str());
+    return 1;
+  }
+  const VehicleParams vehicle = TestVehicle();
+  const SyntheticData d = Generate(AnalyticDrive(DriveSpec{}), vehicle, NoiseSpec{}, duration, seed);
+  const auto stream = MakeStream(d, 0.08, 0.02);
+
+  FixedLagSmoother s(p, vehicle);
+  std::vector<double> solve_ms, cov_ms;
+  std::vector<int> nodes;
+  s.SetSmoothedCallback([&](const SmoothedOutput& o) {
+    solve_ms.push_back(o.solve_time_s * 1e3);
+    cov_ms.push_back(s.counters().last_covariance_time_s * 1e3);
+    nodes.push_back(o.nodes);
+  });
+  std::vector<EstimatorState> states;
+  states.reserve(d.imu.size());
+  s.SetStateCallback([&](const EstimatorState& st) { states.push_back(st); });
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const StreamItem& it : stream) {
+    switch (it.kind) {
+      case StreamItem::kImu: s.AddImu(it.imu); break;
+      case StreamItem::kLidar: s.AddLidar(it.lidar); break;
+      case StreamItem::kRadar: s.AddRadar(it.radar); break;
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (solve_ms.empty() || states.empty()) {
+    std::fprintf(stderr, "no solves\n");
+    return 2;
+  }
+  auto pct = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+  };
+  const Alignment al = AlignAt(states.front(), TruthAt(d, states.front().stamp_ns));
+  const ErrorStats e = Score(states, d, al, 8.0, duration);
+  double mean_nodes = 0;
+  for (int n : nodes) mean_nodes += n;
+  mean_nodes /= nodes.size();
+  std::printf("bench_smoother: policy=%s mode=%s radar=%s solver=%s iterations=%d covariance=%d drive=%.0fs\n",
+              ToString(p.node_policy), ToString(p.mode), ToString(p.radar_factor),
+              ToString(p.linear_solver), p.max_iterations, p.compute_covariance ? 1 : 0, duration);
+  std::printf("  solves %zu, mean window nodes %.1f\n", solve_ms.size(), mean_nodes);
+  std::printf("  per-update solve time [ms]: p50 %.3f  p99 %.3f  max %.3f  (covariance p50 %.3f)\n",
+              pct(solve_ms, 0.5), pct(solve_ms, 0.99), pct(solve_ms, 1.0), pct(cov_ms, 0.5));
+  std::printf("  whole run: %.3f s wall for %.1f s of data = %.1fx real time (one core)\n", wall_s,
+              duration, duration / wall_s);
+  std::printf("  accuracy (t >= 8 s): v_rmse %.4f m/s  fwd %.4f  lat %.4f  vert %.4f  pos_final %.3f m  rot_max %.3f deg\n",
+              e.v_world_rmse, e.v_fwd_rmse, e.v_lat_rmse, e.v_vert_rmse, e.pos_final, e.rot_max_deg);
+  return 0;
+}

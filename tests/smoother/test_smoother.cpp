@@ -1,0 +1,357 @@
+// The fixed-lag smoother on its own synthetic drives (no simulator): GIVEN a drive and a mode,
+// WHEN the measurement stream is fed in arrival order, THEN the estimate stays within bounds
+// measured on these fixed seeds (the margins are stated next to each bound).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "harness.h"
+#include "roamer/estimation/smoother.h"
+
+namespace roamer::smoother_test {
+namespace {
+
+using estimation::EstimatorState;
+using estimation::FixedLagSmoother;
+using estimation::FusionMode;
+using estimation::OutputMode;
+using estimation::RadarFactorType;
+using estimation::SmootherParams;
+
+struct Fixture {
+  VehicleParams vehicle = TestVehicle();
+  NoiseSpec noise;
+  DriveSpec spec;
+};
+
+SmootherParams ParamsFor(FusionMode mode, RadarFactorType radar = RadarFactorType::kRadial) {
+  SmootherParams p;
+  p.mode = mode;
+  p.radar_factor = radar;
+  p.radar_sigma_mps = 0.05;
+  return p;
+}
+
+void Print(const char* name, const ErrorStats& e) {
+  std::printf("[%s] v_rmse %.4f fwd %.4f lat %.4f vert %.4f | lat_max %.4f v_max %.4f | pos_final %.3f pos_max %.3f rot_max %.3f deg (%d)\n",
+              name, e.v_world_rmse, e.v_fwd_rmse, e.v_lat_rmse, e.v_vert_rmse, e.v_lat_max,
+              e.v_world_max, e.pos_final, e.pos_max, e.rot_max_deg, e.samples);
+}
+
+struct DriveRun {
+  SyntheticData data;
+  RunResult result;
+  ErrorStats err;
+  estimation::SmootherCounters counters;
+};
+
+DriveRun RunDrive(const SmootherParams& p, double duration_s, uint32_t seed,
+                  const RunOptions& opt = {}, double lidar_latency_s = 0.08,
+                  double radar_latency_s = 0.02, double score_from_s = 8.0) {
+  Fixture f;
+  DriveRun r;
+  r.data = Generate(AnalyticDrive(f.spec), f.vehicle, f.noise, duration_s, seed);
+  FixedLagSmoother s(p, f.vehicle);
+  r.result = Run(s, MakeStream(r.data, lidar_latency_s, radar_latency_s), opt);
+  r.counters = s.counters();
+  EXPECT_FALSE(r.result.states.empty());
+  if (r.result.states.empty()) return r;
+  const Alignment a = AlignAt(r.result.states.front(), TruthAt(r.data, r.result.states.front().stamp_ns));
+  r.err = Score(r.result.states, r.data, a, score_from_s, duration_s);
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+TEST(FixedLagSmoother, InitialisesFromRestAndReportsIt) {
+  Fixture f;
+  f.spec.tilt_rpy_rad = Vec3(0.03, -0.02, 0.0);
+  auto d = Generate(AnalyticDrive(f.spec), f.vehicle, f.noise, 1.8, 11);
+  FixedLagSmoother s(ParamsFor(FusionMode::kLRI), f.vehicle);
+  EXPECT_FALSE(s.initialised());
+  EXPECT_NE(s.InitialisationStatus().find("standstill"), std::string::npos);
+  auto r = Run(s, MakeStream(d, 0.08, 0.02));
+  ASSERT_TRUE(s.initialised());
+  ASSERT_FALSE(r.states.empty());
+  // Initialised ~1 s in (the rest segment), at rest.
+  EXPECT_NEAR(TimeOf(r.states.front().stamp_ns), 1.0, 0.05);
+  const EstimatorState st = *s.LatestState();
+  const TruthSample& tr = TruthAt(d, st.stamp_ns);
+  const Vec3 rpy_e = RollPitchYaw(st.T_world_imu.R), rpy_t = RollPitchYaw(tr.T_world_imu.R);
+  // Roll/pitch absorb the accel bias (1e-2 m/s² → 1e-3 rad): 3e-3 rad bound.
+  EXPECT_NEAR(rpy_e.x(), rpy_t.x(), 3e-3);
+  EXPECT_NEAR(rpy_e.y(), rpy_t.y(), 3e-3);
+  EXPECT_LT((st.gyro_bias_radps - f.noise.gyro_bias_radps).norm(), 5e-4);
+  EXPECT_NEAR(st.gravity_mps2, f.noise.gravity_mps2, 0.02);
+  EXPECT_LT(st.v_world_mps.norm(), 0.01);
+  EXPECT_TRUE(st.flags & estimation::kFlagStandstill);
+  EXPECT_EQ(st.mode, OutputMode::kLRI);
+}
+
+// GIVEN 20 s at rest WHEN fused (LRI and IMU-only-standstill) THEN the estimate does not drift;
+// without the standstill factors the same data drifts (the test can fail).
+TEST(FixedLagSmoother, StandstillKeepsTheEstimateStill) {
+  Fixture f;
+  f.spec.rest_s = 100.0;  // never moves
+  auto d = Generate(AnalyticDrive(f.spec), f.vehicle, f.noise, 20.0, 12);
+  for (bool standstill : {true, false}) {
+    SmootherParams p = ParamsFor(FusionMode::kRI);
+    p.standstill.enabled = standstill;
+    FixedLagSmoother s(p, f.vehicle);
+    // IMU only (no radar either): the worst case for drift.
+    auto stream = MakeStream(d, 0.08, 0.02);
+    RunOptions opt;
+    opt.hook = [](const StreamItem& it) { return it.kind == StreamItem::kImu; };
+    auto r = Run(s, stream, opt);
+    ASSERT_FALSE(r.states.empty());
+    const EstimatorState& first = r.states.front();
+    const EstimatorState& last = r.states.back();
+    const double drift = (last.T_world_imu.p - first.T_world_imu.p).norm();
+    std::printf("standstill=%d drift %.4f m, |v| %.4f m/s, standstill nodes %lu\n", standstill,
+                drift, last.v_world_mps.norm(),
+                static_cast<unsigned long>(s.counters().standstill_nodes));
+    if (standstill) {
+      EXPECT_LT(drift, 0.01);
+      EXPECT_LT(last.v_world_mps.norm(), 0.01);
+      EXPECT_GT(s.counters().standstill_nodes, 150u);
+      EXPECT_TRUE(last.flags & estimation::kFlagStandstill);
+    } else {
+      EXPECT_GT(drift, 0.05);  // IMU-only dead reckoning with a bias prior only
+    }
+  }
+}
+
+TEST(FixedLagSmoother, DriveLRI) {
+  auto r = RunDrive(ParamsFor(FusionMode::kLRI), 40.0, 21);
+  Print("LRI", r.err);
+  EXPECT_LT(r.err.v_world_rmse, 0.05);
+  EXPECT_LT(r.err.v_world_max, 0.25);
+  EXPECT_LT(r.err.rot_max_deg, 1.0);
+  EXPECT_GT(r.counters.lidar_used, 350u);
+  EXPECT_GT(r.counters.radar_used, 2000u);
+  EXPECT_GT(r.counters.nodes_marginalised, 300u);
+  EXPECT_EQ(r.counters.lidar_too_old_dropped, 0u);
+  EXPECT_EQ(r.result.states.back().mode, OutputMode::kLRI);
+}
+
+TEST(FixedLagSmoother, DriveLI) {
+  auto r = RunDrive(ParamsFor(FusionMode::kLI), 40.0, 21);
+  Print("LI", r.err);
+  EXPECT_LT(r.err.v_world_rmse, 0.08);
+  EXPECT_LT(r.err.rot_max_deg, 1.0);
+  EXPECT_EQ(r.counters.radar_used, 0u);
+  EXPECT_EQ(r.result.states.back().mode, OutputMode::kLI);
+}
+
+TEST(FixedLagSmoother, DriveRI) {
+  auto r = RunDrive(ParamsFor(FusionMode::kRI), 40.0, 21);
+  Print("RI", r.err);
+  EXPECT_LT(r.err.v_world_rmse, 0.15);
+  EXPECT_EQ(r.counters.lidar_used, 0u);
+  EXPECT_EQ(r.result.states.back().mode, OutputMode::kRI);
+}
+
+// The paper's robustness experiment on the synthetic drive: LiDAR withheld in [20, 40] s.
+TEST(FixedLagSmoother, LidarDropoutLRIKeepsVelocityLIDegrades) {
+  RunOptions opt;
+  opt.lidar_dropout_from_s = 20.0;
+  opt.lidar_dropout_to_s = 40.0;
+  auto lri = RunDrive(ParamsFor(FusionMode::kLRI), 50.0, 22, opt);
+  auto li = RunDrive(ParamsFor(FusionMode::kLI), 50.0, 22, opt);
+  Fixture f;
+  const Alignment a_lri = AlignAt(lri.result.states.front(), TruthAt(lri.data, lri.result.states.front().stamp_ns));
+  const Alignment a_li = AlignAt(li.result.states.front(), TruthAt(li.data, li.result.states.front().stamp_ns));
+  const ErrorStats lri_in = Score(lri.result.states, lri.data, a_lri, 20.0, 40.0);
+  const ErrorStats li_in = Score(li.result.states, li.data, a_li, 20.0, 40.0);
+  const ErrorStats lri_before = Score(lri.result.states, lri.data, a_lri, 8.0, 20.0);
+  Print("LRI before dropout", lri_before);
+  Print("LRI in dropout", lri_in);
+  Print("LI in dropout", li_in);
+  EXPECT_LT(lri_in.v_fwd_rmse, 0.08);
+  EXPECT_LT(lri_in.v_world_rmse, 2.0 * lri_before.v_world_rmse + 0.05);
+  EXPECT_GT(li_in.v_world_rmse, 3.0 * lri_in.v_world_rmse);
+  // The mode reported during the dropout says RI / IMU only.
+  bool saw_ri = false, saw_imu = false;
+  for (const auto& s : lri.result.states) saw_ri |= s.mode == OutputMode::kRI;
+  for (const auto& s : li.result.states) saw_imu |= s.mode == OutputMode::kImuOnly;
+  EXPECT_TRUE(saw_ri);
+  EXPECT_TRUE(saw_imu);
+}
+
+// The paper's stated limitation: RI with forward-only factors leaves lateral velocity unobserved.
+TEST(FixedLagSmoother, RadialFactorsBoundLateralVelocityForwardOnlyDrifts) {
+  auto radial = RunDrive(ParamsFor(FusionMode::kRI, RadarFactorType::kRadial), 40.0, 23);
+  auto fwd = RunDrive(ParamsFor(FusionMode::kRI, RadarFactorType::kForward), 40.0, 23);
+  Print("RI radial", radial.err);
+  Print("RI forward", fwd.err);
+  EXPECT_LT(radial.err.v_lat_rmse, 0.08);
+  EXPECT_GT(fwd.err.v_lat_rmse, 2.0 * radial.err.v_lat_rmse);
+}
+
+// Marginalisation: the estimate with a 1.5 s lag stays close to the same run with a lag that
+// never marginalises during the scored part's neighbourhood, and consecutive outputs never jump.
+TEST(FixedLagSmoother, MarginalisationIsConsistentAndSlidingDoesNotJump) {
+  SmootherParams p = ParamsFor(FusionMode::kLRI);
+  auto r = RunDrive(p, 30.0, 24);
+  double max_jump = 0.0;
+  for (size_t i = 1; i < r.result.states.size(); ++i) {
+    const auto& a = r.result.states[i - 1];
+    const auto& b = r.result.states[i];
+    const double dt = (b.stamp_ns - a.stamp_ns) * 1e-9;
+    // Position change beyond what the velocity explains.
+    const Vec3 pred = a.T_world_imu.p + a.v_world_mps * dt;
+    max_jump = std::max(max_jump, (b.T_world_imu.p - pred).norm());
+  }
+  std::printf("max position jump between consecutive IMU-rate outputs: %.4f m\n", max_jump);
+  EXPECT_LT(max_jump, 0.03);
+  SmootherParams q = p;
+  q.lag_s = 4.0;
+  auto r4 = RunDrive(q, 30.0, 24);
+  Print("lag 1.5", r.err);
+  Print("lag 4.0", r4.err);
+  EXPECT_LT(r.err.v_world_rmse, 1.3 * r4.err.v_world_rmse + 0.005);
+  EXPECT_GT(r.counters.nodes_marginalised, 200u);
+}
+
+TEST(FixedLagSmoother, LateMeasurementsInsertedTooOldDropped) {
+  // LiDAR arriving 0.6 s late: inside the 1.5 s window → inserted between existing nodes.
+  auto late = RunDrive(ParamsFor(FusionMode::kLI), 25.0, 25, {}, 0.6, 0.02);
+  Print("LI, LiDAR 0.6 s late", late.err);
+  EXPECT_GT(late.counters.lidar_late_inserted, 150u);
+  EXPECT_EQ(late.counters.lidar_too_old_dropped, 0u);
+  EXPECT_LT(late.err.v_world_rmse, 0.1);
+  // LiDAR arriving 2.5 s late: older than the window → dropped and counted, none used.
+  auto old = RunDrive(ParamsFor(FusionMode::kLRI), 15.0, 25, {}, 2.5, 0.02);
+  EXPECT_GT(old.counters.lidar_too_old_dropped, 80u);
+  EXPECT_EQ(old.counters.lidar_used, 0u);
+  // Radar beams 0.5 s late are still used.
+  auto rl = RunDrive(ParamsFor(FusionMode::kRI), 15.0, 25, {}, 0.08, 0.5);
+  EXPECT_GT(rl.counters.radar_late_inserted, 500u);
+  EXPECT_EQ(rl.counters.radar_too_old_dropped, 0u);
+}
+
+TEST(FixedLagSmoother, BadInputIsCountedNotFatal) {
+  Fixture f;
+  auto d = Generate(AnalyticDrive(f.spec), f.vehicle, f.noise, 6.0, 26);
+  FixedLagSmoother s(ParamsFor(FusionMode::kLRI), f.vehicle);
+  auto stream = MakeStream(d, 0.08, 0.02);
+  int k = 0;
+  RunOptions opt;
+  opt.hook = [&](const StreamItem& it) {
+    ++k;
+    if (k % 97 == 0 && it.kind == StreamItem::kImu) {
+      ImuSample bad = it.imu;
+      bad.gyro_radps.y() = std::nan("");
+      s.AddImu(bad);
+      s.AddImu(it.imu);
+      s.AddImu(it.imu);  // duplicate
+      return false;
+    }
+    if (k % 131 == 0 && it.kind == StreamItem::kLidar) {
+      LidarOdometryMeasurement m = it.lidar;
+      m.stamp_prev_ns = m.stamp_ns;  // zero interval
+      s.AddLidar(m);
+    }
+    if (k % 53 == 0 && it.kind == StreamItem::kRadar) {
+      RadarVelocityMeasurement m = it.radar;
+      m.radial_speed_mps = std::numeric_limits<double>::infinity();
+      s.AddRadar(m);
+      m.valid = false;
+      s.AddRadar(m);
+    }
+    return true;
+  };
+  auto r = Run(s, stream, opt);
+  const auto& c = s.counters();
+  EXPECT_GT(c.imu_dropped_invalid, 0u);
+  EXPECT_GT(c.imu_dropped_out_of_order, 0u);
+  EXPECT_GT(c.lidar_invalid, 0u);
+  EXPECT_GT(c.radar_invalid, 0u);
+  EXPECT_GT(c.radar_not_valid, 0u);
+  ASSERT_TRUE(s.LatestState().has_value());
+  const EstimatorState st = *s.LatestState();
+  EXPECT_TRUE(st.T_world_imu.p.allFinite() && st.v_world_mps.allFinite());
+  EXPECT_LT((st.v_world_mps.norm() - TruthAt(d, st.stamp_ns).v_world.norm()), 0.2);
+}
+
+// Restart in motion: a new smoother given the truth state at 20 s (inflated covariance, as the
+// supervisor's last State would be) converges without any standstill.
+TEST(FixedLagSmoother, RestartFromPriorInMotionConverges) {
+  Fixture f;
+  auto d = Generate(AnalyticDrive(f.spec), f.vehicle, f.noise, 35.0, 27);
+  FixedLagSmoother s(ParamsFor(FusionMode::kLRI), f.vehicle);
+  const TruthSample& tr = TruthAt(d, StampOf(20.0));
+  EstimatorState prior;
+  prior.stamp_ns = StampOf(20.0);
+  // A slightly wrong prior (as a last State would be): 0.3 m, 0.15 m/s, 0.5° yaw off.
+  prior.T_world_imu.R = tr.T_world_imu.R * ExpSO3(Vec3(0, 0, 0.5 * M_PI / 180));
+  prior.T_world_imu.p = tr.T_world_imu.p + Vec3(0.3, -0.2, 0.0);
+  prior.v_world_mps = tr.v_world + Vec3(0.15, -0.1, 0.0);
+  prior.gyro_bias_radps = f.noise.gyro_bias_radps;
+  prior.pose_covariance_rot_pos = Mat6::Identity() * 1e-4;
+  prior.velocity_covariance_world = Mat3::Identity() * 0.01;
+  ASSERT_TRUE(s.InitialiseFromState(prior));  // no IMU yet: pending
+  EXPECT_FALSE(s.initialised());
+  RunOptions opt;
+  opt.start_s = 20.3;  // the restart takes 0.3 s: the first IMU sample is after the prior
+  auto r = Run(s, MakeStream(d, 0.08, 0.02), opt);
+  ASSERT_TRUE(s.initialised());
+  EXPECT_EQ(s.counters().standstill_nodes, 0u);
+  Alignment identity;
+  const ErrorStats after = Score(r.states, d, identity, 23.0, 35.0);
+  Print("restart", after);
+  EXPECT_LT(after.v_world_rmse, 0.06);
+  EXPECT_LT(after.rot_max_deg, 1.0);
+  EXPECT_TRUE(r.states.front().flags & estimation::kFlagRestartedFromPrior);
+  EXPECT_FALSE(s.InitialiseFromState(prior));  // already initialised
+}
+
+TEST(FixedLagSmoother, DeterministicGivenTheSameInputs) {
+  auto a = RunDrive(ParamsFor(FusionMode::kLRI), 12.0, 28);
+  auto b = RunDrive(ParamsFor(FusionMode::kLRI), 12.0, 28);
+  ASSERT_EQ(a.result.states.size(), b.result.states.size());
+  for (size_t i = 0; i < a.result.states.size(); ++i) {
+    ASSERT_EQ(a.result.states[i].T_world_imu.p, b.result.states[i].T_world_imu.p) << i;
+    ASSERT_EQ(a.result.states[i].v_world_mps, b.result.states[i].v_world_mps) << i;
+  }
+}
+
+TEST(FixedLagSmoother, DegradedLidarIsWithheld) {
+  Fixture f;
+  auto d = Generate(AnalyticDrive(f.spec), f.vehicle, f.noise, 25.0, 29);
+  // Corrupt LiDAR in [12, 18] s: a frozen odometry (identity motion), as in dust.
+  for (auto& m : d.lidar) {
+    if (TimeOf(m.stamp_ns) >= 12.0 && TimeOf(m.stamp_ns) <= 18.0) m.T_prev_curr = Pose3::Identity();
+  }
+  auto stream = MakeStream(d, 0.08, 0.02);
+  auto run = [&](bool tell) {
+    FixedLagSmoother s(ParamsFor(FusionMode::kLRI), f.vehicle);
+    RunOptions opt;
+    bool flagged = false, cleared = false;
+    opt.hook = [&](const StreamItem& it) {
+      const double t = TimeOf(it.arrival_ns);
+      if (tell && !flagged && t >= 12.0) {
+        s.SetLidarDegraded(true, StampOf(11.95));
+        flagged = true;
+      }
+      if (tell && !cleared && t >= 18.2) {
+        s.SetLidarDegraded(false, StampOf(18.05));
+        cleared = true;
+      }
+      return true;
+    };
+    auto r = Run(s, stream, opt);
+    const Alignment a = AlignAt(r.states.front(), TruthAt(d, r.states.front().stamp_ns));
+    return std::make_pair(Score(r.states, d, a, 12.0, 20.0), s.counters());
+  };
+  auto [told, c_told] = run(true);
+  auto [blind, c_blind] = run(false);
+  Print("degraded, withheld", told);
+  Print("degraded, used", blind);
+  EXPECT_GT(c_told.lidar_withheld, 50u);
+  EXPECT_LT(told.v_world_rmse, 0.1);
+  EXPECT_GT(blind.v_world_rmse, 1.5 * told.v_world_rmse);
+}
+
+}  // namespace
+}  // namespace roamer::smoother_test
