@@ -24,3 +24,5 @@ set_tests_properties(mcap_foxglove_crosscheck PROPERTIES LABELS unit SKIP_RETURN
 roamer_test(test_record_replay SOURCES test_record_replay.cpp LIBS roamer_mcap
   LABELS integration TIMEOUT 120)
 add_dependencies(test_record_replay roamer_record roamer_mcap_tool mcap_fixture)
+
+roamer_benchmark(bench_mcap SOURCES bench_mcap.cpp LIBS roamer_mcap)
