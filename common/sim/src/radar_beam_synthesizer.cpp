@@ -10,6 +10,19 @@
 
 namespace roamer::sim {
 
+namespace radar_rng {
+// Same bytes on every path: the clones differ only in vector width; neither target enables FMA,
+// so no multiply-add is contracted and every lane rounds exactly as the scalar code does.
+__attribute__((target_clones("avx2", "default"))) void ExponentialRow(uint32_t key, float scale,
+                                                                     float* __restrict out, int n, bool add) {
+  if (add) {
+    for (int k = 0; k < n; ++k) out[k] += scale * ExpFromHash(Hash32(key ^ (static_cast<uint32_t>(k) * 0x9E3779B9u)));
+  } else {
+    for (int k = 0; k < n; ++k) out[k] = scale * ExpFromHash(Hash32(key ^ (static_cast<uint32_t>(k) * 0x9E3779B9u)));
+  }
+}
+}  // namespace radar_rng
+
 using radar_rng::Key;
 using radar_rng::Rng;
 
@@ -140,9 +153,6 @@ struct BeamSynthesizer::Impl {
   uint64_t seed;
   Status status;
 
-  // Noise bank: 2^n exponential variates (mean 1).
-  std::vector<float> bank;
-  uint64_t bank_mask = 0;
   // Per-pixel fixed floor offset [dB] and slow-variation phases.
   std::vector<double> pixel_offset_db, phase_a, phase_b;
   double phase_common = 0.0;
@@ -156,11 +166,16 @@ struct BeamSynthesizer::Impl {
   std::vector<float> kr, kd;
   float kr_first = 0.0f, kd_first = 0.0f;  // largest sidelobe beyond the main lobe
   float kernel_max_side = 0.0f;
+  std::vector<float> k_env;  // max over both kernels of offsets ≥ i (monotone, for early stops)
 
   // Cached terrain grid.
   double gx0 = 0, gy0 = 0, gstep = 1;
   int gnx = 0, gny = 0;
-  std::vector<float> gh, grefl;
+  struct Node {
+    float h, refl;
+  };
+  std::vector<Node> grid;
+  float gx0f = 0, gy0f = 0, ginv = 1;
   double refl_max = 4.0;  // bound of the terrain reflectivity (from the grid when cached)
   // Leakage per range bin (linear, re the nominal floor) and its Doppler skirt.
   std::vector<float> leak_r, band_r, ridge_r, skirt;
@@ -175,10 +190,6 @@ struct BeamSynthesizer::Impl {
     status = p.Validate();
     if (status) status = wf.Validate();
     if (!status) return;
-    if ((uint64_t{1} << p.noise_bank_log2) < 2ull * wf.n_doppler) {
-      status = Status::Error("noise bank smaller than two Doppler rows");
-      return;
-    }
     if (static_cast<uint64_t>(wf.cells_per_beam()) > 0xFFFFFFFFull) {
       status = Status::Error("beam too large for 32-bit cell indices");
       return;
@@ -192,6 +203,8 @@ struct BeamSynthesizer::Impl {
       kd_first = std::max(kd_first, kd[i]);
     }
     kernel_max_side = std::max(kr_first, kd_first);
+    k_env.assign(p.sidelobe_extent_bins + 2, 0.0f);
+    for (int i = p.sidelobe_extent_bins; i >= 1; --i) k_env[i] = std::max({k_env[i + 1], kr[i], kd[i]});
     max_range_m = wf.n_range * wf.range_res_m;
     K = p.noise_floor_power * DbToLin(p.snr_1m2_at_10m_db) * std::pow(10.0, p.range_exponent);
     thr = p.min_contribution_rel_noise * p.noise_floor_power;
@@ -216,11 +229,6 @@ struct BeamSynthesizer::Impl {
   }
 
   void BuildNoise() {
-    const uint64_t n = uint64_t{1} << p.noise_bank_log2;
-    bank.resize(n);
-    bank_mask = n - 1;
-    Rng rng(Key(seed, radar_rng::kNoiseBank));
-    for (uint64_t i = 0; i < n; ++i) bank[i] = static_cast<float>(rng.Exponential());
     Rng pr(Key(seed, radar_rng::kPixelFloor));
     const int np = wf.pixels();
     pixel_offset_db.resize(np);
@@ -279,15 +287,16 @@ struct BeamSynthesizer::Impl {
     if (!(nx * ny <= 32e6)) return;
     gnx = static_cast<int>(nx);
     gny = static_cast<int>(ny);
-    gh.resize(static_cast<size_t>(gnx) * gny);
-    grefl.resize(gh.size());
+    grid.resize(static_cast<size_t>(gnx) * gny);
+    gx0f = static_cast<float>(gx0);
+    gy0f = static_cast<float>(gy0);
+    ginv = static_cast<float>(1.0 / gstep);
     double rmax = 1.0;
     for (int j = 0; j < gny; ++j) {
       for (int i = 0; i < gnx; ++i) {
         const double x = gx0 + i * gstep, y = gy0 + j * gstep;
-        gh[static_cast<size_t>(j) * gnx + i] = static_cast<float>(terrain.Height(x, y));
         const double rf = std::max(0.0, terrain.Reflectivity(x, y));
-        grefl[static_cast<size_t>(j) * gnx + i] = static_cast<float>(rf);
+        grid[static_cast<size_t>(j) * gnx + i] = {static_cast<float>(terrain.Height(x, y)), static_cast<float>(rf)};
         rmax = std::max(rmax, rf);
       }
     }
@@ -301,12 +310,12 @@ struct BeamSynthesizer::Impl {
     if (gnx > 0 && i >= 0 && j >= 0 && i + 1 < gnx && j + 1 < gny) {
       const double tx = fx - i, ty = fy - j;
       const size_t k = static_cast<size_t>(j) * gnx + i;
-      const double h00 = gh[k], h10 = gh[k + 1], h01 = gh[k + gnx], h11 = gh[k + gnx + 1];
+      const double h00 = grid[k].h, h10 = grid[k + 1].h, h01 = grid[k + gnx].h, h11 = grid[k + gnx + 1].h;
       *h = (1 - ty) * ((1 - tx) * h00 + tx * h10) + ty * ((1 - tx) * h01 + tx * h11);
       const double dhdx = ((1 - ty) * (h10 - h00) + ty * (h11 - h01)) / gstep;
       const double dhdy = ((1 - tx) * (h01 - h00) + tx * (h11 - h10)) / gstep;
       *n = Vec3(-dhdx, -dhdy, 1.0).normalized();
-      *refl = grefl[tx < 0.5 ? (ty < 0.5 ? k : k + gnx) : (ty < 0.5 ? k + 1 : k + gnx + 1)];
+      *refl = grid[tx < 0.5 ? (ty < 0.5 ? k : k + gnx) : (ty < 0.5 ? k + 1 : k + gnx + 1)].refl;
       return;
     }
     *h = terrain.Height(x, y);
@@ -317,10 +326,15 @@ struct BeamSynthesizer::Impl {
     *refl = terrain.Reflectivity(x, y);
   }
   double HeightAt(double x, double y) const {
-    double h, r;
-    Vec3 n;
-    Ground(x, y, &h, &n, &r);
-    return h;
+    const double fx = (x - gx0) / gstep, fy = (y - gy0) / gstep;
+    const int i = static_cast<int>(std::floor(fx)), j = static_cast<int>(std::floor(fy));
+    if (gnx > 0 && i >= 0 && j >= 0 && i + 1 < gnx && j + 1 < gny) {
+      const double tx = fx - i, ty = fy - j;
+      const size_t k = static_cast<size_t>(j) * gnx + i;
+      return (1 - ty) * ((1 - tx) * grid[k].h + tx * grid[k + 1].h) +
+             ty * ((1 - tx) * grid[k + gnx].h + tx * grid[k + gnx + 1].h);
+    }
+    return terrain.Height(x, y);
   }
 
   double FloorDb(int pixel, double t_s) const {
@@ -358,82 +372,133 @@ struct BeamSynthesizer::Impl {
     }
   }
 
+  // Height and slope (∂h/∂x, ∂h/∂y) and reflectivity at (x, y): bilinear on the cached grid,
+  // or the terrain model itself outside it.
+  __attribute__((always_inline)) inline void GroundF(float x, float y, float* h, float* hx, float* hy,
+                                                     float* refl) const {
+    const float fx = (x - gx0f) * ginv, fy = (y - gy0f) * ginv;
+    const int i = static_cast<int>(std::floor(fx)), j = static_cast<int>(std::floor(fy));
+    if (i >= 0 && j >= 0 && i + 1 < gnx && j + 1 < gny) {
+      const float tx = fx - i, ty = fy - j;
+      const size_t k = static_cast<size_t>(j) * gnx + i;
+      const Node& n00 = grid[k];
+      const Node& n10 = grid[k + 1];
+      const Node& n01 = grid[k + gnx];
+      const Node& n11 = grid[k + gnx + 1];
+      const float a = n00.h + tx * (n10.h - n00.h), b = n01.h + tx * (n11.h - n01.h);
+      *h = a + ty * (b - a);
+      *hx = ((n10.h - n00.h) + ty * ((n11.h - n01.h) - (n10.h - n00.h))) * ginv;
+      *hy = (b - a) * ginv;
+      *refl = (tx < 0.5f ? (ty < 0.5f ? n00 : n01) : (ty < 0.5f ? n10 : n11)).refl;
+      return;
+    }
+    double hd, rd;
+    Vec3 n;
+    Ground(x, y, &hd, &n, &rd);
+    *h = static_cast<float>(hd);
+    *hx = static_cast<float>(-n.x() / n.z());
+    *hy = static_cast<float>(-n.y() / n.z());
+    *refl = static_cast<float>(rd);
+  }
+
+  // Ground clutter. The ground around the radar is sampled along azimuth lines (fine inside the
+  // beam's fan, coarse in the sidelobe fans), every ground_range_step_m outwards; each patch gets
+  // its own bearing u, range and Doppler −uᵀv_R, and its power goes to every pixel through that
+  // pixel's two-way pattern (so a pixel's 1° × 2.5° footprint, its main-lobe skirt and its
+  // sidelobes are all integrated, and the Doppler smear across a footprint appears by itself).
+  // This is the pixel sub-ray integration done once for all 12 pixels: no elevation sampling
+  // gaps at grazing incidence, where one sub-ray would jump tens of range bins.
   void AddClutter(Scratch& s, const Ctx& c, double beam_az, double beam_el) const {
     const Vec3 pR = c.kin.T_world_radar.p;
     const Vec3 uc = c.kin.T_world_radar.R * RadarBearing(beam_az, beam_el);
     const double psi_c = std::atan2(uc.y(), uc.x());
-    const double gamma = DbToLin(p.clutter_gamma_db);
-    const double sin_crit = std::sin(p.clutter_critical_grazing_deg * kDeg);
-    const double dd = p.ground_range_step_m;
+    const float gamma = static_cast<float>(DbToLin(p.clutter_gamma_db));
+    const float sin_crit = static_cast<float>(std::sin(p.clutter_critical_grazing_deg * kDeg));
+    const float sin_crit2 = sin_crit * sin_crit;
+    const float dd = static_cast<float>(p.ground_range_step_m);
     const double n_exp = p.range_exponent;
     const bool r4 = n_exp == 4.0;
     const float vx = static_cast<float>(c.kin.v_radar_mps.x()), vy = static_cast<float>(c.kin.v_radar_mps.y()),
                 vz = static_cast<float>(c.kin.v_radar_mps.z());
-    const Mat3& Rt = c.R_radar_world;
+    Eigen::Matrix3f Rt = c.R_radar_world.cast<float>();
     const int np = c.rows * c.cols;
-    // Azimuth lines: fine inside the main fan, coarse in the sidelobe fan on both sides.
+    const float thr_f = static_cast<float>(thr);
+    const float Kf = static_cast<float>(K);
+    const float pRx = static_cast<float>(pR.x()), pRy = static_cast<float>(pR.y()), pRz = static_cast<float>(pR.z());
+    const float rmax = static_cast<float>(max_range_m);
+    // Azimuth lines: fine inside the main fan, coarse in the sidelobe fans on both sides.
     struct Line { double dpsi, width; };
     std::vector<Line> lines;
     const double fs = p.ground_azimuth_step_deg * kDeg, half = p.ground_main_fan_half_deg * kDeg;
-    for (double d = -half + 0.5 * fs; d < half; d += fs) lines.push_back({d, fs});
+    const int n_fine = std::max(1, static_cast<int>(std::lround(2.0 * half / fs)));
+    for (int i = 0; i < n_fine; ++i) lines.push_back({-half + (i + 0.5) * 2.0 * half / n_fine, 2.0 * half / n_fine});
     if (p.antenna_sidelobes_enabled) {
       const double cs = p.ground_far_azimuth_step_deg * kDeg, far = p.ground_far_fan_half_deg * kDeg;
-      for (double d = half + 0.5 * cs; d < far; d += cs) {
-        lines.push_back({d, cs});
-        lines.push_back({-d, cs});
+      const int n_far = static_cast<int>(std::ceil((far - half) / cs));
+      for (int i = 0; i < n_far; ++i) {
+        const double d = half + (i + 0.5) * (far - half) / n_far;
+        lines.push_back({d, (far - half) / n_far});
+        lines.push_back({-d, (far - half) / n_far});
       }
     }
     for (const Line& L : lines) {
       const double psi = psi_c + L.dpsi;
-      const double cx = std::cos(psi), cy = std::sin(psi);
-      // Upper bound of the pattern along this line (any pixel, allowing 4° of roll/pixel
-      // offset), and the range beyond which even σ0 = γ·refl_max at normal incidence is below
-      // the write threshold: the line stops there.
-      const float gmax_line = Lut(gain_az, static_cast<float>(std::max(0.0, std::abs(L.dpsi) - 4.0 * kDeg)));
+      const float cx = static_cast<float>(std::cos(psi)), cy = static_cast<float>(std::sin(psi));
+      // Upper bound of the pattern along this line (the outer pixel centres sit 1.5° off the
+      // beam, plus 1° for roll), and the range beyond which even normal incidence on the most
+      // reflective ground stays below the write threshold: the line stops there.
+      const float gmax_line = Lut(gain_az, static_cast<float>(std::max(0.0, std::abs(L.dpsi) - 2.5 * kDeg)));
       if (gmax_line <= 0.0f) continue;
-      const double a_coef = K * gamma * refl_max * L.width * dd * gmax_line;  // 1/nz ≤ 1.5
-      const double r_cut = std::pow(a_coef * 1.5 / thr, 1.0 / (n_exp - 1.0));
-      const double d_end = std::min(max_range_m, r_cut);
-      double max_tan = -1e9;
-      for (double dh = p.ground_min_range_m; dh < d_end; dh += dd) {
-        const double x = pR.x() + dh * cx, y = pR.y() + dh * cy;
-        double h, refl;
-        Vec3 n;
-        Ground(x, y, &h, &n, &refl);
-        const double dz = h - pR.z();
-        const double tan_el = dz / dh;
+      const float wdd = static_cast<float>(L.width) * dd;
+      const double a_coef = K * gamma * refl_max * L.width * dd * gmax_line;
+      const float d_end = static_cast<float>(std::min(max_range_m, std::pow(a_coef * 1.5 / thr, 1.0 / (n_exp - 1.0))));
+      // Radar-frame direction of a ground point = Rt · (dh·c, dh·s, dz) / R: precompute the
+      // horizontal part per line.
+      const float ux_h = Rt(0, 0) * cx + Rt(0, 1) * cy, uy_h = Rt(1, 0) * cx + Rt(1, 1) * cy,
+                  uz_h = Rt(2, 0) * cx + Rt(2, 1) * cy;
+      float max_tan = -1e9f;
+      const int n_steps = static_cast<int>((d_end - static_cast<float>(p.ground_min_range_m)) / dd);
+      for (int step = 0; step < n_steps; ++step) {
+        const float dh = static_cast<float>(p.ground_min_range_m) + step * dd;
+        float h, hx, hy, refl;
+        GroundF(pRx + dh * cx, pRy + dh * cy, &h, &hx, &hy, &refl);
+        const float dz = h - pRz;
+        const float tan_el = dz / dh;
         if (tan_el < max_tan) continue;  // behind a crest: shadowed
         max_tan = tan_el;
-        const double R = std::sqrt(dh * dh + dz * dz);
-        if (R >= max_range_m) break;
-        const Vec3 dw(dh * cx, dh * cy, dz);
-        const double sin_graz = -(dw.dot(n)) / R;
-        if (sin_graz <= 0.0) continue;  // facing away
-        double sigma0 = gamma * refl * sin_graz;
-        if (sin_graz < sin_crit) sigma0 *= (sin_graz / sin_crit) * (sin_graz / sin_crit);
-        const double area = dh * L.width * dd / n.z();
-        const double Pb = K * sigma0 * area / (r4 ? (R * R) * (R * R) : std::pow(R, n_exp));
-        if (Pb * gmax_line < thr) continue;
-        const Vec3 u = Rt * (dw / R);
-        const float az = FastAtan2(static_cast<float>(u.y()), static_cast<float>(u.x()));
-        const float el = FastAtan2(static_cast<float>(u.z()),
-                                   std::sqrt(static_cast<float>(u.x() * u.x() + u.y() * u.y())));
+        const float R2 = dh * dh + dz * dz;
+        if (R2 >= rmax * rmax) break;
+        // Unnormalised normal n = (−hx, −hy, 1): −d·n = dh (c·hx + s·hy) − dz. The surface area of
+        // the patch is dh·w·dd·|n| and sin ψ = −d·n / (R |n|), so σ0·A = γ·refl·(−d·n)/R·dh·w·dd.
+        const float dn = dh * (cx * hx + cy * hy) - dz;
+        if (dn <= 0.0f) continue;  // facing away
+        const float inv_R = 1.0f / std::sqrt(R2);
+        float sigma_area = gamma * refl * dn * inv_R * dh * wdd;
+        const float n2 = 1.0f + hx * hx + hy * hy;
+        const float sin2 = dn * dn / (R2 * n2);
+        if (sin2 < sin_crit2) sigma_area *= sin2 / sin_crit2;  // (sin ψ / sin ψc)²
+        const float inv_Rn = r4 ? (inv_R * inv_R) * (inv_R * inv_R)
+                                : static_cast<float>(std::pow(static_cast<double>(inv_R), n_exp));
+        const float P = Kf * sigma_area * inv_Rn;
+        if (P * gmax_line < thr_f) continue;
+        const float ux = (ux_h * dh + Rt(0, 2) * dz) * inv_R, uy = (uy_h * dh + Rt(1, 2) * dz) * inv_R,
+                    uz = (uz_h * dh + Rt(2, 2) * dz) * inv_R;
+        const float az = FastAtan2(uy, ux);
+        const float el = FastAtan2(uz, std::sqrt(ux * ux + uy * uy));
         float ga[16], ge[16], gamax = 0.0f, gemax = 0.0f;
         for (int k = 0; k < c.cols; ++k) gamax = std::max(gamax, ga[k] = Lut(gain_az, az - c.az_c[k]));
         for (int k = 0; k < c.rows; ++k) gemax = std::max(gemax, ge[k] = Lut(gain_el, el - c.el_c[k]));
-        const float P = static_cast<float>(Pb);
-        if (P * gamax * gemax < thr) continue;
-        const float vd = -(static_cast<float>(u.x()) * vx + static_cast<float>(u.y()) * vy +
-                           static_cast<float>(u.z()) * vz);
-        int kk = static_cast<int>(std::lround(vd * c.inv_dres)) + c.nd / 2;
-        kk %= c.nd;
-        if (kk < 0) kk += c.nd;
-        const float fr = static_cast<float>(R) * c.inv_rres;
+        if (P * gamax * gemax < thr_f) continue;
+        const float vd = -(ux * vx + uy * vy + uz * vz);
+        const float fk = vd * c.inv_dres;
+        int kk = static_cast<int>(fk + (fk >= 0.0f ? 0.5f : -0.5f)) + c.nd / 2;
+        if (kk < 0 || kk >= c.nd) kk = ((kk % c.nd) + c.nd) % c.nd;
+        const float fr = std::sqrt(R2) * c.inv_rres;
         const int r0 = static_cast<int>(fr);
         const float w1 = fr - r0;
         for (int pix = 0; pix < np; ++pix) {
           const float pw = P * ga[pix % c.cols] * ge[pix / c.cols];
-          if (pw < thr) continue;
+          if (pw < thr_f) continue;
           const uint32_t cell = (static_cast<uint32_t>(pix) * c.nr + r0) * c.nd + kk;
           s.Add(cell, pw * (1.0f - w1));
           if (r0 + 1 < c.nr) s.Add(cell + c.nd, pw * w1);
@@ -551,25 +616,17 @@ struct BeamSynthesizer::Impl {
     out->power.resize(wf.cells_per_beam());
     const double t_s = st.t_s;
 
-    // 1. Thermal noise: each row copied from a random place of the bank (forwards or
-    //    backwards), scaled by the floor of its pixel, range and time.
+    // 1. Thermal noise: exponential power (chi-square 2 dof), counter-based per (beam, pixel,
+    //    row, cell), scaled by the floor of its pixel, range and time.
     std::vector<float> floor_px(np);
     for (int i = 0; i < np; ++i)
       floor_px[i] = static_cast<float>(p.noise_floor_power * DbToLin(FloorDb(i, t_s)));
     if (p.noise_enabled) {
       Rng rng(Key(seed, radar_rng::kNoiseRows, beam_index));
-      const uint64_t span = bank.size() - c.nd;
       for (int i = 0; i < np; ++i) {
         for (int r = 0; r < c.nr; ++r) {
           float* row = out->pixel(i) + static_cast<size_t>(r) * c.nd;
-          const uint64_t z = rng.Next();
-          const float* src = bank.data() + (z >> 1) % span;
-          const float scale = floor_px[i] * row_tilt[r];
-          if (z & 1) {
-            for (int k = 0; k < c.nd; ++k) row[k] = src[k] * scale;
-          } else {
-            for (int k = 0; k < c.nd; ++k) row[k] = src[c.nd - 1 - k] * scale;
-          }
+          radar_rng::ExponentialRow(static_cast<uint32_t>(rng.Next()), floor_px[i] * row_tilt[r], row, c.nd, false);
         }
       }
     } else {
@@ -584,8 +641,8 @@ struct BeamSynthesizer::Impl {
       AddClutter(s, c, beam_az, beam_el);
       if (p.speckle_enabled) {
         Rng rng(Key(seed, radar_rng::kSpeckle, beam_index));
-        const uint64_t off = rng.Next();
-        for (size_t j = 0; j < s.touched.size(); ++j) s.acc[s.touched[j]] *= bank[(off + j) & bank_mask];
+        const uint32_t key = static_cast<uint32_t>(rng.Next());
+        for (uint32_t cell : s.touched) s.acc[cell] *= radar_rng::ExpFromHash(radar_rng::Hash32(cell ^ key));
       }
     }
     // 3. Static objects and movers (their own fluctuation).
@@ -597,6 +654,7 @@ struct BeamSynthesizer::Impl {
     const float side_thr = static_cast<float>(p.sidelobe_apply_rel_noise * p.noise_floor_power) /
                            std::max(kernel_max_side, 1e-12f);
     const float main_thr = static_cast<float>(thr) / std::max(std::max(kr[1], kd[1]), 1e-12f);
+    const float thr_f = static_cast<float>(thr);
     for (uint32_t cell : s.touched) {
       const float v = s.acc[cell];
       s.acc[cell] = 0.0f;
@@ -607,6 +665,7 @@ struct BeamSynthesizer::Impl {
       float* pix = P + (cell - (static_cast<uint32_t>(r) * c.nd + k));
       const int ext = v >= side_thr ? Kx : 1;
       for (int i = 1; i <= ext; ++i) {
+        if (v * k_env[i] < thr_f) break;  // every further arm cell is below the write threshold
         const float dr = v * kr[i];
         if (r - i >= 0) pix[(r - i) * c.nd + k] += dr;
         if (r + i < c.nr) pix[(r + i) * c.nd + k] += dr;
@@ -634,16 +693,13 @@ struct BeamSynthesizer::Impl {
     for (int i = 0; i < c.rows * c.cols; ++i) {
       float* pix = P + static_cast<size_t>(i) * c.nr * c.nd;
       // The coupling is coherent (no speckle) but drifts a little from beam to beam; the band and
-      // the ridge are noise-like and get exponential variates from the bank.
+      // the ridge are noise-like and get counter-based exponential variates.
       const float jitter = static_cast<float>(DbToLin(0.7 * rng.Normal()));
-      const uint64_t off = rng.Next();
       for (int r = 0; r < c.nr; ++r) {
         float* row = pix + static_cast<size_t>(r) * c.nd;
-        const size_t o = off + static_cast<size_t>(r) * c.nd;
+        const uint32_t key = static_cast<uint32_t>(rng.Next());
         const float band = nf * band_r[r];
-        if (band >= t) {
-          for (int k = 0; k < c.nd; ++k) row[k] += band * bank[(o + k) & bank_mask];
-        }
+        if (band >= t) radar_rng::ExponentialRow(key, band, row, c.nd, true);
         const float leak = nf * leak_r[r] * jitter;
         if (leak * skirt[k0] >= t) {
           for (int k = 0; k < c.nd; ++k) {
@@ -653,9 +709,9 @@ struct BeamSynthesizer::Impl {
         }
         const float ridge = nf * ridge_r[r];
         if (ridge >= t) {
-          row[k0] += ridge * bank[(o + 7) & bank_mask];
-          row[k0 - 1] += ridge * ridge_side * bank[(o + 11) & bank_mask];
-          row[k0 + 1] += ridge * ridge_side * bank[(o + 13) & bank_mask];
+          row[k0] += ridge * radar_rng::ExpFromHash(radar_rng::Hash32(key + 1));
+          row[k0 - 1] += ridge * ridge_side * radar_rng::ExpFromHash(radar_rng::Hash32(key + 2));
+          row[k0 + 1] += ridge * ridge_side * radar_rng::ExpFromHash(radar_rng::Hash32(key + 3));
         }
       }
     }

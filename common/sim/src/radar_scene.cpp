@@ -118,8 +118,6 @@ Status RadarSimParams::Validate() const {
   if (noise_pixel_sigma_db > 10.0 || noise_temporal_amp_db > 10.0)
     return Status::Error("noise floor variations above 10 dB are not a noise floor");
   if (!(noise_temporal_period_s > 0.0)) return Status::Error("noise_temporal_period_s must be > 0");
-  if (noise_bank_log2 < 14 || noise_bank_log2 > 26)
-    return Status::Error("noise_bank_log2 must be in [14, 26]");
   if (!std::isfinite(snr_1m2_at_10m_db)) return Status::Error("snr_1m2_at_10m_db must be finite");
   if (!(range_exponent >= 2.0 && range_exponent <= 6.0))
     return Status::Error("range_exponent must be in [2, 6]");

@@ -65,7 +65,6 @@ struct RadarSimParams {
   double noise_temporal_amp_db = 1.0;     ///< amplitude of the slow floor variation [dB]
   double noise_temporal_period_s = 11.0;  ///< main period of the slow variation [s]
   double noise_range_tilt_db = 1.0;       ///< floor rise towards range bin 0 (1/f noise) [dB]
-  int noise_bank_log2 = 21;               ///< noise bank of 2^n exponential variates (4·2^n B)
 
   // --- radar equation and ground clutter ---
   /// SNR of a 1 m² target at 10 m on a pixel's boresight [dB]; sets the overall scale.
@@ -74,9 +73,9 @@ struct RadarSimParams {
   double clutter_gamma_db = -15.0;        ///< constant-γ model σ0 = γ sin ψ [dB]
   /// Below this grazing angle σ0 falls off further as (ψ/ψc)² (micro-shadowing) [deg].
   double clutter_critical_grazing_deg = 1.5;
-  double ground_range_step_m = 0.25;      ///< ground sample spacing along each azimuth line [m]
-  double ground_azimuth_step_deg = 0.1;   ///< azimuth line spacing inside the main fan [deg]
-  double ground_main_fan_half_deg = 5.0;  ///< half width of the main fan around the beam [deg]
+  double ground_range_step_m = 0.3;      ///< ground sample spacing along each azimuth line [m]
+  double ground_azimuth_step_deg = 0.125;   ///< azimuth line spacing inside the main fan [deg]
+  double ground_main_fan_half_deg = 4.0;  ///< half width of the main fan around the beam [deg]
   double ground_far_azimuth_step_deg = 1.0;  ///< line spacing in the sidelobe fan [deg]
   double ground_far_fan_half_deg = 70.0;     ///< half width of the sidelobe fan [deg]
   double ground_min_range_m = 0.8;        ///< nearest ground sampled (bumper/hood shadow) [m]
