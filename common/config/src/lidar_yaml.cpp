@@ -1,0 +1,153 @@
+#include "roamer/config/lidar_yaml.h"
+
+#include "roamer/config/vehicle_yaml.h"
+
+namespace roamer::config {
+
+namespace {
+
+std::string DirOf(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+std::string Resolve(const std::string& base_dir, const std::string& p) {
+  if (p.empty() || p[0] == '/' || base_dir.empty()) return p;
+  return base_dir + "/" + p;
+}
+
+}  // namespace
+
+Status LidarBridgeParams::Validate() const {
+  if (Status s = source.Validate(); !s) return Status::Error("source." + s.reason);
+  if (Status s = chain.Validate(); !s) return s;
+  return Status::Ok();
+}
+
+LidarBridgeParams LoadLidarBridge(const ParamReader& r, const VehicleParams& vehicle,
+                                  const std::string& base_dir) {
+  using lidar::CovarianceMode;
+  using lidar::LidarSourceType;
+  using lidar::ReplayMode;
+  LidarBridgeParams p;
+  if (r.Has("bridge")) {
+    const ParamReader b = r.Child("bridge");
+    b.GetOr("wait_for_subscribers_s", &p.wait_for_subscribers_s);
+    b.GetOr("exit_at_end", &p.exit_at_end);
+    if (!(p.wait_for_subscribers_s >= 0.0 && p.wait_for_subscribers_s <= 600.0))
+      b.Fail("wait_for_subscribers_s", "must be in [0, 600]");
+  }
+
+  const ParamReader src = r.Child("source");
+  std::string type;
+  src.Get("type", &type);
+  if (type == "tum_file") {
+    p.source.type = LidarSourceType::kTumFile;
+  } else if (type == "udp") {
+    p.source.type = LidarSourceType::kUdp;
+  } else {
+    src.Fail("type", "expected 'tum_file' or 'udp', got '" + type + "'");
+  }
+  // Both sub-maps are read whatever the type so that a typo in the unused one is still caught.
+  if (src.Has("file")) {
+    const ParamReader f = src.Child("file");
+    f.GetOr("path", &p.source.file.path);
+    p.source.file.path = Resolve(base_dir, p.source.file.path);
+    std::string mode = "realtime";
+    f.GetOr("mode", &mode);
+    if (mode == "realtime") {
+      p.source.file.mode = ReplayMode::kRealTime;
+    } else if (mode == "rate") {
+      p.source.file.mode = ReplayMode::kRate;
+    } else if (mode == "as_fast_as_possible") {
+      p.source.file.mode = ReplayMode::kAsFastAsPossible;
+    } else {
+      f.Fail("mode", "expected 'realtime', 'rate' or 'as_fast_as_possible', got '" + mode + "'");
+    }
+    f.GetOr("rate_factor", &p.source.file.rate_factor);
+    f.GetOr("start_offset_s", &p.source.file.start_offset_s);
+    f.GetOr("output_latency_s", &p.source.file.output_latency_s);
+    f.GetOr("start_at_unix_s", &p.source.file.start_at_unix_s);
+    f.GetOr("quat_unit_tol", &p.source.file.quat_unit_tol);
+  }
+  if (src.Has("udp")) {
+    const ParamReader u = src.Child("udp");
+    u.GetOr("bind_address", &p.source.udp.bind_address);
+    u.GetOr("port", &p.source.udp.port);
+    u.GetOr("receive_buffer_bytes", &p.source.udp.receive_buffer_bytes);
+  }
+
+  lidar::LidarChainParams& c = p.chain;
+  c.T_imu_lidar = vehicle.T_imu_lidar;
+  c.nominal_period_s = 1.0 / vehicle.lidar_rate_hz;
+  if (r.Has("chain")) {
+    const ParamReader ch = r.Child("chain");
+    ch.GetOr("quat_unit_tol", &c.quat_unit_tol);
+    ch.GetOr("out_of_order_tol_s", &c.out_of_order_tol_s);
+    ch.GetOr("max_gap_s", &c.max_gap_s);
+    ch.GetOr("max_speed_mps", &c.max_speed_mps);
+    ch.GetOr("max_rate_radps", &c.max_rate_radps);
+    ch.GetOr("jump_margin_m", &c.jump_margin_m);
+    ch.GetOr("jump_margin_rad", &c.jump_margin_rad);
+    ch.GetOr("min_quality", &c.min_quality);
+  }
+  const ParamReader cov = r.Child("covariance");
+  std::string mode;
+  cov.Get("mode", &mode);
+  if (mode == "constant") {
+    c.covariance_mode = CovarianceMode::kConstant;
+  } else if (mode == "scaled_by_dt") {
+    c.covariance_mode = CovarianceMode::kScaledByDt;
+  } else if (mode == "from_source") {
+    c.covariance_mode = CovarianceMode::kFromSource;
+  } else {
+    cov.Fail("mode", "expected 'constant', 'scaled_by_dt' or 'from_source', got '" + mode + "'");
+  }
+  cov.Get("rot_sigma_rad", &c.rot_sigma_rad);
+  cov.Get("trans_sigma_m", &c.trans_sigma_m);
+  cov.GetOr("nominal_period_s", &c.nominal_period_s);
+  if (r.Has("withhold")) {
+    const ParamReader w = r.Child("withhold");
+    w.Get("enabled", &c.withhold_enabled);
+    w.Get("start_s", &c.withhold_start_s);
+    w.Get("end_s", &c.withhold_end_s);
+  }
+
+  if (Status s = p.Validate(); !s) {
+    // Name the key: the reasons start with the field name ("source.file.rate_factor: ...").
+    const std::string key = s.reason.substr(0, s.reason.find(':'));
+    const std::string why = s.reason.find(": ") == std::string::npos
+                                ? s.reason
+                                : s.reason.substr(s.reason.find(": ") + 2);
+    std::string full = key;
+    if (key == "rot_sigma_rad" || key == "trans_sigma_m" || key == "nominal_period_s")
+      full = "covariance." + key;
+    else if (key.rfind("withhold", 0) != 0 && key.rfind("source", 0) != 0 && key != "T_imu_lidar")
+      full = "chain." + key;
+    r.Fail(full, why);
+  }
+  return p;
+}
+
+LidarBridgeParams LoadLidarBridgeFile(const std::string& path, const std::string& vehicle_path) {
+  const ParamReader r = ParamReader::FromFile(path);
+  const std::string base = DirOf(path);
+  const VehicleParams vehicle =
+      LoadVehicleFile(vehicle_path.empty() ? base + "/vehicle.yaml" : vehicle_path);
+  LidarBridgeParams p = LoadLidarBridge(r, vehicle, base);
+  // The skeleton's keys (roamer/service/service.h), read here only so Finish() accepts them.
+  if (r.Has("service")) {
+    const ParamReader svc = r.Child("service");
+    int domain_id = 0;
+    double period_s = 1.0;
+    std::string text;
+    svc.GetOr("domain_id", &domain_id);
+    svc.GetOr("health_period_s", &period_s);
+    svc.GetOr("log_level", &text);
+    svc.GetOr("profiles_file", &text);
+  }
+  r.Finish();
+  return p;
+}
+
+}  // namespace roamer::config

@@ -1,0 +1,51 @@
+#pragma once
+// Parameters of the pose sources (plain data, no I/O; the sources live in roamer_lidar_io).
+#include <cstdint>
+#include <string>
+
+#include "roamer/core/status.h"
+
+namespace roamer::lidar {
+
+/// How a TUM pose-stream file is replayed.
+enum class ReplayMode : uint8_t {
+  kRealTime = 0,          ///< pose i released at start + (t_i − t_first) (rate 1)
+  kRate = 1,              ///< as kRealTime with the time axis divided by rate_factor
+  kAsFastAsPossible = 2,  ///< no waiting at all
+};
+const char* ToString(ReplayMode m);
+
+struct LidarFileSourceParams {
+  std::string path;                   ///< TUM file: "t x y z qx qy qz qw", absolute T_{O L}
+  ReplayMode mode = ReplayMode::kRealTime;
+  double rate_factor = 1.0;           ///< kRate: 2 = twice as fast as recorded [-]
+  double start_offset_s = 0.0;        ///< skip poses earlier than first stamp + offset [s]
+  /// The file holds scan *sample* times; a real odometry publishes each pose some time later.
+  /// In the timed modes pose i is released at (t_i − t_first + output_latency_s) / rate after
+  /// the start (the stamps are not changed) [s].
+  double output_latency_s = 0.0;
+  /// Host time [s since the Unix epoch] at which the first replayed sample time is due, so that
+  /// several replaying processes share one time line; 0 = when the first pose is read.
+  double start_at_unix_s = 0.0;
+  double quat_unit_tol = 1e-3;        ///< lines with |‖q‖ − 1| above are rejected [-]
+  Status Validate() const;
+};
+
+struct LidarUdpSourceParams {
+  std::string bind_address = "127.0.0.1";  ///< IPv4 address to listen on (loopback by default)
+  int port = 47011;                        ///< UDP port; 0 = ephemeral (tests)
+  int receive_buffer_bytes = 1 << 20;      ///< SO_RCVBUF request [bytes]
+  Status Validate() const;
+};
+
+enum class LidarSourceType : uint8_t { kTumFile = 0, kUdp = 1 };
+const char* ToString(LidarSourceType t);
+
+struct LidarSourceParams {
+  LidarSourceType type = LidarSourceType::kTumFile;
+  LidarFileSourceParams file;  ///< used if type == kTumFile
+  LidarUdpSourceParams udp;    ///< used if type == kUdp
+  Status Validate() const;
+};
+
+}  // namespace roamer::lidar
