@@ -94,6 +94,12 @@ TEST(CandumpReplay, StartOffsetSkipsTheBeginning) {
   const auto frames = ReadAll(src);
   ASSERT_EQ(frames.size(), 50u);
   EXPECT_EQ(frames.front().stamp_ns, 1'500'000'000LL);
+  // And a stretch: 0.2 s of log from +0.5 s.
+  p.duration_s = 0.2;
+  CandumpReplaySource part(p);
+  const auto stretch = ReadAll(part);
+  ASSERT_EQ(stretch.size(), 20u);
+  EXPECT_EQ(stretch.back().stamp_ns, 1'690'000'000LL);
 }
 
 TEST(CandumpReplay, PacedReplayIsNeverFasterThanTheRateFactor) {

@@ -34,6 +34,9 @@ Status CandumpReplayParams::Validate() const {
   if (!std::isfinite(start_offset_s) || start_offset_s < 0.0) {
     return Status::Error("start_offset_s must be >= 0");
   }
+  if (!std::isfinite(duration_s) || duration_s < 0.0) {
+    return Status::Error("duration_s must be >= 0 (0 = the whole log)");
+  }
   return Status::Ok();
 }
 
@@ -78,6 +81,10 @@ bool CandumpReplaySource::NextFrame() {
     last_log_ns_ = std::max(last_log_ns_, f.stamp_ns);
     if (!started_ && f.stamp_ns < first_log_ns_ + static_cast<int64_t>(p_.start_offset_s * 1e9)) {
       continue;  // before the requested start
+    }
+    if (started_ && p_.duration_s > 0.0 &&
+        f.stamp_ns >= start_log_ns_ + static_cast<int64_t>(p_.duration_s * 1e9)) {
+      break;  // the requested stretch is done
     }
     pending_ = std::move(f);
     return true;

@@ -35,6 +35,9 @@ Status ImuCanReaderParams::Validate() const {
   }
   if (Status s = xsens.Validate(); !s) return Status::Error("xsens: " + s.reason);
   if (Status s = clock.Validate(); !s) return Status::Error("clock: " + s.reason);
+  if (!(wait_for_subscribers_s >= 0.0 && wait_for_subscribers_s <= 600.0)) {
+    return Status::Error("candump: wait_for_subscribers_s must be in [0, 600]");
+  }
   if (source == "socketcan") {
     if (Status s = socketcan.Validate(); !s) return Status::Error("socketcan: " + s.reason);
   } else {
@@ -98,8 +101,10 @@ ImuCanReaderParams LoadImuCanReader(const ParamReader& r) {
   cd.Get("path", &p.candump.path);
   cd.GetOr("rate_factor", &p.candump.rate_factor);
   cd.GetOr("start_offset_s", &p.candump.start_offset_s);
+  cd.GetOr("duration_s", &p.candump.duration_s);
   cd.GetOr("restamp_to_now", &p.candump.restamp_to_now);
   cd.GetOr("stop_at_end", &p.stop_at_end);
+  cd.GetOr("wait_for_subscribers_s", &p.wait_for_subscribers_s);
 
   if (Status s = p.Validate(); !s) {
     const std::string key = p.source != "socketcan" && p.source != "candump" ? "source" : p.source;

@@ -2,7 +2,8 @@
 // CandumpReplaySource: frames from a candump log, replayed
 //   - as fast as possible (rate_factor 0), or
 //   - paced on the host's monotonic clock at rate_factor × real time (1 = real time),
-// starting at log time start_offset_s after the first frame (earlier lines are skipped).
+// starting at log time start_offset_s after the first frame (earlier lines are skipped) and, if
+// duration_s > 0, ending duration_s of log time later.
 // Frames keep their logged stamps unless restamp_to_now shifts them (by one constant, so the
 // sensor-to-host relation of the recording is preserved) to start at the host's current time.
 // Lines that do not parse are counted and reported with file name and line number; they never
@@ -22,6 +23,7 @@ struct CandumpReplayParams {
   std::string path;               ///< candump log file
   double rate_factor = 1.0;       ///< replay speed (1 real time, 2 twice as fast, 0 unpaced) [1]
   double start_offset_s = 0.0;    ///< skip the log's first seconds [s]
+  double duration_s = 0.0;        ///< replay only this much log time after the start (0: all) [s]
   bool restamp_to_now = false;    ///< shift stamps so the first replayed frame is "now"
   size_t max_reported_errors = 50;///< parse errors reported one by one (all are counted)
 
