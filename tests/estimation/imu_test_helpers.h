@@ -30,7 +30,8 @@ struct AnalyticTrajectory {
   }
   Vec3 v(double t) const {
     Vec3 v = v0;
-    for (int k = 0; k < 3; ++k) v[k] += A_mps2[k] * (std::cos(phase[k]) - std::cos(w() * t + phase[k])) / w();
+    for (int k = 0; k < 3; ++k)
+      v[k] += A_mps2[k] * (std::cos(phase[k]) - std::cos(w() * t + phase[k])) / w();
     return v;
   }
   Vec3 p(double t) const {
@@ -47,9 +48,10 @@ struct AnalyticTrajectory {
 inline ImuNoiseParams Noise() { return ImuNoiseParams{}; }
 
 // Preintegrates [t0, t0 + T] at rate_hz with measurements carrying biases (ba, bg).
-inline ImuPreintegration Preintegrate(const AnalyticTrajectory& traj, double t0, double T, double rate_hz,
-                               const Vec3& ba_true, const Vec3& bg_true, const Vec3& ba_lin,
-                               const Vec3& bg_lin, const ImuNoiseParams& noise = Noise()) {
+inline ImuPreintegration Preintegrate(const AnalyticTrajectory& traj, double t0, double T,
+                                      double rate_hz, const Vec3& ba_true, const Vec3& bg_true,
+                                      const Vec3& ba_lin, const Vec3& bg_lin,
+                                      const ImuNoiseParams& noise = Noise()) {
   ImuPreintegration pre(ba_lin, bg_lin, noise);
   const int n = static_cast<int>(std::lround(T * rate_hz));
   const double dt = T / n;

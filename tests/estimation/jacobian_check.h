@@ -12,11 +12,10 @@
 #include <ceres/gradient_checker.h>
 #include <ceres/manifold.h>
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace roamer::estimation::testing {
 
@@ -28,8 +27,8 @@ class TangentCostFunction final : public ceres::CostFunction {
       : f_(f), manifolds_(std::move(manifolds)), x0_(std::move(x0)) {
     set_num_residuals(f->num_residuals());
     for (size_t k = 0; k < x0_.size(); ++k) {
-      mutable_parameter_block_sizes()->push_back(
-          manifolds_[k] ? manifolds_[k]->TangentSize() : f->parameter_block_sizes()[k]);
+      mutable_parameter_block_sizes()->push_back(manifolds_[k] ? manifolds_[k]->TangentSize()
+                                                               : f->parameter_block_sizes()[k]);
     }
   }
 
@@ -87,8 +86,8 @@ inline bool CheckJacobians(const ceres::CostFunction& f,
   TangentCostFunction tangent(&f, manifolds, x0);
   ceres::NumericDiffOptions options;
   options.ridders_relative_initial_step_size = 1e-3;
-  ceres::GradientChecker checker(&tangent, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
-                                 options);
+  ceres::GradientChecker checker(
+      &tangent, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), options);
   std::vector<std::vector<double>> zeros;
   std::vector<const double*> zp;
   for (int size : tangent.parameter_block_sizes()) zeros.emplace_back(size, 0.0);

@@ -139,9 +139,10 @@ struct RadarScene {
     RadarFactorContext ctx;
     ctx.T_imu_radar = T_imu_radar;
     ctx.gyro_radps = traj.omega_radps + bg;
-    ctx.partial = n_samples == 0 ? ImuPartialDelta::AtNode()
-                                 : ImuPartialDelta::From(Preintegrate(traj, t_node, n_samples / 400.0,
-                                                                      400.0, ba, bg, ba_lin, bg_lin));
+    ctx.partial = n_samples == 0
+                      ? ImuPartialDelta::AtNode()
+                      : ImuPartialDelta::From(Preintegrate(traj, t_node, n_samples / 400.0, 400.0,
+                                                           ba, bg, ba_lin, bg_lin));
     if (n_samples == 0) {
       ctx.partial.ba_lin = ba_lin;
       ctx.partial.bg_lin = bg_lin;

@@ -88,8 +88,8 @@ TEST(ImuPreintegration, RemovesLinearisationBias) {
 TEST(ImuPreintegration, BiasJacobiansMatchFiniteDifferencesOfRepropagate) {
   const AnalyticTrajectory traj;
   const Vec3 b0_a(0.02, -0.01, 0.03), b0_g(0.003, -0.002, 0.001);
-  const ImuPreintegration pre = Preintegrate(traj, 0.2, 0.8, 400.0, Vec3::Zero(), Vec3::Zero(),
-                                             b0_a, b0_g);
+  const ImuPreintegration pre =
+      Preintegrate(traj, 0.2, 0.8, 400.0, Vec3::Zero(), Vec3::Zero(), b0_a, b0_g);
   const double h = 1e-5;
   for (int k = 0; k < 6; ++k) {
     Vec3 da = Vec3::Zero(), dg = Vec3::Zero();
@@ -229,7 +229,8 @@ TEST(ImuFactor, ZeroResidualAtTruth) {
   const double t0 = 0.3, T = 0.25;
   const ImuPreintegration pre = Preintegrate(traj, t0, T, 400.0, ba, bg, ba, bg);
   const ImuFactor f(&pre, kGravity);
-  const auto u = Unweighted(pre, Residual(f, StateAt(traj, t0, ba, bg), StateAt(traj, t0 + T, ba, bg)));
+  const auto u =
+      Unweighted(pre, Residual(f, StateAt(traj, t0, ba, bg), StateAt(traj, t0 + T, ba, bg)));
   // Only the Euler discretisation error remains (bounds as in MatchesAnalyticTrajectory).
   const double max_jerk = traj.A_mps2.norm() * traj.w();
   EXPECT_LT(u.segment<3>(0).norm(), 1e-10);
@@ -252,7 +253,8 @@ TEST(ImuFactor, JacobiansMatchNumericThroughManifold) {
   pm.Plus(j.pose, dpose, tmp);
   std::copy(tmp, tmp + 7, j.pose);
   i.vel[0] += 0.2;
-  const std::vector<const ceres::Manifold*> manifolds = {&pm, nullptr, nullptr, &pm, nullptr, nullptr};
+  const std::vector<const ceres::Manifold*> manifolds = {&pm, nullptr, nullptr,
+                                                         &pm, nullptr, nullptr};
   std::string log;
   double max_err = 0.0;
   EXPECT_TRUE(CheckJacobians(f, manifolds, Blocks(i, j), 1e-6, &log, &max_err)) << log;
@@ -279,7 +281,8 @@ TEST(ImuFactor, EffectOfBiases) {
   const auto ua = Unweighted(pre, Residual(f, a, sj));
   EXPECT_LT((ua.segment<3>(3) - u0.segment<3>(3) + pre.dv_dba() * dba).norm(), 1e-12);
   EXPECT_LT((ua.segment<3>(3) - u0.segment<3>(3) - dba * T).norm(), 0.1 * dba.norm() * T);
-  EXPECT_LT((ua.segment<3>(6) - u0.segment<3>(6) - 0.5 * dba * T * T).norm(), 0.1 * dba.norm() * T * T);
+  EXPECT_LT((ua.segment<3>(6) - u0.segment<3>(6) - 0.5 * dba * T * T).norm(),
+            0.1 * dba.norm() * T * T);
   EXPECT_LT((ua.segment<3>(9) - u0.segment<3>(9) + dba).norm(), 1e-12);
 
   // A gyro bias error δ at node i rotates the prediction: r_ΔR ≈ −∂ΔR/∂b_g δ ≈ δ·Δt; and the

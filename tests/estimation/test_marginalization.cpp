@@ -1,10 +1,9 @@
 // Marginalisation: the prior reproduces the information of the removed states.
-#include <gtest/gtest.h>
-
 #include <ceres/covariance.h>
 #include <ceres/loss_function.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
+#include <gtest/gtest.h>
 
 #include <array>
 #include <random>
@@ -34,7 +33,8 @@ class LinearFactor final : public ceres::CostFunction {
   }
   bool Evaluate(double const* const* x, double* r, double** J) const override {
     VectorXd res = -z_;
-    for (size_t k = 0; k < A_.size(); ++k) res += A_[k] * Eigen::Map<const VectorXd>(x[k], A_[k].cols());
+    for (size_t k = 0; k < A_.size(); ++k)
+      res += A_[k] * Eigen::Map<const VectorXd>(x[k], A_[k].cols());
     Eigen::Map<VectorXd>{r, res.size()} = res;
     if (J) {
       for (size_t k = 0; k < A_.size(); ++k) {
@@ -135,12 +135,14 @@ TEST(Marginalization, PriorEqualsDenseSchurComplement) {
     g += J.transpose() * r;
   }
   const MatrixXd Hmm_inv = H.bottomRightCorner(6, 6).inverse();
-  const MatrixXd H_schur = H.topLeftCorner(6, 6) - H.topRightCorner(6, 6) * Hmm_inv * H.bottomLeftCorner(6, 6);
+  const MatrixXd H_schur =
+      H.topLeftCorner(6, 6) - H.topRightCorner(6, 6) * Hmm_inv * H.bottomLeftCorner(6, 6);
   const VectorXd g_schur = g.head(6) - H.topRightCorner(6, 6) * Hmm_inv * g.tail(6);
 
   MarginalizationInfo info;
   for (const auto& s : lp.specs) {
-    if (lp.TouchesDropped(s)) info.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
+    if (lp.TouchesDropped(s))
+      info.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
   }
   ASSERT_TRUE(info.Marginalize());
   ASSERT_EQ(info.KeptBlocks().size(), 1u);  // only c is connected to a, b; d is not in the prior
@@ -209,7 +211,8 @@ TEST(Marginalization, LinearPriorGivesFullProblemEstimateAndCovariance) {
   LinearProblem red(11);  // same factors and starting values
   MarginalizationInfo info;
   for (const auto& s : red.specs) {
-    if (red.TouchesDropped(s)) info.AddResidualBlock(red.Make(s), nullptr, red.Blocks(s), red.DropIndices(s));
+    if (red.TouchesDropped(s))
+      info.AddResidualBlock(red.Make(s), nullptr, red.Blocks(s), red.DropIndices(s));
   }
   ASSERT_TRUE(info.Marginalize());
   ceres::Problem pr;
@@ -234,7 +237,8 @@ TEST(Marginalization, RobustLossIsAppliedAsCeresDoes) {
   const double delta = 0.5;
   ceres::Problem p;
   for (const auto& s : lp.specs) {
-    if (lp.TouchesDropped(s)) p.AddResidualBlock(lp.Make(s), new ceres::HuberLoss(delta), lp.Blocks(s));
+    if (lp.TouchesDropped(s))
+      p.AddResidualBlock(lp.Make(s), new ceres::HuberLoss(delta), lp.Blocks(s));
   }
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = {lp.c.data(), lp.a.data(), lp.b.data()};
@@ -245,13 +249,15 @@ TEST(Marginalization, RobustLossIsAppliedAsCeresDoes) {
   for (int r = 0; r < crs.num_rows; ++r)
     for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
   const MatrixXd H = J.transpose() * J;
-  const MatrixXd Hs = H.topLeftCorner(3, 3) -
-                      H.topRightCorner(3, 6) * H.bottomRightCorner(6, 6).inverse() * H.bottomLeftCorner(6, 3);
+  const MatrixXd Hs = H.topLeftCorner(3, 3) - H.topRightCorner(3, 6) *
+                                                  H.bottomRightCorner(6, 6).inverse() *
+                                                  H.bottomLeftCorner(6, 3);
 
   MarginalizationInfo info;
   for (const auto& s : lp.specs) {
     if (lp.TouchesDropped(s)) {
-      info.AddResidualBlock(lp.Make(s), new ceres::HuberLoss(delta), lp.Blocks(s), lp.DropIndices(s));
+      info.AddResidualBlock(lp.Make(s), new ceres::HuberLoss(delta), lp.Blocks(s),
+                            lp.DropIndices(s));
     }
   }
   ASSERT_TRUE(info.Marginalize());
@@ -259,7 +265,8 @@ TEST(Marginalization, RobustLossIsAppliedAsCeresDoes) {
   // ... and differs from the unrobustified prior (the loss did something).
   MarginalizationInfo plain;
   for (const auto& s : lp.specs) {
-    if (lp.TouchesDropped(s)) plain.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
+    if (lp.TouchesDropped(s))
+      plain.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
   }
   ASSERT_TRUE(plain.Marginalize());
   EXPECT_GT((plain.information() - Hs).norm(), 1e-3 * Hs.norm());
@@ -355,8 +362,9 @@ struct Chain {
     }
   }
   void AddBetween(ceres::Problem* p, int i) {
-    p->AddResidualBlock(Imu(i), nullptr, {pose[i].data(), vel[i].data(), bias[i].data(),
-                                          pose[i + 1].data(), vel[i + 1].data(), bias[i + 1].data()});
+    p->AddResidualBlock(Imu(i), nullptr,
+                        {pose[i].data(), vel[i].data(), bias[i].data(), pose[i + 1].data(),
+                         vel[i + 1].data(), bias[i + 1].data()});
     p->AddResidualBlock(Lidar(i), nullptr, pose[i].data(), pose[i + 1].data());
   }
   void BuildFull(ceres::Problem* p) {
@@ -383,13 +391,15 @@ struct Chain {
   VectorXd Stack(int first) const {
     VectorXd x(16 * (kNodes - first));
     for (int i = first; i < kNodes; ++i) {
-      x.segment(16 * (i - first), 16) << Eigen::Map<const Eigen::Matrix<double, 7, 1>>(pose[i].data()),
+      x.segment(16 * (i - first), 16)
+          << Eigen::Map<const Eigen::Matrix<double, 7, 1>>(pose[i].data()),
           Eigen::Map<const Vec3>(vel[i].data()), Eigen::Map<const Vec6>(bias[i].data());
     }
     return x;
   }
   void Perturb(int i, double scale) {
-    const double d[6] = {0.01 * scale, -0.02 * scale, 0.015 * scale, 0.005 * scale, -0.004 * scale, 0.003 * scale};
+    const double d[6] = {0.01 * scale,  -0.02 * scale,  0.015 * scale,
+                         0.005 * scale, -0.004 * scale, 0.003 * scale};
     std::array<double, 7> out;
     PoseManifold().Plus(pose[i].data(), d, out.data());
     pose[i] = out;
@@ -458,10 +468,13 @@ TEST(Marginalization, NonlinearChainPriorReproducesFullSmoother) {
   ASSERT_TRUE(off.BuildReduced(&po, &info2));
   const Solution so = SolveAndCovariance(&po, {off.pose[3].data(), off.vel[3].data()}, {6, 3});
   const Vec6 dpose = PoseMinus(off.pose[3].data(), full.pose[3].data());
-  const double dv = (Eigen::Map<const Vec3>(off.vel[3].data()) - Eigen::Map<const Vec3>(full.vel[3].data())).norm();
-  std::printf("prior linearised off-optimum: newest node |dp| %.2e m |dθ| %.2e rad |dv| %.2e m/s, "
-              "cov rel. diff %.2e\n", dpose.head<3>().norm(), dpose.tail<3>().norm(), dv,
-              (so.cov - sf.cov).norm() / sf.cov.norm());
+  const double dv =
+      (Eigen::Map<const Vec3>(off.vel[3].data()) - Eigen::Map<const Vec3>(full.vel[3].data()))
+          .norm();
+  std::printf(
+      "prior linearised off-optimum: newest node |dp| %.2e m |dθ| %.2e rad |dv| %.2e m/s, "
+      "cov rel. diff %.2e\n",
+      dpose.head<3>().norm(), dpose.tail<3>().norm(), dv, (so.cov - sf.cov).norm() / sf.cov.norm());
   EXPECT_LT(dpose.head<3>().norm(), 2e-3);
   EXPECT_LT(dpose.tail<3>().norm(), 1e-3);
   EXPECT_LT(dv, 1e-2);

@@ -7,7 +7,18 @@ namespace roamer::estimation {
 namespace {
 template <int Cols>
 using RowJ = Eigen::Matrix<double, 15, Cols, Eigen::RowMajor>;
+
+// S·J exploiting S = blockdiag(S₉ (lower triangular), diag₆) (imu_preintegration.h); 4× fewer
+// flops than the dense 15×15 product.
+template <int Cols>
+void Weight(const Mat15& S, const RowJ<Cols>& J, double* out) {
+  Eigen::Map<RowJ<Cols>> W(out);
+  W.template topRows<9>().noalias() =
+      S.topLeftCorner<9, 9>().triangularView<Eigen::Lower>() * J.template topRows<9>();
+  W.template bottomRows<6>().noalias() =
+      S.bottomRightCorner<6, 6>().diagonal().asDiagonal() * J.template bottomRows<6>();
 }
+}  // namespace
 
 bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
                          double** jacobians) const {
@@ -41,7 +52,9 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
   r.segment<3>(9) = baj - bai;
   r.segment<3>(12) = bgj - bgi;
   const Mat15& S = pre.sqrt_information();
-  Eigen::Map<Eigen::Matrix<double, 15, 1>>{residuals} = S * r;
+  Eigen::Map<Eigen::Matrix<double, 15, 1>> res(residuals);
+  res.head<9>().noalias() = S.topLeftCorner<9, 9>().triangularView<Eigen::Lower>() * r.head<9>();
+  res.tail<6>() = S.bottomRightCorner<6, 6>().diagonal().cwiseProduct(r.tail<6>());
 
   if (jacobians == nullptr) return true;
   const Mat3 Jr_inv = RightJacobianInverseSO3(r_R);
@@ -52,13 +65,13 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
     J.block<3, 3>(3, 3) = Skew(v_term);
     J.block<3, 3>(6, 0) = -RiT;
     J.block<3, 3>(6, 3) = Skew(p_term);
-    Eigen::Map<RowJ<7>>{jacobians[0]} = S * J;
+    Weight<7>(S, J, jacobians[0]);
   }
   if (jacobians[1] != nullptr) {  // vel_i
     RowJ<3> J = RowJ<3>::Zero();
     J.block<3, 3>(3, 0) = -RiT;
     J.block<3, 3>(6, 0) = -RiT * dt;
-    Eigen::Map<RowJ<3>>{jacobians[1]} = S * J;
+    Weight<3>(S, J, jacobians[1]);
   }
   if (jacobians[2] != nullptr) {  // bias_i
     RowJ<6> J = RowJ<6>::Zero();
@@ -69,23 +82,23 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
     J.block<3, 3>(6, 0) = -pre.dp_dba();
     J.block<3, 3>(6, 3) = -pre.dp_dbg();
     J.block<6, 6>(9, 0) = -Eigen::Matrix<double, 6, 6>::Identity();
-    Eigen::Map<RowJ<6>>{jacobians[2]} = S * J;
+    Weight<6>(S, J, jacobians[2]);
   }
   if (jacobians[3] != nullptr) {  // pose_j
     RowJ<7> J = RowJ<7>::Zero();
     J.block<3, 3>(0, 3) = Jr_inv;
     J.block<3, 3>(6, 0) = RiT;
-    Eigen::Map<RowJ<7>>{jacobians[3]} = S * J;
+    Weight<7>(S, J, jacobians[3]);
   }
   if (jacobians[4] != nullptr) {  // vel_j
     RowJ<3> J = RowJ<3>::Zero();
     J.block<3, 3>(3, 0) = RiT;
-    Eigen::Map<RowJ<3>>{jacobians[4]} = S * J;
+    Weight<3>(S, J, jacobians[4]);
   }
   if (jacobians[5] != nullptr) {  // bias_j
     RowJ<6> J = RowJ<6>::Zero();
     J.block<6, 6>(9, 0).setIdentity();
-    Eigen::Map<RowJ<6>>{jacobians[5]} = S * J;
+    Weight<6>(S, J, jacobians[5]);
   }
   return true;
 }

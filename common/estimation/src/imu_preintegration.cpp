@@ -1,10 +1,9 @@
 #include "roamer/estimation/imu_preintegration.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <string>
-
-#include <Eigen/Cholesky>
 
 namespace roamer::estimation {
 
@@ -99,8 +98,8 @@ void ImuPreintegration::Step(const Vec3& accel_mps2, const Vec3& gyro_radps, dou
   const double var_a = noise_.accel_noise_density * noise_.accel_noise_density / dt;
   noise_var << var_g, var_g, var_g, var_a, var_a, var_a;
   cov_ = A * cov_ * A.transpose() + B * noise_var.asDiagonal() * B.transpose();
-  cov_.block<3, 3>(6, 6) += Mat3::Identity() * (noise_.integration_noise_density *
-                                                noise_.integration_noise_density * dt);
+  cov_.block<3, 3>(6, 6) +=
+      Mat3::Identity() * (noise_.integration_noise_density * noise_.integration_noise_density * dt);
 
   // Bias Jacobians (Forster App. B), all right-hand sides at k.
   dp_dba_ += dv_dba_ * dt - 0.5 * dR_ * dt2;

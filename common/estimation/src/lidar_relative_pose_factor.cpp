@@ -1,8 +1,7 @@
 #include "roamer/estimation/lidar_relative_pose_factor.h"
 
-#include <cmath>
-
 #include <Eigen/Cholesky>
+#include <cmath>
 
 #include "roamer/estimation/pose_manifold.h"
 
@@ -90,8 +89,7 @@ bool LidarRelativePoseFactor::Evaluate(double const* const* parameters, double* 
   const Mat6 Jr_inv = RightJacobianInverseSE3(r);
   if (jacobians[0] != nullptr) {
     RowMat67 J = RowMat67::Zero();
-    J.leftCols<6>() =
-        -sqrt_info_ * Jr_inv * AdjointSE3(Tj.Inverse() * Ti) * TangentToSe3(Ti.R);
+    J.leftCols<6>() = -sqrt_info_ * Jr_inv * AdjointSE3(Tj.Inverse() * Ti) * TangentToSe3(Ti.R);
     Eigen::Map<RowMat67>{jacobians[0]} = J;
   }
   if (jacobians[1] != nullptr) {

@@ -1,11 +1,10 @@
 #include "roamer/estimation/marginalization.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <unordered_map>
-
-#include <Eigen/Eigenvalues>
 
 #include "roamer/core/lie.h"
 #include "roamer/estimation/pose_manifold.h"
@@ -92,15 +91,15 @@ Status MarginalizationInfo::Marginalize() {
         it->second.ambient = sizes[i];
         order.push_back(res.blocks[i]);
       } else if (it->second.ambient != sizes[i]) {
-        return Status::Error("residual " + std::to_string(k) + ": parameter block used with sizes " +
-                             std::to_string(it->second.ambient) + " and " +
-                             std::to_string(sizes[i]));
+        return Status::Error(
+            "residual " + std::to_string(k) + ": parameter block used with sizes " +
+            std::to_string(it->second.ambient) + " and " + std::to_string(sizes[i]));
       }
     }
     for (int d : res.drop) {
       if (d < 0 || d >= static_cast<int>(res.blocks.size())) {
-        return Status::Error("residual " + std::to_string(k) + ": drop index " +
-                             std::to_string(d) + " out of range");
+        return Status::Error("residual " + std::to_string(k) + ": drop index " + std::to_string(d) +
+                             " out of range");
       }
       info[res.blocks[d]].dropped = true;
     }

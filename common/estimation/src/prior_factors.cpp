@@ -16,8 +16,8 @@ Result<std::unique_ptr<PosePriorFactor>> PosePriorFactor::Create(const Pose3& T_
   }
   Result<Mat6> S = SqrtInformation6(covariance_p_theta);
   if (!S) return R::Error("pose prior: " + S.reason);
-  return R::Ok(std::unique_ptr<PosePriorFactor>(new PosePriorFactor(
-      {NormalizeRotation(T_world_imu_prior.R), T_world_imu_prior.p}, *S)));
+  return R::Ok(std::unique_ptr<PosePriorFactor>(
+      new PosePriorFactor({NormalizeRotation(T_world_imu_prior.R), T_world_imu_prior.p}, *S)));
 }
 
 bool PosePriorFactor::Evaluate(double const* const* parameters, double* residuals,
@@ -28,7 +28,8 @@ bool PosePriorFactor::Evaluate(double const* const* parameters, double* residual
   r.tail<3>() = LogSO3(prior_.R.transpose() * T.R);
   Eigen::Map<Vec6>{residuals} = sqrt_info_ * r;
   if (jacobians != nullptr && jacobians[0] != nullptr) {
-    Eigen::Matrix<double, 6, 7, Eigen::RowMajor> J = Eigen::Matrix<double, 6, 7, Eigen::RowMajor>::Zero();
+    Eigen::Matrix<double, 6, 7, Eigen::RowMajor> J =
+        Eigen::Matrix<double, 6, 7, Eigen::RowMajor>::Zero();
     J.leftCols<3>() = sqrt_info_.leftCols<3>();
     J.block<6, 3>(0, 3) = sqrt_info_.rightCols<3>() * RightJacobianInverseSO3(r.tail<3>());
     Eigen::Map<Eigen::Matrix<double, 6, 7, Eigen::RowMajor>>{jacobians[0]} = J;
@@ -63,10 +64,12 @@ bool VelocityBiasPriorFactor::Evaluate(double const* const* parameters, double* 
   Eigen::Map<Vec9>{residuals} = sqrt_info_ * (x - prior_);
   if (jacobians != nullptr) {
     if (jacobians[0] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, 9, 3, Eigen::RowMajor>>{jacobians[0]} = sqrt_info_.leftCols<3>();
+      Eigen::Map<Eigen::Matrix<double, 9, 3, Eigen::RowMajor>>{jacobians[0]} =
+          sqrt_info_.leftCols<3>();
     }
     if (jacobians[1] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, 9, 6, Eigen::RowMajor>>{jacobians[1]} = sqrt_info_.rightCols<6>();
+      Eigen::Map<Eigen::Matrix<double, 9, 6, Eigen::RowMajor>>{jacobians[1]} =
+          sqrt_info_.rightCols<6>();
     }
   }
   return true;

@@ -75,10 +75,10 @@ class ImuPreintegration {
   bool ShouldRepropagate(const Vec3& ba, const Vec3& bg, double ba_threshold_mps2,
                          double bg_threshold_radps) const;
 
-  double dt_s() const { return dt_s_; }           ///< integrated time [s]
-  const Mat3& dR() const { return dR_; }          ///< ΔR̃_ij at the linearisation biases
-  const Vec3& dv() const { return dv_; }          ///< Δṽ_ij [m/s] (frame i)
-  const Vec3& dp() const { return dp_; }          ///< Δp̃_ij [m] (frame i)
+  double dt_s() const { return dt_s_; }   ///< integrated time [s]
+  const Mat3& dR() const { return dR_; }  ///< ΔR̃_ij at the linearisation biases
+  const Vec3& dv() const { return dv_; }  ///< Δṽ_ij [m/s] (frame i)
+  const Vec3& dp() const { return dp_; }  ///< Δp̃_ij [m] (frame i)
   /// Covariance of [δφ, δv, δp] [rad², (m/s)², m²].
   const Mat9& covariance() const { return cov_; }
   const Mat3& dR_dbg() const { return dR_dbg_; }  ///< ∂ΔR/∂b_g (right-perturbation) [s]
@@ -99,6 +99,7 @@ class ImuPreintegration {
 
   /// Square-root information S (SᵀS = Σ⁻¹) of the 15-vector the ImuFactor weights:
   /// [δφ, δv, δp, b_a,j − b_a,i, b_g,j − b_g,i], the last two with Cov = σ²_b·Δt·I (random walk).
+  /// Structure: blockdiag(S₉ lower triangular, diagonal 6×6) — the ImuFactor relies on it.
   /// Kept up to date by Integrate/Repropagate. If dt_s() == 0 it is a large finite diagonal.
   const Mat15& sqrt_information() const { return sqrt_info_; }
 

@@ -18,9 +18,9 @@
 // ξ = M δ with M = [0 I; Rᵀ 0]. The stored Jacobians are ∂r/∂ξ · M (7th column zero).
 //
 // The paper wraps this factor in a Huber loss; the smoother passes the loss to Ceres.
-#include <memory>
-
 #include <ceres/sized_cost_function.h>
+
+#include <memory>
 
 #include "roamer/core/lie.h"
 #include "roamer/core/status.h"

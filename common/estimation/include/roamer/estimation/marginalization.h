@@ -25,13 +25,12 @@
 // also owns, never a shared loss instance). The parameter block pointers are only read, during
 // Marginalize(); MarginalizationFactor keeps no pointer into the info (it copies J*, r*, x̄), so
 // the info may be destroyed right after the factor is built.
-#include <memory>
-#include <vector>
-
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 
 #include <Eigen/Core>
+#include <memory>
+#include <vector>
 
 #include "roamer/core/status.h"
 
@@ -39,8 +38,8 @@ namespace roamer::estimation {
 
 struct MarginalizationOptions {
   /// Eigenvalues of H_mm and H* at or below max(absolute, relative · λ_max) are treated as 0.
-  double eigenvalue_threshold_absolute = 1e-8;  ///< VINS-Fusion's eps [information units]
-  double eigenvalue_threshold_relative = 1e-14; ///< against the largest eigenvalue (round-off)
+  double eigenvalue_threshold_absolute = 1e-8;   ///< VINS-Fusion's eps [information units]
+  double eigenvalue_threshold_relative = 1e-14;  ///< against the largest eigenvalue (round-off)
 };
 
 class MarginalizationInfo {
@@ -66,10 +65,10 @@ class MarginalizationInfo {
   bool marginalized() const { return marginalized_; }
 
   // The prior (valid after a successful Marginalize()).
-  const Eigen::MatrixXd& linearized_jacobian() const { return J_lin_; }   ///< J* (n × n)
-  const Eigen::VectorXd& linearized_residual() const { return r_lin_; }   ///< r* (n)
-  const Eigen::MatrixXd& information() const { return H_; }               ///< H* = J*ᵀJ*
-  const Eigen::VectorXd& gradient() const { return b_; }                  ///< b* = J*ᵀr*
+  const Eigen::MatrixXd& linearized_jacobian() const { return J_lin_; }  ///< J* (n × n)
+  const Eigen::VectorXd& linearized_residual() const { return r_lin_; }  ///< r* (n)
+  const Eigen::MatrixXd& information() const { return H_; }              ///< H* = J*ᵀJ*
+  const Eigen::VectorXd& gradient() const { return b_; }                 ///< b* = J*ᵀr*
   const std::vector<int>& kept_ambient_sizes() const { return kept_ambient_; }
   const std::vector<int>& kept_tangent_sizes() const { return kept_tangent_; }
   /// Values x̄ of the kept blocks when Marginalize() ran.

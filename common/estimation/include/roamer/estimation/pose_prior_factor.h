@@ -6,9 +6,9 @@
 //   r = S [p − p₀; Log(R₀ᵀ R)],   SᵀS = Σ⁻¹ (S = L⁻¹, Σ = LLᵀ)
 // Jacobian w.r.t. [δp; δθ]: S · blockdiag(I, J_r⁻¹(Log(R₀ᵀR))) (R Exp δθ ⇒ Log(R₀ᵀR Exp δθ) ≈
 // φ + J_r⁻¹(φ) δθ, Forster eq. 8), stored in the first 6 of 7 columns.
-#include <memory>
-
 #include <ceres/sized_cost_function.h>
+
+#include <memory>
 
 #include "roamer/core/lie.h"
 #include "roamer/core/status.h"
@@ -25,7 +25,8 @@ class PosePriorFactor final : public ceres::SizedCostFunction<6, 7> {
                 double** jacobians) const override;
 
  private:
-  PosePriorFactor(const Pose3& prior, const Mat6& sqrt_info) : prior_(prior), sqrt_info_(sqrt_info) {}
+  PosePriorFactor(const Pose3& prior, const Mat6& sqrt_info)
+      : prior_(prior), sqrt_info_(sqrt_info) {}
   Pose3 prior_;
   Mat6 sqrt_info_;
 };

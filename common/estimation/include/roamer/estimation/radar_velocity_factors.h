@@ -41,12 +41,12 @@ namespace roamer::estimation {
 
 /// Everything a radar factor needs besides the measured value, copied by value.
 struct RadarFactorContext {
-  Pose3 T_imu_radar;                    ///< radar frame in the IMU frame (R_ir, p_ir [m])
-  Vec3 gyro_radps = Vec3::Zero();       ///< raw gyro sample at the measurement time, IMU frame [rad/s]
-  ImuPartialDelta partial;              ///< node i → measurement time (AtNode() if on the node)
-  double gravity_mps2 = 9.80665;        ///< g of g_w = (0, 0, −g) [m/s²]
-  double sigma_mps = 0.1;               ///< measurement standard deviation [m/s]
-  bool add_partial_variance = false;    ///< add σ²_extra from partial.cov_rot_vel
+  Pose3 T_imu_radar;               ///< radar frame in the IMU frame (R_ir, p_ir [m])
+  Vec3 gyro_radps = Vec3::Zero();  ///< raw gyro sample at the measurement time, IMU frame [rad/s]
+  ImuPartialDelta partial;         ///< node i → measurement time (AtNode() if on the node)
+  double gravity_mps2 = 9.80665;   ///< g of g_w = (0, 0, −g) [m/s²]
+  double sigma_mps = 0.1;          ///< measurement standard deviation [m/s]
+  bool add_partial_variance = false;        ///< add σ²_extra from partial.cov_rot_vel
   Vec3 v_imu_mps_for_noise = Vec3::Zero();  ///< approx. IMU-frame velocity at t, for σ²_extra [m/s]
 };
 

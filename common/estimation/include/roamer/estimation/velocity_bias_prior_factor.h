@@ -5,9 +5,9 @@
 // Parameter blocks: vel[3] (v_world), bias[6] ([b_a; b_g]). Residual
 //   r = S [v − v₀; b − b₀] (9),   SᵀS = Σ⁻¹ (S = L⁻¹, Σ = LLᵀ),  Σ over [v; b_a; b_g]
 // Jacobians: ∂r/∂v = S[:, 0:3], ∂r/∂b = S[:, 3:9].
-#include <memory>
-
 #include <ceres/sized_cost_function.h>
+
+#include <memory>
 
 #include "roamer/core/lie.h"
 #include "roamer/core/status.h"
@@ -20,9 +20,10 @@ using Mat9x9 = Eigen::Matrix<double, 9, 9>;
 class VelocityBiasPriorFactor final : public ceres::SizedCostFunction<9, 3, 6> {
  public:
   /// covariance over [v (m/s, world); b_a (m/s², IMU); b_g (rad/s, IMU)]; fails if not SPD.
-  static Result<std::unique_ptr<VelocityBiasPriorFactor>> Create(
-      const Vec3& v_world_prior_mps, const Vec3& accel_bias_prior_mps2,
-      const Vec3& gyro_bias_prior_radps, const Mat9x9& covariance);
+  static Result<std::unique_ptr<VelocityBiasPriorFactor>> Create(const Vec3& v_world_prior_mps,
+                                                                 const Vec3& accel_bias_prior_mps2,
+                                                                 const Vec3& gyro_bias_prior_radps,
+                                                                 const Mat9x9& covariance);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
