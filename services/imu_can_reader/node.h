@@ -1,9 +1,18 @@
 #pragma once
+// ImuCanReaderNode: CAN frames (SocketCAN or a candump log) → XsensImuPipeline → "roamer/imu".
+// No decoding or timing logic lives here: it reads frames, feeds the core, publishes, counts.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roamer/can/frame_source.h"
+#include "roamer/can/xsens_imu_pipeline.h"
+#include "roamer/config/imu_can_yaml.h"
 #include "roamer/service/service.h"
+#include "roamer_msgs/ImuPubSubTypes.h"
 
 namespace roamer {
 
-/// Skeleton node: starts, reports health, stops. The service's real work replaces it.
 class ImuCanReaderNode : public service::Node {
  public:
   explicit ImuCanReaderNode(service::Context& ctx);
@@ -11,8 +20,25 @@ class ImuCanReaderNode : public service::Node {
   void UpdateHealth(int64_t now_ns) override;
 
  private:
+  void LogSourceMessages();
+
   service::Context& ctx_;
-  uint64_t spins_ = 0;
+  config::ImuCanReaderParams params_;
+  std::unique_ptr<can::CanFrameSource> source_;
+  std::unique_ptr<can::XsensImuPipeline> pipeline_;
+  std::unique_ptr<transport::Writer<msg::ImuPubSubType>> writer_;
+  std::vector<can::TimedFrame> frames_;
+  std::vector<can::ImuOutput> out_;
+  uint32_t out_seq_ = 0;
+  uint64_t write_failed_ = 0;
+  service::RateMeter frame_rate_;
+  service::RateMeter output_rate_;
+  int64_t start_ns_ = 0;
+  int64_t ended_ns_ = 0;
+  int64_t last_output_ns_ = 0;
+  bool waiting_for_readers_ = false;
+  can::ClockState logged_state_ = can::ClockState::kStarting;
+  uint64_t logged_resets_ = 0;
 };
 
 }  // namespace roamer
