@@ -1,17 +1,144 @@
 #include "node.h"
 
+#include <algorithm>
 #include <chrono>
+#include <stdexcept>
 #include <thread>
+
+#include "converter.h"
+#include "roamer/service/log.h"
+#include "roamer/transport/topics.h"
 
 namespace roamer {
 
-RadarDriverNode::RadarDriverNode(service::Context& ctx) : ctx_(ctx) {}
+namespace {
+std::string DirOf(const std::string& path) {
+  const size_t s = path.rfind('/');
+  return s == std::string::npos ? "." : path.substr(0, s);
+}
+// A finished finite source keeps the writer alive this long so reliable readers get the tail.
+constexpr int64_t kLingerAfterEndNs = 1'000'000'000;
+constexpr int kPollTimeoutMs = 20;  // Spin() must return within ~50 ms (watchdog)
 
-void RadarDriverNode::Spin() {
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ++spins_;
+const RadarRejectReason kReasons[] = {
+    RadarRejectReason::kMalformed, RadarRejectReason::kOutOfOrder,
+    RadarRejectReason::kTooFewPixels, RadarRejectReason::kNoConsensus,
+    RadarRejectReason::kNoDetections};
+}  // namespace
+
+RadarDriverNode::RadarDriverNode(service::Context& ctx) : ctx_(ctx) {
+  params_ = config::LoadRadarDriver(ctx.config(), DirOf(ctx.config_path()));
+  const RadarWaveform& wf = ctx.vehicle().radar_waveform;
+  auto src = radar_driver::OpenBeamSource(params_.source);
+  if (!src) throw std::runtime_error("radar beam source: " + src.reason);
+  source_ = std::move(*src);
+  if (auto* sim = dynamic_cast<radar_driver::SimBeamSource*>(source_.get())) {
+    const RadarWaveform& swf = sim->vehicle().radar_waveform;
+    if (swf.n_range != wf.n_range || swf.n_doppler != wf.n_doppler ||
+        swf.pixels() != wf.pixels() || swf.doppler_res_mps != wf.doppler_res_mps)
+      throw std::runtime_error("dataset waveform differs from " + ctx.vehicle_path() +
+                               "'s radar.waveform");
+  }
+  validator_ = std::make_unique<radar::BeamValidator>(wf);
+  processor_ = std::make_unique<radar::BeamProcessor>(params_.processing, wf);
+  writer_ = ctx.participant().CreateWriter<msg::RadarVelocityPubSubType>(
+      transport::kTopicRadarVelocity, transport::kRadarWriter);
+  const radar::CellRect e = processor_->envelope();
+  service::LogInfo("source: " + source_->Describe() + "; envelope range bins [" +
+                   std::to_string(e.r0) + ", " + std::to_string(e.r1) + "), Doppler bins [" +
+                   std::to_string(e.k0) + ", " + std::to_string(e.k1) + "); CA-CFAR N = " +
+                   std::to_string(params_.processing.cfar.FullReferenceCells()) + ", alpha = " +
+                   std::to_string(radar::CaCfarAlpha(params_.processing.cfar.FullReferenceCells(),
+                                                     params_.processing.cfar.pfa)));
+  for (RadarRejectReason r : kReasons) ctx_.health().Set(std::string("rejected_") + ToString(r), 0);
+  ctx_.health().Set("beams", 0);
+  ctx_.health().Set("accepted", 0);
 }
 
-void RadarDriverNode::UpdateHealth(int64_t) { ctx_.health().Set("main_loop_iterations", spins_); }
+void RadarDriverNode::Publish(const RadarVelocityMeasurement& m, float processing_ms) {
+  msg::RadarVelocity out = radar_driver::ToMsg(m, out_seq_++, processing_ms);
+  if (!writer_->Write(out)) ctx_.health().Increment("publish_failures");
+}
+
+void RadarDriverNode::Handle(RadarBeam& beam) {
+  const auto t0 = std::chrono::steady_clock::now();
+  beam_rate_.Tick();
+  ctx_.health().Increment("beams");
+  const radar::ValidationResult v = validator_->Check(beam);
+  RadarVelocityMeasurement m;
+  if (!v.ok()) {
+    m.stamp_ns = beam.stamp_ns;
+    m.seq = beam.seq;
+    m.azimuth_rad = beam.azimuth_rad;
+    m.elevation_rad = beam.elevation_rad;
+    m.reason = v.reason;
+    service::Log(service::LogLevel::kDebug, "beam rejected: " + v.detail);
+  } else {
+    m = processor_->Process(beam);
+  }
+  const float ms =
+      std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  period_ms_.push_back(ms);
+  if (m.valid) {
+    accepted_rate_.Tick();
+    ctx_.health().Increment("accepted");
+  } else {
+    ctx_.health().Increment(std::string("rejected_") + ToString(m.reason));
+  }
+  Publish(m, ms);
+}
+
+void RadarDriverNode::Spin() {
+  if (ended_) {
+    if (transport::HostNowNs() - end_ns_ > kLingerAfterEndNs) ctx_.RequestStop(0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(kPollTimeoutMs));
+    return;
+  }
+  std::string why;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(40);
+  // Drain what is due (as-fast-as-possible replays deliver many beams per Spin), but return
+  // in time for the watchdog.
+  while (std::chrono::steady_clock::now() < deadline) {
+    const radar_driver::PollResult r = source_->Poll(&beam_, kPollTimeoutMs, &why);
+    switch (r) {
+      case radar_driver::PollResult::kBeam:
+        Handle(beam_);
+        continue;
+      case radar_driver::PollResult::kDropped: {
+        // Undecodable record: no beam, so no stamp to publish under; counted as malformed.
+        validator_->CountExternal(RadarRejectReason::kMalformed);
+        ctx_.health().Increment("rejected_malformed");
+        ctx_.health().Increment("dropped_records");
+        service::LogWarn("beam record dropped: " + why);
+        continue;
+      }
+      case radar_driver::PollResult::kEnd:
+        if (params_.source.stop_at_end) {
+          service::LogInfo("source finished after " + std::to_string(ctx_.health().Get("beams")) +
+                           " beams");
+          ended_ = true;
+          end_ns_ = transport::HostNowNs();
+        } else {
+          std::this_thread::sleep_for(std::chrono::milliseconds(kPollTimeoutMs));
+        }
+        return;
+      case radar_driver::PollResult::kWait:
+        return;
+    }
+  }
+}
+
+void RadarDriverNode::UpdateHealth(int64_t now_ns) {
+  service::HealthReport& h = ctx_.health();
+  h.SetRate("beam_rate_hz", beam_rate_.Sample(now_ns));
+  h.SetRate("accepted_rate_hz", accepted_rate_.Sample(now_ns));
+  if (!period_ms_.empty()) {
+    std::vector<float> t = period_ms_;
+    std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+    h.SetRate("processing_time_p50_ms", t[t.size() / 2]);
+    h.SetRate("processing_time_max_ms", *std::max_element(period_ms_.begin(), period_ms_.end()));
+    period_ms_.clear();
+  }
+}
 
 }  // namespace roamer

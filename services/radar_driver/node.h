@@ -1,18 +1,43 @@
 #pragma once
+// Radar driver node: beams from the configured source → BeamValidator → BeamProcessor →
+// one RadarVelocity per beam (valid or not) on roamer/radar_velocity; health with the beam rate,
+// processing time (p50/max over the health period) and rejection counts per reason.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "beam_source.h"
+#include "roamer/config/radar_yaml.h"
+#include "roamer/radar/beam_processor.h"
+#include "roamer/radar/beam_validator.h"
 #include "roamer/service/service.h"
+#include "roamer_msgs/RadarVelocityPubSubTypes.h"
 
 namespace roamer {
 
-/// Skeleton node: starts, reports health, stops. The service's real work replaces it.
 class RadarDriverNode : public service::Node {
  public:
+  /// Throws (std::runtime_error / ConfigError) on a bad config or an unusable source.
   explicit RadarDriverNode(service::Context& ctx);
   void Spin() override;
   void UpdateHealth(int64_t now_ns) override;
 
  private:
+  void Handle(RadarBeam& beam);
+  void Publish(const RadarVelocityMeasurement& m, float processing_ms);
+
   service::Context& ctx_;
-  uint64_t spins_ = 0;
+  config::RadarDriverParams params_;
+  std::unique_ptr<radar_driver::BeamSource> source_;
+  std::unique_ptr<radar::BeamValidator> validator_;
+  std::unique_ptr<radar::BeamProcessor> processor_;
+  std::unique_ptr<transport::Writer<msg::RadarVelocityPubSubType>> writer_;
+  RadarBeam beam_;
+  uint32_t out_seq_ = 0;
+  service::RateMeter beam_rate_, accepted_rate_;
+  std::vector<float> period_ms_;  ///< processing times since the last heartbeat
+  bool ended_ = false;
+  int64_t end_ns_ = 0;
 };
 
 }  // namespace roamer

@@ -1,0 +1,356 @@
+#include "beam_source.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "roamer/config/scenario_yaml.h"
+#include "roamer/config/vehicle_yaml.h"
+#include "roamer/dataset/dataset.h"
+#include "roamer/dataset/writer.h"
+#include "roamer/formats/beam_file.h"
+#include "roamer/sim/drive.h"
+#include "roamer/sim/radar_beam_synthesizer.h"
+#include "roamer/sim/radar_scene.h"
+
+namespace roamer::radar_driver {
+
+namespace {
+int64_t SteadyNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+int64_t HostNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+// Sleeps up to `timeout_ms` towards a due time; true if the beam is due now.
+bool WaitUntilDue(Pacer* pacer, int64_t stamp_ns, int timeout_ms) {
+  const double ms = pacer->MsUntilDue(stamp_ns);
+  if (ms <= 0.0) return true;
+  const double wait = std::min<double>(ms, timeout_ms);
+  std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(wait * 1000.0)));
+  return pacer->MsUntilDue(stamp_ns) <= 0.0;
+}
+}  // namespace
+
+double Pacer::MsUntilDue(int64_t stamp_ns) {
+  if (rate_factor_ <= 0.0) return 0.0;
+  const auto now = std::chrono::steady_clock::now();
+  if (!started_) {
+    started_ = true;
+    first_stamp_ns_ = stamp_ns;
+    first_wall_ = now;
+    return 0.0;
+  }
+  const double due_s = static_cast<double>(stamp_ns - first_stamp_ns_) * 1e-9 / rate_factor_;
+  const double elapsed_s = std::chrono::duration<double>(now - first_wall_).count();
+  return (due_s - elapsed_s) * 1e3;
+}
+
+// ---------------------------------------------------------------------------------------------
+// File
+
+struct FileBeamSource::Impl {
+  radar::RadarSourceParams p;
+  formats::BeamFileReader reader;
+  uint64_t next = 0, end = 0;
+  Pacer pacer{1.0};
+  bool have_pending = false;
+  RadarBeam pending;
+};
+
+FileBeamSource::FileBeamSource(const radar::RadarSourceParams& p) : impl_(new Impl) {
+  impl_->p = p;
+  impl_->pacer = Pacer(p.rate_factor);
+}
+FileBeamSource::~FileBeamSource() = default;
+
+Result<std::unique_ptr<FileBeamSource>> FileBeamSource::Open(const radar::RadarSourceParams& p) {
+  std::unique_ptr<FileBeamSource> s(new FileBeamSource(p));
+  if (auto st = s->impl_->reader.Open(p.beam_file); !st)
+    return Result<std::unique_ptr<FileBeamSource>>::Error(st.reason);
+  const uint64_t n = s->impl_->reader.info().beam_count;
+  s->impl_->next = std::min(p.start_beam, n);
+  s->impl_->end = p.max_beams ? std::min(n, s->impl_->next + p.max_beams) : n;
+  return Result<std::unique_ptr<FileBeamSource>>::Ok(std::move(s));
+}
+
+PollResult FileBeamSource::Poll(RadarBeam* out, int timeout_ms, std::string* why) {
+  Impl& m = *impl_;
+  if (!m.have_pending) {
+    if (m.next >= m.end) return PollResult::kEnd;
+    const uint64_t i = m.next++;
+    if (auto st = m.reader.Read(i, &m.pending); !st) {
+      *why = st.reason;
+      return PollResult::kDropped;
+    }
+    m.have_pending = true;
+  }
+  if (!WaitUntilDue(&m.pacer, m.pending.stamp_ns, timeout_ms)) return PollResult::kWait;
+  m.have_pending = false;
+  *out = std::move(m.pending);
+  if (m.p.restamp_to_now) out->stamp_ns = HostNowNs();
+  return PollResult::kBeam;
+}
+
+std::string FileBeamSource::Describe() const {
+  return "beam_file " + impl_->p.beam_file + " (" + std::to_string(impl_->reader.info().beam_count) +
+         " beams, replaying " + std::to_string(impl_->next) + ".." + std::to_string(impl_->end) +
+         ", rate_factor " + std::to_string(impl_->p.rate_factor) + ")";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Simulation
+
+struct SimBeamSource::Impl {
+  radar::RadarSourceParams p;
+  VehicleParams vehicle;
+  std::unique_ptr<sim::Drive> drive;
+  std::unique_ptr<sim::BeamSynthesizer> synth;
+  uint64_t seed = 0, next = 0, end = 0, count = 0;
+  Pacer pacer{1.0};
+  std::string name;
+};
+
+SimBeamSource::SimBeamSource() : impl_(new Impl) {}
+SimBeamSource::~SimBeamSource() = default;
+
+Result<std::unique_ptr<SimBeamSource>> SimBeamSource::Open(const radar::RadarSourceParams& p) {
+  using R = Result<std::unique_ptr<SimBeamSource>>;
+  std::unique_ptr<SimBeamSource> s(new SimBeamSource());
+  Impl& m = *s->impl_;
+  m.p = p;
+  m.pacer = Pacer(p.rate_factor);
+  auto ds = dataset::OpenDataset(p.dataset_dir);
+  if (!ds) return R::Error(ds.reason);
+  sim::ScenarioParams scenario;
+  try {
+    scenario = config::LoadScenarioFile(ds->scenario_path());
+    m.vehicle = config::LoadVehicleFile(ds->vehicle_path());
+  } catch (const std::exception& e) {
+    return R::Error(p.dataset_dir + ": " + e.what());
+  }
+  auto drive = sim::Drive::Build(scenario, m.vehicle, ds->seed());
+  if (!drive) return R::Error(p.dataset_dir + ": drive: " + drive.reason);
+  m.drive = std::make_unique<sim::Drive>(std::move(*drive));
+  sim::RadarSimParams radar_params;
+  if (auto st = dataset::ApplyRadarSceneOverrides(scenario.radar_scene, &radar_params); !st)
+    return R::Error(p.dataset_dir + ": " + st.reason);
+  auto scene = sim::RadarScene::Read(ds->paths().radar_scene_bin);
+  if (!scene) return R::Error(scene.reason);
+  m.seed = ds->seed();
+  m.synth = std::make_unique<sim::BeamSynthesizer>(m.vehicle, radar_params, m.drive->terrain(),
+                                                   *scene, m.seed);
+  if (!m.synth->status()) return R::Error("beam synthesizer: " + m.synth->status().reason);
+  m.count = sim::BeamCount(m.vehicle.radar_sweep, m.drive->duration_s());
+  m.next = std::min(p.start_beam, m.count);
+  m.end = p.max_beams ? std::min(m.count, m.next + p.max_beams) : m.count;
+  m.name = ds->scenario_name();
+  return R::Ok(std::move(s));
+}
+
+const VehicleParams& SimBeamSource::vehicle() const { return impl_->vehicle; }
+uint64_t SimBeamSource::beam_count() const { return impl_->count; }
+
+double SimBeamSource::BeamTime(uint64_t index) const {
+  return sim::ScheduleBeam(impl_->vehicle.radar_sweep, index, impl_->drive->t0_ns()).t_s;
+}
+
+Vec3 SimBeamSource::TruthRadarVelocity(uint64_t index) const {
+  const auto sb = sim::ScheduleBeam(impl_->vehicle.radar_sweep, index, impl_->drive->t0_ns());
+  return sim::RadarMotion(impl_->drive->truth().At(sb.t_s), impl_->vehicle.T_imu_radar)
+      .v_radar_mps;
+}
+
+void SimBeamSource::SynthesizeBeam(uint64_t index, RadarBeam* out) const {
+  const auto sb = sim::ScheduleBeam(impl_->vehicle.radar_sweep, index, impl_->drive->t0_ns());
+  impl_->synth->Synthesize(impl_->drive->truth().At(sb.t_s), index, sb.azimuth_rad,
+                           sb.elevation_rad, sb.stamp_ns, out);
+  out->seq = static_cast<uint32_t>(index);
+}
+
+PollResult SimBeamSource::Poll(RadarBeam* out, int timeout_ms, std::string* why) {
+  Impl& m = *impl_;
+  if (m.next >= m.end) return PollResult::kEnd;
+  const auto sb = sim::ScheduleBeam(m.vehicle.radar_sweep, m.next, m.drive->t0_ns());
+  if (!WaitUntilDue(&m.pacer, sb.stamp_ns, timeout_ms)) return PollResult::kWait;
+  SynthesizeBeam(m.next, out);
+  ++m.next;
+  if (m.p.restamp_to_now) out->stamp_ns = HostNowNs();
+  return PollResult::kBeam;
+}
+
+std::string SimBeamSource::Describe() const {
+  return "simulation " + impl_->p.dataset_dir + " (scenario " + impl_->name + ", seed " +
+         std::to_string(impl_->seed) + ", " + std::to_string(impl_->count) + " beams, replaying " +
+         std::to_string(impl_->next) + ".." + std::to_string(impl_->end) + ", rate_factor " +
+         std::to_string(impl_->p.rate_factor) + ")";
+}
+
+// ---------------------------------------------------------------------------------------------
+// TCP
+
+struct TcpBeamSource::Impl {
+  radar::RadarSourceParams p;
+  int listen_fd = -1;
+  int client_fd = -1;
+  int port = 0;
+  std::vector<uint8_t> buf;  // bytes received and not yet consumed
+  size_t head = 0;           // consumed prefix of buf
+  bool resyncing = false;    // inside a garbage run: report it once, not per byte
+  ~Impl() {
+    if (client_fd >= 0) ::close(client_fd);
+    if (listen_fd >= 0) ::close(listen_fd);
+  }
+  size_t available() const { return buf.size() - head; }
+  void Compact() {
+    if (head > 0 && (head > (1u << 20) || head == buf.size())) {
+      buf.erase(buf.begin(), buf.begin() + static_cast<long>(head));
+      head = 0;
+    }
+  }
+  // Drops bytes until the next "BEAM" magic (or keeps the last 3 bytes that could start one).
+  void Resync() {
+    static const uint8_t kMagic[4] = {'B', 'E', 'A', 'M'};
+    size_t i = head + 1;
+    for (; i + 4 <= buf.size(); ++i)
+      if (std::memcmp(buf.data() + i, kMagic, 4) == 0) break;
+    head = std::min(i, buf.size());
+    Compact();
+  }
+};
+
+TcpBeamSource::TcpBeamSource() : impl_(new Impl) {}
+TcpBeamSource::~TcpBeamSource() = default;
+int TcpBeamSource::port() const { return impl_->port; }
+
+Result<std::unique_ptr<TcpBeamSource>> TcpBeamSource::Open(const radar::RadarSourceParams& p) {
+  using R = Result<std::unique_ptr<TcpBeamSource>>;
+  std::unique_ptr<TcpBeamSource> s(new TcpBeamSource());
+  Impl& m = *s->impl_;
+  m.p = p;
+  m.listen_fd = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (m.listen_fd < 0) return R::Error(std::string("tcp: socket: ") + std::strerror(errno));
+  const int one = 1;
+  ::setsockopt(m.listen_fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(p.tcp_port));
+  if (::inet_pton(AF_INET, p.tcp_bind_address.c_str(), &addr.sin_addr) != 1)
+    return R::Error("tcp: bad bind address '" + p.tcp_bind_address + "'");
+  if (::bind(m.listen_fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0)
+    return R::Error("tcp: bind " + p.tcp_bind_address + ":" + std::to_string(p.tcp_port) + ": " +
+                    std::strerror(errno));
+  if (::listen(m.listen_fd, 1) != 0) return R::Error(std::string("tcp: listen: ") + std::strerror(errno));
+  socklen_t len = sizeof(addr);
+  ::getsockname(m.listen_fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  m.port = ntohs(addr.sin_port);
+  return R::Ok(std::move(s));
+}
+
+PollResult TcpBeamSource::Poll(RadarBeam* out, int timeout_ms, std::string* why) {
+  Impl& m = *impl_;
+  const int64_t deadline = SteadyNowNs() + static_cast<int64_t>(timeout_ms) * 1000000;
+  for (;;) {
+    // 1. A whole record buffered? Decode it.
+    if (m.available() >= formats::kBeamRecordPrefixBytes) {
+      size_t n = 0;
+      if (auto st = formats::PeekBeamRecordBytes(m.buf.data() + m.head, &n); !st) {
+        const bool first = !m.resyncing;
+        m.resyncing = true;
+        m.Resync();
+        if (first) {
+          *why = "tcp: " + st.reason + "; resynchronising on the next 'BEAM'";
+          return PollResult::kDropped;
+        }
+        continue;
+      }
+      if (m.available() >= n) {
+        const Status st = formats::DecodeBeamRecord(m.buf.data() + m.head, n, out);
+        m.head += n;
+        m.resyncing = false;
+        m.Compact();
+        if (!st) {
+          *why = "tcp: " + st.reason;
+          return PollResult::kDropped;
+        }
+        if (m.p.restamp_to_now) out->stamp_ns = HostNowNs();
+        return PollResult::kBeam;
+      }
+    }
+    // 2. Wait for a client or for bytes.
+    const int64_t left_ms = (deadline - SteadyNowNs()) / 1000000;
+    if (left_ms <= 0) return PollResult::kWait;
+    pollfd pfd{};
+    pfd.fd = m.client_fd >= 0 ? m.client_fd : m.listen_fd;
+    pfd.events = POLLIN;
+    const int r = ::poll(&pfd, 1, static_cast<int>(left_ms));
+    if (r <= 0) return PollResult::kWait;  // timeout or EINTR: the node calls again
+    if (m.client_fd < 0) {
+      m.client_fd = ::accept4(m.listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+      m.buf.clear();
+      m.head = 0;
+      m.resyncing = false;
+      continue;
+    }
+    uint8_t tmp[1 << 16];
+    const ssize_t got = ::recv(m.client_fd, tmp, sizeof(tmp), 0);
+    if (got > 0) {
+      m.buf.insert(m.buf.end(), tmp, tmp + got);
+      continue;
+    }
+    if (got < 0 && (errno == EAGAIN || errno == EINTR)) continue;
+    // Disconnect (or error): a partial record left behind is a truncated beam.
+    ::close(m.client_fd);
+    m.client_fd = -1;
+    const size_t partial = m.resyncing ? 0 : m.available();  // garbage already reported
+    m.buf.clear();
+    m.head = 0;
+    m.resyncing = false;
+    if (partial > 0) {
+      *why = "tcp: client disconnected inside a record (" + std::to_string(partial) +
+             " bytes of a truncated beam dropped)";
+      return PollResult::kDropped;
+    }
+  }
+}
+
+std::string TcpBeamSource::Describe() const {
+  return "tcp " + impl_->p.tcp_bind_address + ":" + std::to_string(impl_->port) +
+         " (beam records, one client at a time)";
+}
+
+Result<std::unique_ptr<BeamSource>> OpenBeamSource(const radar::RadarSourceParams& p) {
+  using R = Result<std::unique_ptr<BeamSource>>;
+  switch (p.kind) {
+    case radar::BeamSourceKind::kBeamFile: {
+      auto s = FileBeamSource::Open(p);
+      if (!s) return R::Error(s.reason);
+      return R::Ok(std::move(*s));
+    }
+    case radar::BeamSourceKind::kSimulation: {
+      auto s = SimBeamSource::Open(p);
+      if (!s) return R::Error(s.reason);
+      return R::Ok(std::move(*s));
+    }
+    case radar::BeamSourceKind::kTcp: {
+      auto s = TcpBeamSource::Open(p);
+      if (!s) return R::Error(s.reason);
+      return R::Ok(std::move(*s));
+    }
+  }
+  return R::Error("unknown source kind");
+}
+
+}  // namespace roamer::radar_driver

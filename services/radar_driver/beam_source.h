@@ -1,0 +1,111 @@
+#pragma once
+// Beam sources of the radar driver, behind one interface:
+//   SimBeamSource    beams synthesised from a simulated-drive dataset (roamer_sim, roamer_dataset)
+//   FileBeamSource   a .rbeam file (roamer/formats/beam_file.h)
+//   TcpBeamSource    beam records over TCP from an adapter for a real radar (README.md)
+// Simulation and file sources are paced against the beams' own stamps: rate_factor 1 = real
+// time, 2 = twice as fast, 0 = as fast as possible. A record that cannot be decoded is dropped
+// and reported (Poll returns kDropped with the reason) so the node can count it; it never throws.
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roamer/core/radar_geometry.h"
+#include "roamer/core/status.h"
+#include "roamer/core/vehicle.h"
+#include "roamer/radar/source_params.h"
+
+namespace roamer::radar_driver {
+
+enum class PollResult {
+  kBeam,     ///< *out holds the next beam
+  kWait,     ///< nothing yet (timeout or not yet due): call again
+  kDropped,  ///< a record arrived but was malformed (why says what); counted as kMalformed
+  kEnd,      ///< a finite source is exhausted
+};
+
+class BeamSource {
+ public:
+  virtual ~BeamSource() = default;
+  /// Waits at most `timeout_ms` for the next beam.
+  virtual PollResult Poll(RadarBeam* out, int timeout_ms, std::string* why) = 0;
+  /// One line for the start-up log.
+  virtual std::string Describe() const = 0;
+};
+
+/// Paces beams against their stamps (shared by the finite sources).
+class Pacer {
+ public:
+  explicit Pacer(double rate_factor) : rate_factor_(rate_factor) {}
+  /// Milliseconds until a beam with this stamp is due (≤ 0: now).
+  double MsUntilDue(int64_t stamp_ns);
+
+ private:
+  double rate_factor_;
+  bool started_ = false;
+  int64_t first_stamp_ns_ = 0;
+  std::chrono::steady_clock::time_point first_wall_;
+};
+
+class FileBeamSource : public BeamSource {
+ public:
+  /// Opens the file; the error names the file and the problem.
+  static Result<std::unique_ptr<FileBeamSource>> Open(const radar::RadarSourceParams& p);
+  PollResult Poll(RadarBeam* out, int timeout_ms, std::string* why) override;
+  std::string Describe() const override;
+  ~FileBeamSource() override;
+
+ private:
+  FileBeamSource(const radar::RadarSourceParams& p);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class SimBeamSource : public BeamSource {
+ public:
+  /// Rebuilds the drive and the radar scene of the dataset in p.dataset_dir.
+  static Result<std::unique_ptr<SimBeamSource>> Open(const radar::RadarSourceParams& p);
+  PollResult Poll(RadarBeam* out, int timeout_ms, std::string* why) override;
+  std::string Describe() const override;
+  ~SimBeamSource() override;
+  /// The dataset's vehicle (waveform, sweep, extrinsics) — what the beams were made with.
+  const VehicleParams& vehicle() const;
+  /// Radar velocity in the radar frame at the dwell centre of beam `index` (truth, for tests).
+  Vec3 TruthRadarVelocity(uint64_t index) const;
+  /// Number of beams the drive has; the time of a beam's dwell centre since the drive start.
+  uint64_t beam_count() const;
+  double BeamTime(uint64_t index) const;
+  /// Synthesises beam `index` directly (no pacing; for tests and tools).
+  void SynthesizeBeam(uint64_t index, RadarBeam* out) const;
+
+ private:
+  SimBeamSource();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Listens on a TCP port and reads beam records (roamer/formats/beam_file.h record layout: magic
+/// "BEAM", uint32 record_bytes, …, CRC-32). One client at a time; a client that disconnects is
+/// replaced by the next. On a bad magic or implausible length the stream is resynchronised on the
+/// next "BEAM" (one kDropped per resync); a record with a bad CRC, size or NaN is dropped.
+class TcpBeamSource : public BeamSource {
+ public:
+  static Result<std::unique_ptr<TcpBeamSource>> Open(const radar::RadarSourceParams& p);
+  PollResult Poll(RadarBeam* out, int timeout_ms, std::string* why) override;
+  std::string Describe() const override;
+  ~TcpBeamSource() override;
+  /// The port actually bound (differs from the configured one when that is 0).
+  int port() const;
+
+ private:
+  TcpBeamSource();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The source the params name.
+Result<std::unique_ptr<BeamSource>> OpenBeamSource(const radar::RadarSourceParams& p);
+
+}  // namespace roamer::radar_driver

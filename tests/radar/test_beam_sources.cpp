@@ -1,0 +1,142 @@
+// Beam sources of the radar driver (no DDS): the TCP stream input with good, garbage, corrupt
+// and truncated records, and the beam-file source's order, range and pacing.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "beam_source.h"
+#include "roamer/formats/beam_file.h"
+#include "roamer/radar/synthetic_beam.h"
+
+namespace roamer::radar_driver {
+namespace {
+
+RadarWaveform Wf() {
+  RadarWaveform wf;
+  wf.n_range = 16;
+  wf.n_doppler = 32;
+  return wf;
+}
+
+RadarBeam Beam(uint32_t seq, int64_t stamp) {
+  RadarBeam b;
+  radar::SynthesizeBeam(Wf(), radar::SyntheticBeamSpec{}, 0.0, 0.0, stamp, seq, seq, &b);
+  return b;
+}
+
+void SendAll(int fd, const std::vector<uint8_t>& bytes) {
+  size_t off = 0;
+  while (off < bytes.size()) {
+    const ssize_t n = ::send(fd, bytes.data() + off, bytes.size() - off, MSG_NOSIGNAL);
+    ASSERT_GT(n, 0);
+    off += static_cast<size_t>(n);
+  }
+}
+
+TEST(TcpBeamSource, DecodesGoodRecordsAndCountsBadOnes) {
+  radar::RadarSourceParams p;
+  p.kind = radar::BeamSourceKind::kTcp;
+  p.tcp_port = 0;  // any free loopback port
+  auto src = TcpBeamSource::Open(p);
+  ASSERT_TRUE(src) << src.reason;
+  const int port = (*src)->port();
+  ASSERT_GT(port, 0);
+
+  std::thread client([port] {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)), 0);
+    std::vector<uint8_t> bytes;
+    ASSERT_TRUE(formats::EncodeBeamRecord(Beam(1, 100), &bytes));
+    for (int i = 0; i < 100; ++i) bytes.push_back(static_cast<uint8_t>(i * 7));  // garbage
+    ASSERT_TRUE(formats::EncodeBeamRecord(Beam(2, 200), &bytes));
+    std::vector<uint8_t> corrupt;
+    ASSERT_TRUE(formats::EncodeBeamRecord(Beam(3, 300), &corrupt));
+    corrupt[500] ^= 0x01;
+    bytes.insert(bytes.end(), corrupt.begin(), corrupt.end());
+    ASSERT_TRUE(formats::EncodeBeamRecord(Beam(4, 400), &bytes));
+    std::vector<uint8_t> partial;
+    ASSERT_TRUE(formats::EncodeBeamRecord(Beam(5, 500), &partial));
+    partial.resize(partial.size() / 2);
+    bytes.insert(bytes.end(), partial.begin(), partial.end());
+    // Send in odd-sized chunks so records straddle reads.
+    for (size_t off = 0; off < bytes.size(); off += 777) {
+      SendAll(fd, std::vector<uint8_t>(bytes.begin() + off,
+                                       bytes.begin() + std::min(bytes.size(), off + 777)));
+    }
+    ::close(fd);
+  });
+
+  std::vector<uint32_t> seqs;
+  std::vector<std::string> drops;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < deadline && seqs.size() + drops.size() < 6) {
+    RadarBeam b;
+    std::string why;
+    const PollResult r = (*src)->Poll(&b, 20, &why);
+    if (r == PollResult::kBeam) seqs.push_back(b.seq);
+    if (r == PollResult::kDropped) drops.push_back(why);
+  }
+  client.join();
+  EXPECT_EQ(seqs, (std::vector<uint32_t>{1, 2, 4}));
+  ASSERT_EQ(drops.size(), 3u);
+  EXPECT_NE(drops[0].find("resynchronising"), std::string::npos) << drops[0];
+  EXPECT_NE(drops[1].find("checksum"), std::string::npos) << drops[1];
+  EXPECT_NE(drops[2].find("truncated"), std::string::npos) << drops[2];
+}
+
+TEST(TcpBeamSource, RefusesABadBindAddress) {
+  radar::RadarSourceParams p;
+  p.kind = radar::BeamSourceKind::kTcp;
+  p.tcp_bind_address = "not-an-address";
+  EXPECT_FALSE(TcpBeamSource::Open(p));
+}
+
+TEST(FileBeamSource, ReplaysTheRangeInOrderThenEnds) {
+  const std::string path = std::string(ROAMER_BINARY_DIR) + "/test_beam_sources.rbeam";
+  {
+    formats::BeamFileWriter w;
+    ASSERT_TRUE(w.Open(path, Wf()));
+    for (uint32_t i = 0; i < 6; ++i) ASSERT_TRUE(w.Write(Beam(i, 1'000'000'000 + i * 10'000'000)));
+    ASSERT_TRUE(w.Close());
+  }
+  radar::RadarSourceParams p;
+  p.kind = radar::BeamSourceKind::kBeamFile;
+  p.beam_file = path;
+  p.start_beam = 1;
+  p.max_beams = 4;
+  p.rate_factor = 1.0;  // real time: 10 ms between beams
+  auto src = OpenBeamSource(p);
+  ASSERT_TRUE(src) << src.reason;
+  std::vector<uint32_t> seqs;
+  int waits = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 1000; ++i) {
+    RadarBeam b;
+    std::string why;
+    const PollResult r = (*src)->Poll(&b, 2, &why);
+    if (r == PollResult::kBeam) seqs.push_back(b.seq);
+    if (r == PollResult::kWait) ++waits;
+    if (r == PollResult::kEnd) break;
+  }
+  const double elapsed_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(seqs, (std::vector<uint32_t>{1, 2, 3, 4}));
+  EXPECT_GT(waits, 0);            // it did pace
+  EXPECT_GE(elapsed_ms, 29.0);    // 3 gaps of 10 ms at least (lower bound only)
+  p.beam_file = path + ".missing";
+  const auto missing = OpenBeamSource(p);
+  EXPECT_FALSE(missing);
+  EXPECT_NE(missing.reason.find(".missing"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace roamer::radar_driver
