@@ -10,7 +10,7 @@ smoother:
   radar_factor: radial        # forward (paper, v_fwd = -v_d/cos az) | radial (3-D, along the beam)
   node_policy: grid           # grid (node_period_s + a node per LiDAR scan) | per_imu (paper)
   node_period_s: 0.1          # grid node spacing [s]
-  min_node_gap_s: 0.02        # a LiDAR-scan node this close to a free grid node replaces it [s]
+  min_node_gap_s: 0.05        # a LiDAR-scan node this close to a free grid node replaces it [s]
   solve_period_s: 0.1         # per_imu policy: optimise this often [s]
   lag_s: 1.5                  # fixed lag; older nodes are marginalised into a prior [s]
   max_iterations: 4           # Ceres LM iterations per solve (fixed cap: deterministic)

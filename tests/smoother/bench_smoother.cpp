@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
               pct(solve_ms, 0.5), pct(solve_ms, 0.99), pct(solve_ms, 1.0), pct(cov_ms, 0.5));
   std::printf("  whole run: %.3f s wall for %.1f s of data = %.1fx real time (one core)\n", wall_s,
               duration, duration / wall_s);
-  std::printf("  accuracy (t >= 8 s): v_rmse %.4f m/s  fwd %.4f  lat %.4f  vert %.4f  pos_final %.3f m  rot_max %.3f deg\n",
-              e.v_world_rmse, e.v_fwd_rmse, e.v_lat_rmse, e.v_vert_rmse, e.pos_final, e.rot_max_deg);
+  std::printf("  accuracy (t >= 8 s): v_body_rmse %.4f m/s  fwd %.4f  lat %.4f  vert %.4f  pos_final %.3f m  rot_max %.3f deg\n",
+              e.v_body_rmse, e.v_fwd_rmse, e.v_lat_rmse, e.v_vert_rmse, e.pos_final, e.rot_max_deg);
   return 0;
 }

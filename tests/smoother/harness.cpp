@@ -6,7 +6,7 @@ namespace roamer::smoother_test {
 
 using estimation::EstimatorState;
 
-RunResult Run(estimation::FixedLagSmoother& s, const std::vector<StreamItem>& stream,
+RunResult RunStream(estimation::FixedLagSmoother& s, const std::vector<StreamItem>& stream,
               const RunOptions& opt) {
   RunResult r;
   s.SetStateCallback([&r](const EstimatorState& st) { r.states.push_back(st); });
@@ -62,7 +62,7 @@ const TruthSample& TruthAt(const SyntheticData& d, int64_t stamp_ns) {
 ErrorStats Score(const std::vector<EstimatorState>& states, const SyntheticData& d,
                  const Alignment& align, double from_s, double to_s) {
   ErrorStats e;
-  double sw = 0, sf = 0, sl = 0, sv = 0;
+  double sw = 0, sb = 0, sf = 0, sl = 0, sv = 0;
   for (const auto& s : states) {
     const double t = TimeOf(s.stamp_ns);
     if (t < from_s || t > to_s) continue;
@@ -70,14 +70,17 @@ ErrorStats Score(const std::vector<EstimatorState>& states, const SyntheticData&
     const Vec3 v_est_world = align.ApplyVec(s.v_world_mps);
     const Mat3 R_est = align.R * s.T_world_imu.R;
     const Vec3 dv = v_est_world - tr.v_world;
-    // Body-frame errors in the true body frame (what a forward/lateral speed error means).
-    const Vec3 dvb = tr.T_world_imu.R.transpose() * dv;
+    // Body-frame velocity errors (estimated body velocity vs true body velocity): what a
+    // forward/lateral speed error means, independent of the unobservable yaw drift.
+    const Vec3 dvb = s.T_world_imu.R.transpose() * s.v_world_mps - tr.T_world_imu.R.transpose() * tr.v_world;
     sw += dv.squaredNorm();
+    sb += dvb.squaredNorm();
     sf += dvb.x() * dvb.x();
     sl += dvb.y() * dvb.y();
     sv += dvb.z() * dvb.z();
     e.v_lat_max = std::max(e.v_lat_max, std::abs(dvb.y()));
     e.v_world_max = std::max(e.v_world_max, dv.norm());
+    e.v_body_max = std::max(e.v_body_max, dvb.norm());
     const double dp = (align.ApplyPoint(s.T_world_imu.p) - tr.T_world_imu.p).norm();
     e.pos_max = std::max(e.pos_max, dp);
     e.pos_final = dp;
@@ -87,6 +90,7 @@ ErrorStats Score(const std::vector<EstimatorState>& states, const SyntheticData&
   }
   if (e.samples > 0) {
     e.v_world_rmse = std::sqrt(sw / e.samples);
+    e.v_body_rmse = std::sqrt(sb / e.samples);
     e.v_fwd_rmse = std::sqrt(sf / e.samples);
     e.v_lat_rmse = std::sqrt(sl / e.samples);
     e.v_vert_rmse = std::sqrt(sv / e.samples);

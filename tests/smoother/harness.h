@@ -26,7 +26,7 @@ struct RunResult {
   std::vector<estimation::SmoothedOutput> smoothed;  ///< per solve
 };
 
-RunResult Run(estimation::FixedLagSmoother& s, const std::vector<StreamItem>& stream,
+RunResult RunStream(estimation::FixedLagSmoother& s, const std::vector<StreamItem>& stream,
               const RunOptions& opt = {});
 
 /// Yaw + translation aligning the estimator's world to the truth's (the estimator starts with
@@ -40,8 +40,10 @@ struct Alignment {
 Alignment AlignAt(const estimation::EstimatorState& first, const TruthSample& truth);
 
 struct ErrorStats {
-  double v_world_rmse = 0.0;    ///< |v_est − v_true| RMS [m/s]
-  double v_fwd_rmse = 0.0;      ///< body x [m/s]
+  double v_world_rmse = 0.0;    ///< |v_est − v_true| RMS, world (includes yaw drift) [m/s]
+  double v_body_rmse = 0.0;     ///< |R_estᵀv_est − R_trueᵀv_true| RMS, body frame [m/s]
+  double v_body_max = 0.0;      ///< max of the same [m/s]
+  double v_fwd_rmse = 0.0;      ///< body x (of the body-frame error) [m/s]
   double v_lat_rmse = 0.0;      ///< body y [m/s]
   double v_vert_rmse = 0.0;     ///< body z [m/s]
   double v_lat_max = 0.0;       ///< max |body y error| [m/s]

@@ -51,7 +51,8 @@ Vec3 AnalyticDrive::Position(double t) const {
          1.5 * std::sin(tau / 30.0) + 0.5 * std::sin(tau / 11.0));
   // Bumps scale with the path speed so there are none at rest.
   const double speed = (Tau(t + kH) - Tau(t - kH)) / (2 * kH);
-  p.z() += spec_.bump_m * std::min(speed / 2.0, 1.0) * std::sin(2.0 * M_PI * 2.5 * t);
+  // Smooth (C²) in the speed so the acceleration the IMU sees has no hidden impulse.
+  p.z() += spec_.bump_m * Smooth(speed / 2.0) * std::sin(2.0 * M_PI * 2.5 * t);
   return p;
 }
 
@@ -60,13 +61,11 @@ Mat3 AnalyticDrive::Rotation(double t) const {
   const double dx = 1.0 + 0.6 * std::cos(tau / 25.0);
   const double dy = (30.0 / 45.0) * std::cos(tau / 45.0);
   const double dz = (1.5 / 30.0) * std::cos(tau / 30.0) + (0.5 / 11.0) * std::cos(tau / 11.0);
-  const double moving = Smooth((t - spec_.rest_s) / spec_.ramp_s);
   const double speed = (Tau(t + kH) - Tau(t - kH)) / (2 * kH);
-  const double still = std::min(speed / 2.0, 1.0);
+  const double still = Smooth(speed / 2.0);
   const double yaw = std::atan2(dy, dx) + spec_.crab_rad * still * std::sin(0.5 * t);
   const double pitch = -std::atan2(dz, std::hypot(dx, dy)) + 0.01 * still * std::sin(2.1 * t);
   const double roll = 0.02 * still * std::sin(1.3 * t) + 0.003 * still * std::sin(2.0 * M_PI * 2.0 * t);
-  (void)moving;
   return FromRollPitchYaw(roll + spec_.tilt_rpy_rad.x(), pitch + spec_.tilt_rpy_rad.y(),
                           yaw + spec_.tilt_rpy_rad.z());
 }
@@ -88,7 +87,7 @@ SyntheticData Generate(const AnalyticDrive& drive, const VehicleParams& vehicle,
   SyntheticData d;
   std::mt19937 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
-  auto gauss3 = [&](double sigma) { return Vec3(n01(rng), n01(rng), n01(rng)) * sigma; };
+  auto gauss3 = [&](double sigma) -> Vec3 { return Vec3(n01(rng), n01(rng), n01(rng)) * sigma; };
   const double dt = 1.0 / vehicle.imu.rate_hz;
   const Vec3 g(0.0, 0.0, -noise.gravity_mps2);
   const int n_imu = static_cast<int>(std::floor(duration_s / dt)) + 1;

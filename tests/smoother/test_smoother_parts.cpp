@@ -84,7 +84,8 @@ TEST(StaticInitializer, SlidingSegmentInitialisesAfterMotionStops) {
     if (!e) e = init.AddImu(s);
   }
   ASSERT_TRUE(e.has_value());
-  EXPECT_GE(smoother_test::TimeOf(e->stamp_ns), 2.0);  // a full second after the motion
+  // A full second after the motion (the segment may include the last ~10 ms of it).
+  EXPECT_GE(smoother_test::TimeOf(e->stamp_ns), 1.98);
   EXPECT_NEAR(RollPitchYaw(e->R_world_imu).x(), 0.02, 1e-3);
 }
 
@@ -214,7 +215,12 @@ TEST(EstimationYaml, RoundTripOfTheShippedConfig) {
   EXPECT_DOUBLE_EQ(p.prior_gyro_bias_sigma_radps, d.prior_gyro_bias_sigma_radps);
   EXPECT_DOUBLE_EQ(p.standstill.zero_velocity_sigma_mps, d.standstill.zero_velocity_sigma_mps);
   EXPECT_DOUBLE_EQ(p.init.duration_s, d.init.duration_s);
-  EXPECT_NO_THROW(r.Finish());
+  // Every key of SmootherParams is stated in the shipped file (none fell back to a default).
+  for (const auto& [key, value] : r.Effective()) {
+    if (key.rfind("smoother.", 0) == 0) {
+      EXPECT_EQ(value.find("(default)"), std::string::npos) << key;
+    }
+  }
 }
 
 TEST(EstimationYaml, ValuesAreRead) {

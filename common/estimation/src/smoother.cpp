@@ -2,6 +2,9 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -23,8 +26,6 @@ namespace roamer::estimation {
 namespace {
 
 constexpr int64_t kNoNode = std::numeric_limits<int64_t>::min();
-
-bool FiniteMat(const Eigen::MatrixXd& m) { return m.allFinite(); }
 
 /// One node of the window. Parameter blocks live here (stable addresses: nodes are heap objects
 /// that never move), so the marginalisation prior can refer to them by pointer.
@@ -254,7 +255,7 @@ struct FixedLagSmoother::Impl {
     for (auto cand : {hi, hi == nodes.begin() ? nodes.end() : std::prev(hi)}) {
       if (cand == nodes.end()) continue;
       Node* n = cand->second.get();
-      if (std::llabs(n->t_ns - t) < gap && n->grid && n->lidar_refs == 0 &&
+      if (std::llabs(n->t_ns - t) <= gap && n->grid && n->lidar_refs == 0 &&
           n->t_ns != OldestNs() && !InMarginalPrior(n)) {
         RemoveNode(n->t_ns);
         break;
@@ -580,28 +581,52 @@ struct FixedLagSmoother::Impl {
     propagator.set_stamp(imu.back_ns());
   }
 
+  /// Marginal covariance of the newest node's pose and velocity from the window's information
+  /// H = JᵀJ at the solution: with the blocks in time order and the newest node's
+  /// [bias, pose, velocity] last, a sparse Cholesky H = L Lᵀ without reordering (the graph is a
+  /// band: IMU chain, LiDAR between neighbours, the prior on the oldest nodes, so there is little
+  /// fill) gives the Schur complement onto the last 9 tangent coordinates as L₉₉ L₉₉ᵀ, whose
+  /// inverse is the marginal covariance. Cheaper than ceres::Covariance (measured in bench).
   void ComputeNewestCovariance(ceres::Problem* problem, Node* n) {
-    ceres::Covariance::Options co;
-    co.num_threads = 1;
-    co.algorithm_type = ceres::SPARSE_QR;
-    co.apply_loss_function = true;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> pairs = {
-        {n->pose, n->pose}, {n->vel, n->vel}};
-    if (!cov.Compute(pairs, problem)) return;  // keep the previous covariance
-    double P[36], V[9];
-    if (!cov.GetCovarianceMatrixInTangentSpace({n->pose}, P) || !cov.GetCovarianceMatrix({n->vel}, V)) return;
-    const Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> Pp(P);  // [δp; δθ]
-    Mat6 rot_pos;
-    rot_pos.topLeftCorner<3, 3>() = Pp.bottomRightCorner<3, 3>();
-    rot_pos.bottomRightCorner<3, 3>() = Pp.topLeftCorner<3, 3>();
-    rot_pos.topRightCorner<3, 3>() = Pp.bottomLeftCorner<3, 3>();
-    rot_pos.bottomLeftCorner<3, 3>() = Pp.topRightCorner<3, 3>();
-    const Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Vv(V);
-    if (FiniteMat(rot_pos) && FiniteMat(Vv)) {
-      newest_pose_cov = rot_pos;
-      newest_vel_cov = Vv;
+    ceres::Problem::EvaluateOptions eo;
+    for (auto& [t, node] : nodes) {
+      if (node.get() == n) continue;
+      eo.parameter_blocks.push_back(node->pose);
+      eo.parameter_blocks.push_back(node->vel);
+      eo.parameter_blocks.push_back(node->bias);
     }
+    eo.parameter_blocks.push_back(n->bias);
+    eo.parameter_blocks.push_back(n->pose);
+    eo.parameter_blocks.push_back(n->vel);
+    eo.apply_loss_function = true;
+    eo.num_threads = 1;
+    ceres::CRSMatrix crs;
+    if (!problem->Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return;
+    Eigen::SparseMatrix<double, Eigen::RowMajor> J(crs.num_rows, crs.num_cols);
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(crs.values.size());
+    for (int r = 0; r < crs.num_rows; ++r) {
+      for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) trip.emplace_back(r, crs.cols[k], crs.values[k]);
+    }
+    J.setFromTriplets(trip.begin(), trip.end());
+    const Eigen::SparseMatrix<double> H = (J.transpose() * J).pruned();
+    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(H);
+    if (llt.info() != Eigen::Success) return;  // keep the previous covariance
+    const int N = static_cast<int>(H.rows());
+    const Eigen::MatrixXd L = Eigen::MatrixXd(Eigen::SparseMatrix<double>(llt.matrixL()).bottomRightCorner(9, 9));
+    const Eigen::Matrix<double, 9, 9> Lnn = L;
+    const Eigen::Matrix<double, 9, 9> info = Lnn * Lnn.transpose();
+    const Eigen::Matrix<double, 9, 9> cov = info.inverse();
+    (void)N;
+    if (!cov.allFinite()) return;
+    // cov over [δp; δθ; δv] → rot_pos ordering.
+    Mat6 rot_pos;
+    rot_pos.topLeftCorner<3, 3>() = cov.block<3, 3>(3, 3);
+    rot_pos.bottomRightCorner<3, 3>() = cov.block<3, 3>(0, 0);
+    rot_pos.topRightCorner<3, 3>() = cov.block<3, 3>(3, 0);
+    rot_pos.bottomLeftCorner<3, 3>() = cov.block<3, 3>(0, 3);
+    newest_pose_cov = rot_pos;
+    newest_vel_cov = cov.block<3, 3>(6, 6);
   }
 
   // ------------------------------------------------------------------ initialisation

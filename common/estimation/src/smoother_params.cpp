@@ -66,8 +66,8 @@ Status StandstillParams::Validate() const {
 
 Status SmootherParams::Validate() const {
   if (!Pos(node_period_s) || node_period_s > 1.0) return Bad("node_period_s", "must be in (0, 1]");
-  if (!(min_node_gap_s >= 0.0) || min_node_gap_s >= 0.5 * node_period_s) {
-    return Bad("min_node_gap_s", "must be in [0, node_period_s / 2)");
+  if (!(min_node_gap_s >= 0.0) || min_node_gap_s > 0.5 * node_period_s) {
+    return Bad("min_node_gap_s", "must be in [0, node_period_s / 2]");
   }
   if (!Pos(solve_period_s)) return Bad("solve_period_s", "must be > 0");
   if (!Pos(lag_s) || lag_s < 2.0 * node_period_s) return Bad("lag_s", "must be >= 2 node periods");

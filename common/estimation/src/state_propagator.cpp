@@ -15,7 +15,8 @@ void StatePropagator::Integrate(const Vec3& accel_mps2, const Vec3& gyro_radps, 
   const Vec3 w = gyro_radps - state_.gyro_bias_radps;
   const Vec3 g(0.0, 0.0, -state_.gravity_mps2);
   const Mat3& R = state_.T_world_imu.R;
-  const Vec3 a_world = R * f + g;
+  // Specific force rotated with the mid-interval attitude (second order in ω·dt).
+  const Vec3 a_world = R * ExpSO3(0.5 * dt_s * w) * f + g;
   // Error-state transition before the nominal update (uses R at the start of the interval).
   Mat9 F = Mat9::Identity();
   const Vec3 dtheta = w * dt_s;

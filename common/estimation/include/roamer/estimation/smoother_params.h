@@ -49,7 +49,7 @@ struct SmootherParams {
   RadarFactorType radar_factor = RadarFactorType::kRadial;
   NodePolicy node_policy = NodePolicy::kGrid;
   double node_period_s = 0.1;           ///< grid node spacing [s]
-  double min_node_gap_s = 0.02;         ///< a LiDAR node this close to a free grid node replaces it [s]
+  double min_node_gap_s = 0.05;         ///< a LiDAR node this close to a free grid node replaces it [s]
   double solve_period_s = 0.1;          ///< optimise at most this often (per-IMU policy) [s]
   double lag_s = 1.5;                   ///< fixed lag: nodes older than newest − lag are marginalised [s]
 
