@@ -1,4 +1,4 @@
-// roamer_fusion_smoother: Fusion smoother: Ceres fixed-lag smoother over IMU, LiDAR and radar -> State.
+// roamer_fusion_smoother: Ceres fixed-lag smoother over IMU, LiDAR and radar -> roamer/state.
 #include "node.h"
 #include "roamer/service/service.h"
 

@@ -1,17 +1,200 @@
 #include "node.h"
 
 #include <chrono>
-#include <thread>
+
+#include "converter.h"
+#include "roamer/config/estimation_yaml.h"
+#include "roamer/service/log.h"
+#include "roamer/transport/topics.h"
 
 namespace roamer {
 
-FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {}
+using formats::InputEvent;
+using formats::SensorStatusEvent;
 
-void FusionSmootherNode::Spin() {
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ++spins_;
+FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
+  const auto& cfg = ctx.config();
+  const estimation::SmootherParams sp = config::LoadSmoother(cfg.Child("smoother"));
+  const config::ParamReader node = cfg.Child("node");
+  node.GetOr("record_inputs", &p_.record_inputs);
+  node.Get("use_prior_state", &p_.use_prior_state);
+  node.Get("max_prior_age_s", &p_.max_prior_age_s);
+  node.Get("follow_sensor_status", &p_.follow_sensor_status);
+  if (!(p_.max_prior_age_s > 0.0)) node.Fail("max_prior_age_s", "must be > 0");
+  if (!p_.record_inputs.empty()) {
+    if (auto s = input_log_.Open(p_.record_inputs); !s) node.Fail("record_inputs", s.reason);
+  }
+
+  smoother_ = std::make_unique<estimation::FixedLagSmoother>(sp, ctx.vehicle());
+  state_writer_ = ctx.participant().CreateWriter<msg::StatePubSubType>(transport::kTopicState, transport::kStateWriter);
+  smoothed_writer_ = ctx.participant().CreateWriter<msg::StatePubSubType>(transport::kTopicStateSmoothed,
+                                                                          transport::kStateWriter);
+  smoother_->SetStateCallback([this](const estimation::EstimatorState& s) {
+    msg::State m;
+    fusion::ToMsg(s, state_seq_++, &m);
+    if (!state_writer_->Write(m)) ++write_failures_;
+    state_out_.Tick();
+  });
+  smoother_->SetSmoothedCallback([this](const estimation::SmoothedOutput& o) {
+    msg::State m;
+    fusion::ToMsg(o.state, smoothed_seq_++, &m);
+    if (!smoothed_writer_->Write(m)) ++write_failures_;
+  });
+
+  auto& p = ctx.participant();
+  imu_reader_ = p.CreateReader<msg::ImuPubSubType>(transport::kTopicImu, transport::kImuReader,
+      [this](const msg::Imu& m, const transport::SampleMeta&) { imu_in_.Tick(); Push(fusion::FromMsg(m)); });
+  lidar_reader_ = p.CreateReader<msg::LidarOdometryPubSubType>(transport::kTopicLidarOdometry, transport::kLidarReader,
+      [this](const msg::LidarOdometry& m, const transport::SampleMeta&) {
+        lidar_in_.Tick();
+        LidarOdometryMeasurement l;
+        if (fusion::FromMsg(m, &l)) Push(l);
+        else ++dropped_bad_lidar_msg_;
+      });
+  radar_reader_ = p.CreateReader<msg::RadarVelocityPubSubType>(transport::kTopicRadarVelocity, transport::kRadarReader,
+      [this](const msg::RadarVelocity& m, const transport::SampleMeta&) { radar_in_.Tick(); Push(fusion::FromMsg(m)); });
+  if (p_.follow_sensor_status) {
+    status_reader_ = p.CreateReader<msg::SensorStatusPubSubType>(transport::kTopicSensorStatus, transport::kStatusReader,
+        [this](const msg::SensorStatus& m, const transport::SampleMeta&) { OnSensorStatus(m); });
+  }
+  if (p_.use_prior_state) {
+    backup_reader_ = p.CreateReader<msg::StatePubSubType>(transport::kTopicStateBackup, transport::kStateBackupReader,
+        [this](const msg::State& m, const transport::SampleMeta&) {
+          formats::PriorStateEvent prior;
+          if (!fusion::FromMsg(m, &prior)) {
+            std::lock_guard<std::mutex> l(mu_);
+            ++dropped_bad_prior_;
+            return;
+          }
+          Push(prior);
+        });
+  }
+  service::LogInfo(std::string("smoother: mode ") + estimation::ToString(sp.mode) +
+                   (p_.use_prior_state ? ", restart from the supervisor's state backup if one is fresh" : ""));
 }
 
-void FusionSmootherNode::UpdateHealth(int64_t) { ctx_.health().Set("main_loop_iterations", spins_); }
+FusionSmootherNode::~FusionSmootherNode() {
+  // Readers first: no callback may run into a half-destroyed node.
+  if (backup_reader_) backup_reader_->Close();
+  if (status_reader_) status_reader_->Close();
+  if (radar_reader_) radar_reader_->Close();
+  if (lidar_reader_) lidar_reader_->Close();
+  if (imu_reader_) imu_reader_->Close();
+  input_log_.Close();
+}
+
+void FusionSmootherNode::Push(InputEvent e) {
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    queue_.push_back(std::move(e));
+  }
+  cv_.notify_one();
+}
+
+void FusionSmootherNode::OnSensorStatus(const msg::SensorStatus& m) {
+  for (const auto& s : m.sensors()) {
+    const std::string name = s.sensor().to_string();
+    if (name == "lidar" && s.state() != lidar_state_) {
+      const uint8_t before = lidar_state_;
+      lidar_state_ = s.state();
+      if (before == msg::SENSOR_DEGRADED)
+        Push(SensorStatusEvent{SensorStatusEvent::Kind::kLidarDegraded, false, m.header().stamp_ns()});
+      if (s.state() == msg::SENSOR_DEGRADED)
+        Push(SensorStatusEvent{SensorStatusEvent::Kind::kLidarDegraded, true, s.since_ns()});
+      const bool available = s.state() != msg::SENSOR_DROPOUT;
+      if (before == 255 || (before == msg::SENSOR_DROPOUT) != !available)
+        Push(SensorStatusEvent{SensorStatusEvent::Kind::kLidarAvailable, available, s.since_ns()});
+    } else if (name == "radar" && s.state() != radar_state_) {
+      const uint8_t before = radar_state_;
+      radar_state_ = s.state();
+      const bool available = s.state() != msg::SENSOR_DROPOUT;
+      if (before == 255 || (before == msg::SENSOR_DROPOUT) != !available)
+        Push(SensorStatusEvent{SensorStatusEvent::Kind::kRadarAvailable, available, s.since_ns()});
+    }
+  }
+}
+
+void FusionSmootherNode::Feed(const InputEvent& e) {
+  if (const auto* prior = std::get_if<formats::PriorStateEvent>(&e)) {
+    // Held until the IMU stream runs, then used once (logged at that point for exact replay).
+    if (!prior_decided_ && !smoother_->initialised()) pending_prior_ = *prior;
+    return;
+  }
+  input_log_.Write(e);
+  if (const auto* imu = std::get_if<ImuSample>(&e)) {
+    smoother_->AddImu(*imu);
+    newest_imu_ns_ = std::max(newest_imu_ns_, imu->stamp_ns);
+    if (!prior_decided_ && pending_prior_) {
+      prior_decided_ = true;
+      const double age_s = (newest_imu_ns_ - pending_prior_->stamp_ns) * 1e-9;
+      if (smoother_->initialised()) {
+        service::LogInfo("state backup ignored: already initialised");
+      } else if (age_s > p_.max_prior_age_s || age_s < -p_.max_prior_age_s) {
+        service::LogWarn("state backup is " + std::to_string(age_s) + " s old (limit " +
+                         std::to_string(p_.max_prior_age_s) + " s): waiting for a standstill to initialise");
+      } else {
+        input_log_.Write(*pending_prior_);
+        if (smoother_->InitialiseFromState(fusion::ToEstimatorState(*pending_prior_)))
+          service::LogInfo("restarted in motion from the supervisor's state backup (age " + std::to_string(age_s) + " s)");
+        else
+          service::LogWarn("state backup rejected by the smoother: waiting for a standstill");
+      }
+      pending_prior_.reset();
+    }
+  } else if (const auto* l = std::get_if<LidarOdometryMeasurement>(&e)) {
+    smoother_->AddLidar(*l);
+  } else if (const auto* r = std::get_if<RadarVelocityMeasurement>(&e)) {
+    smoother_->AddRadar(*r);
+  } else if (const auto* a = std::get_if<SensorStatusEvent>(&e)) {
+    switch (a->kind) {
+      case SensorStatusEvent::Kind::kLidarAvailable: smoother_->SetLidarAvailable(a->value); break;
+      case SensorStatusEvent::Kind::kLidarDegraded: smoother_->SetLidarDegraded(a->value, a->stamp_ns); break;
+      case SensorStatusEvent::Kind::kRadarAvailable: smoother_->SetRadarAvailable(a->value); break;
+    }
+  }
+}
+
+void FusionSmootherNode::Spin() {
+  std::deque<InputEvent> batch;
+  {
+    std::unique_lock<std::mutex> l(mu_);
+    cv_.wait_for(l, std::chrono::milliseconds(20), [this] { return !queue_.empty(); });
+    batch.swap(queue_);
+  }
+  for (const auto& e : batch) Feed(e);
+}
+
+void FusionSmootherNode::UpdateHealth(int64_t now_ns) {
+  auto& h = ctx_.health();
+  const auto& c = smoother_->counters();
+  h.Set("imu_received", c.imu_received);
+  h.Set("imu_dropped_invalid", c.imu_dropped_invalid);
+  h.Set("imu_dropped_out_of_order", c.imu_dropped_out_of_order);
+  h.Set("imu_gaps", c.imu_gaps);
+  h.Set("lidar_received", c.lidar_received);
+  h.Set("lidar_used", c.lidar_used);
+  h.Set("lidar_late_inserted", c.lidar_late_inserted);
+  h.Set("lidar_too_old_dropped", c.lidar_too_old_dropped);
+  h.Set("lidar_withheld", c.lidar_withheld);
+  h.Set("lidar_invalid", c.lidar_invalid + dropped_bad_lidar_msg_);
+  h.Set("radar_received", c.radar_received);
+  h.Set("radar_used", c.radar_used);
+  h.Set("radar_not_valid", c.radar_not_valid);
+  h.Set("radar_too_old_dropped", c.radar_too_old_dropped);
+  h.Set("radar_invalid", c.radar_invalid);
+  h.Set("solves", c.solves);
+  h.Set("solve_failures", c.solve_failures);
+  h.Set("max_solve_us", static_cast<uint64_t>(c.max_solve_time_s * 1e6));
+  h.Set("last_solve_us", static_cast<uint64_t>(c.last_solve_time_s * 1e6));
+  h.Set("window_nodes", static_cast<uint64_t>(smoother_->window_nodes()));
+  h.Set("state_write_failures", write_failures_);
+  h.Set("prior_rejected", dropped_bad_prior_);
+  h.SetRate("imu_in_hz", imu_in_.Sample(now_ns));
+  h.SetRate("state_out_hz", state_out_.Sample(now_ns));
+  h.SetRate("lidar_in_hz", lidar_in_.Sample(now_ns));
+  h.SetRate("radar_in_hz", radar_in_.Sample(now_ns));
+  if (!smoother_->initialised()) h.SetDegraded("initialising: " + smoother_->InitialisationStatus());
+  else h.SetRunning(std::string("mode ") + estimation::ToString(smoother_->mode()));
+}
 
 }  // namespace roamer

@@ -1,18 +1,68 @@
 #pragma once
+// The fusion smoother service: subscribes Imu, LidarOdometry, RadarVelocity, SensorStatus and the
+// supervisor's state backup; feeds them to estimation::FixedLagSmoother in arrival order (the core
+// orders measurements by sample time and inserts late ones itself); publishes State at IMU rate
+// and the smoothed state after each solve. No estimation logic lives here.
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "roamer/estimation/smoother.h"
+#include "roamer/formats/input_log.h"
 #include "roamer/service/service.h"
+#include "roamer_msgs/HealthPubSubTypes.h"
+#include "roamer_msgs/ImuPubSubTypes.h"
+#include "roamer_msgs/LidarOdometryPubSubTypes.h"
+#include "roamer_msgs/RadarVelocityPubSubTypes.h"
+#include "roamer_msgs/StatePubSubTypes.h"
 
 namespace roamer {
 
-/// Skeleton node: starts, reports health, stops. The service's real work replaces it.
+struct FusionNodeParams {
+  std::string record_inputs;        ///< input log path ("" = off): exact replay offline
+  bool use_prior_state = true;      ///< restart in motion from the supervisor's state backup
+  double max_prior_age_s = 3.0;     ///< a backup older than this (vs the newest IMU sample) is ignored
+  bool follow_sensor_status = true; ///< react to the supervisor's LiDAR/radar status
+};
+
 class FusionSmootherNode : public service::Node {
  public:
   explicit FusionSmootherNode(service::Context& ctx);
+  ~FusionSmootherNode() override;
   void Spin() override;
   void UpdateHealth(int64_t now_ns) override;
 
  private:
+  void Push(formats::InputEvent e);
+  void Feed(const formats::InputEvent& e);
+  void OnSensorStatus(const msg::SensorStatus& m);
+
   service::Context& ctx_;
-  uint64_t spins_ = 0;
+  FusionNodeParams p_;
+  std::unique_ptr<estimation::FixedLagSmoother> smoother_;
+  formats::InputLogWriter input_log_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<formats::InputEvent> queue_;
+
+  // Status edges already forwarded (only changes become events).
+  uint8_t lidar_state_ = 255, radar_state_ = 255;
+  std::optional<formats::PriorStateEvent> pending_prior_;
+  bool prior_decided_ = false;
+  int64_t newest_imu_ns_ = 0;
+  uint32_t state_seq_ = 0, smoothed_seq_ = 0;
+  uint64_t dropped_bad_lidar_msg_ = 0, dropped_bad_prior_ = 0, write_failures_ = 0;
+  service::RateMeter imu_in_, state_out_, lidar_in_, radar_in_;
+
+  std::unique_ptr<transport::Writer<msg::StatePubSubType>> state_writer_, smoothed_writer_;
+  std::unique_ptr<transport::Reader<msg::ImuPubSubType>> imu_reader_;
+  std::unique_ptr<transport::Reader<msg::LidarOdometryPubSubType>> lidar_reader_;
+  std::unique_ptr<transport::Reader<msg::RadarVelocityPubSubType>> radar_reader_;
+  std::unique_ptr<transport::Reader<msg::SensorStatusPubSubType>> status_reader_;
+  std::unique_ptr<transport::Reader<msg::StatePubSubType>> backup_reader_;
 };
 
 }  // namespace roamer

@@ -1,0 +1,22 @@
+#pragma once
+// The only file of this service that sees both IDL types and core types.
+#include "roamer/core/measurements.h"
+#include "roamer/estimation/estimator_state.h"
+#include "roamer/formats/input_log.h"
+#include "roamer_msgs/Imu.h"
+#include "roamer_msgs/LidarOdometry.h"
+#include "roamer_msgs/RadarVelocity.h"
+#include "roamer_msgs/State.h"
+
+namespace roamer::fusion {
+
+ImuSample FromMsg(const msg::Imu& m);
+/// false if the quaternion is not unit (the sample is dropped and counted by the caller).
+bool FromMsg(const msg::LidarOdometry& m, LidarOdometryMeasurement* out);
+RadarVelocityMeasurement FromMsg(const msg::RadarVelocity& m);
+/// State → prior for a restart in motion; false if not finite or not a unit quaternion.
+bool FromMsg(const msg::State& m, formats::PriorStateEvent* out);
+estimation::EstimatorState ToEstimatorState(const formats::PriorStateEvent& p);
+void ToMsg(const estimation::EstimatorState& s, uint32_t seq, msg::State* out);
+
+}  // namespace roamer::fusion
