@@ -1,3 +1,4 @@
+# roamer_lidar_bridge: external LiDAR odometry poses → roamer/lidar_odometry (IMU frame).
 roamer_executable(roamer_lidar_bridge
-  SOURCES main.cpp node.cpp
-  LIBS roamer_service)
+  SOURCES main.cpp node.cpp converter.cpp
+  LIBS roamer_service roamer_lidar_io roamer_config)

@@ -1,17 +1,149 @@
 #include "node.h"
 
 #include <chrono>
+#include <stdexcept>
 #include <thread>
+
+#include "converter.h"
+#include "roamer/core/time.h"
+#include "roamer/lidar/udp_source.h"
+#include "roamer/service/log.h"
+#include "roamer/transport/topics.h"
 
 namespace roamer {
 
-LidarBridgeNode::LidarBridgeNode(service::Context& ctx) : ctx_(ctx) {}
+namespace {
+std::string DirOf(const std::string& path) {
+  const size_t s = path.rfind('/');
+  return s == std::string::npos ? "." : path.substr(0, s);
+}
+// How long a finished file replay keeps the writer alive so reliable readers get the tail.
+constexpr int64_t kLingerAfterEndNs = 1'000'000'000;
+constexpr int64_t kSettleNs = 500'000'000;
+}  // namespace
 
-void LidarBridgeNode::Spin() {
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ++spins_;
+LidarBridgeNode::LidarBridgeNode(service::Context& ctx) : ctx_(ctx) {
+  params_ = config::LoadLidarBridge(ctx.config(), ctx.vehicle(), DirOf(ctx.config_path()));
+  // Chain ids must differ across restarts of this process (README "Chains"): seed them from the
+  // host clock in milliseconds; each reset adds 1.
+  params_.chain.first_chain_id = static_cast<uint32_t>(transport::HostNowNs() / 1'000'000);
+  auto src = lidar::OpenPoseSource(params_.source);
+  if (!src) throw std::runtime_error("LiDAR pose source: " + src.reason);
+  source_ = std::move(*src);
+  chain_ = std::make_unique<lidar::LidarOdometryChain>(params_.chain);
+  writer_ = ctx.participant().CreateWriter<msg::LidarOdometryPubSubType>(
+      transport::kTopicLidarOdometry, transport::kLidarWriter);
+  start_ns_ = transport::HostNowNs();
+  waiting_for_readers_ = params_.wait_for_subscribers_s > 0.0;
+  service::LogInfo("source: " + source_->Describe() + "; covariance " +
+                   lidar::ToString(params_.chain.covariance_mode) +
+                   (params_.chain.withhold_enabled
+                        ? "; withholding factors " + std::to_string(params_.chain.withhold_start_s) +
+                              "-" + std::to_string(params_.chain.withhold_end_s) +
+                              " s after the first pose"
+                        : "") +
+                   "; first chain id " + std::to_string(params_.chain.first_chain_id));
 }
 
-void LidarBridgeNode::UpdateHealth(int64_t) { ctx_.health().Set("main_loop_iterations", spins_); }
+void LidarBridgeNode::Handle(const lidar::LidarPoseSample& pose) {
+  const lidar::ChainStep st = chain_->Push(pose);
+  if (st.rejected != lidar::PoseRejectReason::kNone) {
+    service::Log(service::LogLevel::kDebug,
+                 std::string("pose rejected: ") + lidar::ToString(st.rejected));
+  }
+  if (st.chain_started && *st.chain_started != lidar::ChainStartReason::kFirstPose) {
+    service::LogInfo(std::string("new chain ") + std::to_string(chain_->chain_id()) + ": " +
+                     lidar::ToString(*st.chain_started));
+  }
+  if (!st.factor) return;
+  msg::LidarOdometry m = lidar_bridge::ToMsg(*st.factor, out_seq_++);
+  if (writer_->Write(m)) {
+    output_rate_.Tick();
+  } else {
+    ++write_failed_;
+  }
+}
+
+void LidarBridgeNode::Spin() {
+  const int64_t now = transport::HostNowNs();
+  if (waiting_for_readers_) {
+    // A replay would otherwise start before discovery and its first samples would go nowhere.
+    // The writer seeing a match does not mean the reader has matched the writer yet: settle
+    // kSettleNs after the first match (as roamer_mcap replay does), or the first samples can
+    // fall out of the KEEP_LAST history before the reader asks for them.
+    const bool matched = writer_->MatchedReaders() > 0;
+    if (matched && matched_ns_ == 0) matched_ns_ = now;
+    const bool settled = matched && now - matched_ns_ >= kSettleNs;
+    if (settled || now - start_ns_ > SecondsToNs(params_.wait_for_subscribers_s)) {
+      waiting_for_readers_ = false;
+      service::LogInfo("replay starts, " + std::to_string(writer_->MatchedReaders()) +
+                       " reader(s) matched");
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      return;
+    }
+  }
+  if (ended_ns_ != 0) {
+    if (params_.exit_at_end && now - ended_ns_ > kLingerAfterEndNs) ctx_.RequestStop(0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return;
+  }
+  // Spin must return within ~50 ms (watchdog): wait at most 20 ms for the first pose, then take
+  // whatever is due immediately, bounded in count.
+  for (int n = 0; n < 500; ++n) {
+    lidar::LidarPoseSample pose;
+    const lidar::PollStatus st = source_->Next(&pose, n == 0 ? 20 : 0);
+    if (st == lidar::PollStatus::kTimeout) break;
+    if (st == lidar::PollStatus::kEnd) {
+      ended_ns_ = transport::HostNowNs();
+      service::LogInfo("end of the pose file: " + std::to_string(source_->stats().poses) +
+                       " poses, " + std::to_string(chain_->counters().factors) + " factors");
+      break;
+    }
+    if (st == lidar::PollStatus::kError)
+      throw std::runtime_error("LiDAR pose source: " + source_->stats().last_error);
+    if (st == lidar::PollStatus::kRejected) {
+      const std::string& e = source_->stats().last_error;
+      if (e != last_logged_error_) service::LogWarn("input rejected: " + e);
+      last_logged_error_ = e;
+      continue;
+    }
+    input_rate_.Tick();
+    last_input_ns_ = transport::HostNowNs();
+    Handle(pose);
+  }
+}
+
+void LidarBridgeNode::UpdateHealth(int64_t now_ns) {
+  service::HealthReport& h = ctx_.health();
+  h.SetRate("input_hz", input_rate_.Sample(now_ns));
+  h.SetRate("output_hz", output_rate_.Sample(now_ns));
+  const lidar::ChainCounters& c = chain_->counters();
+  h.Set("poses_in", c.poses_in);
+  h.Set("factors_out", c.factors);
+  h.Set("withheld", c.withheld);
+  h.Set("resets", c.resets());
+  h.Set("chain_id", chain_->chain_id());
+  h.Set("sequence_gaps", c.sequence_gaps);
+  h.Set("covariance_fallback", c.covariance_fallback);
+  h.Set("write_failed", write_failed_);
+  h.Set("rejected_total", c.rejected_total() + source_->stats().rejected_total());
+  for (size_t r = 1; r < c.rejected.size(); ++r)
+    h.Set(std::string("rejected_") + lidar::ToString(static_cast<lidar::PoseRejectReason>(r)),
+          c.rejected[r]);
+  for (size_t r = 1; r < c.chain_starts.size(); ++r)
+    h.Set(std::string("chain_start_") + lidar::ToString(static_cast<lidar::ChainStartReason>(r)),
+          c.chain_starts[r]);
+  for (const auto& [reason, n] : source_->stats().rejected) h.Set("input_rejected_" + reason, n);
+  // Degraded when the odometry has been silent for longer than a gap the chain would break on.
+  const int64_t silent_ns = now_ns - (last_input_ns_ ? last_input_ns_ : start_ns_);
+  if (ended_ns_ != 0) {
+    h.SetRunning("replay finished");
+  } else if (silent_ns > SecondsToNs(params_.chain.max_gap_s)) {
+    h.SetDegraded("no LiDAR odometry input for " + std::to_string(NsToSeconds(silent_ns)) + " s");
+  } else {
+    h.SetRunning();
+  }
+}
 
 }  // namespace roamer

@@ -1,18 +1,42 @@
 #pragma once
+// LidarBridgeNode: pulls absolute poses from the configured source (TUM file replay or UDP),
+// runs them through the LidarOdometryChain and publishes each relative factor on
+// "roamer/lidar_odometry". No estimation logic here: conversion, counting, publishing.
+#include <memory>
+#include <string>
+
+#include "roamer/config/lidar_yaml.h"
+#include "roamer/lidar/chain.h"
+#include "roamer/lidar/pose_source.h"
 #include "roamer/service/service.h"
+#include "roamer_msgs/LidarOdometryPubSubTypes.h"
 
 namespace roamer {
 
-/// Skeleton node: starts, reports health, stops. The service's real work replaces it.
 class LidarBridgeNode : public service::Node {
  public:
+  /// Reads the config (throws ConfigError), opens the source (throws std::runtime_error).
   explicit LidarBridgeNode(service::Context& ctx);
   void Spin() override;
   void UpdateHealth(int64_t now_ns) override;
 
  private:
+  void Handle(const lidar::LidarPoseSample& pose);
+
   service::Context& ctx_;
-  uint64_t spins_ = 0;
+  config::LidarBridgeParams params_;
+  std::unique_ptr<lidar::PoseSource> source_;
+  std::unique_ptr<lidar::LidarOdometryChain> chain_;
+  std::unique_ptr<transport::Writer<msg::LidarOdometryPubSubType>> writer_;
+  service::RateMeter input_rate_, output_rate_;
+  uint32_t out_seq_ = 0;
+  uint64_t write_failed_ = 0;
+  int64_t start_ns_ = 0;
+  int64_t last_input_ns_ = 0;   // host time of the last pose from the source
+  int64_t ended_ns_ = 0;        // host time the file source ended (0 = not yet)
+  int64_t matched_ns_ = 0;      // host time a reader first matched (0 = not yet)
+  bool waiting_for_readers_ = false;
+  std::string last_logged_error_;
 };
 
 }  // namespace roamer

@@ -1,0 +1,15 @@
+#pragma once
+// The only file of the LiDAR bridge that sees both the IDL type and the core type.
+#include <cstdint>
+
+#include "roamer/core/measurements.h"
+#include "roamer_msgs/LidarOdometry.h"
+
+namespace roamer::lidar_bridge {
+
+/// Core measurement → topic sample (header: stamp = current scan time, frame "imu", `seq`).
+msg::LidarOdometry ToMsg(const LidarOdometryMeasurement& m, uint32_t seq);
+/// Topic sample → core measurement (used by subscribers and tests); the quaternion is normalised.
+LidarOdometryMeasurement FromMsg(const msg::LidarOdometry& m);
+
+}  // namespace roamer::lidar_bridge

@@ -1,0 +1,142 @@
+// GIVEN the simulated default drive (fixture dataset_default_s1) WHEN the real roamer_lidar_bridge
+// process replays its LiDAR odometry file on a private DDS domain THEN a subscriber here receives
+// one relative factor per consecutive pose pair, and each factor matches the truth's IMU motion
+// between the two scan times within the simulated odometry noise (which it could not if the
+// extrinsic conversion were wrong: the LiDAR is yawed 90°, so a wrong frame turns 1 m of forward
+// motion into 1 m of sideways error).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <numeric>
+#include <thread>
+#include <vector>
+
+#include "../../services/lidar_bridge/converter.h"
+#include "roamer/config/lidar_yaml.h"
+#include "roamer/eval/metrics.h"
+#include "roamer/formats/tum.h"
+#include "roamer/testing/child_process.h"
+#include "roamer/transport/dds.h"
+#include "roamer/transport/topics.h"
+#include "roamer_msgs/LidarOdometryPubSubTypes.h"
+
+namespace roamer {
+namespace {
+
+const std::string kDataset = std::string(ROAMER_BINARY_DIR) + "/datasets/default_s1";
+
+double Percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
+  auto lidar = formats::ReadTumFile(kDataset + "/lidar_odometry.tum");
+  auto truth = formats::ReadTumFile(kDataset + "/truth.tum");
+  ASSERT_TRUE(lidar) << lidar.reason << " (fixture dataset_default_s1 missing?)";
+  ASSERT_TRUE(truth) << truth.reason;
+  ASSERT_GT(lidar->size(), 500u);
+
+  const int domain = test::TestDomainId(62);
+  ::setenv("ROAMER_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  ::setenv("ROAMER_PROFILES", ROAMER_DEPLOY_DIR "/profiles/roamer_profiles.xml", 1);
+
+  std::mutex mu;
+  std::vector<LidarOdometryMeasurement> got;
+  transport::ParticipantOptions po;
+  po.name = "test_lidar_subscriber";
+  auto participant = transport::Participant::Create(po);
+  auto reader = participant->CreateReader<msg::LidarOdometryPubSubType>(
+      transport::kTopicLidarOdometry, transport::kLidarReader,
+      [&](const msg::LidarOdometry& m, const transport::SampleMeta&) {
+        std::lock_guard<std::mutex> l(mu);
+        got.push_back(lidar_bridge::FromMsg(m));
+      });
+
+  // ×25 of real time: the ~110 s drive takes ~5 s, still paced (not as fast as possible).
+  int exit_code = -1;
+  std::string log;
+  {
+    test::ChildProcess bridge(
+        {test::BuildPath("services/lidar_bridge/roamer_lidar_bridge"), "--config",
+         std::string(ROAMER_CONFIG_DIR) + "/lidar_bridge.yaml", "--vehicle",
+         kDataset + "/vehicle.yaml", "--set", "source.file.path=" + kDataset + "/lidar_odometry.tum",
+         "--set", "source.file.mode=rate", "--set", "source.file.rate_factor=25", "--set",
+         "bridge.wait_for_subscribers_s=15"},
+        {{"ROAMER_DOMAIN_ID", std::to_string(domain)}},
+        std::string(ROAMER_BINARY_DIR) + "/test_lidar_bridge.log");
+    exit_code = bridge.Wait(60.0);  // exits 0 by itself after the last pose (exit_at_end)
+    log = bridge.ReadLog();
+  }  // the ChildProcess destructor kills the bridge if it is still running (also on failure)
+  ASSERT_EQ(exit_code, 0) << log;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  reader->Close();
+
+  std::lock_guard<std::mutex> l(mu);
+  // One factor per consecutive pair: the simulated drive has no upstream reset.
+  EXPECT_EQ(got.size(), lidar->size() - 1) << log;
+  ASSERT_GT(got.size(), 500u);
+  for (size_t k = 1; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].stamp_prev_ns, got[k - 1].stamp_ns) << k;
+    EXPECT_EQ(got[k].chain_id, got[0].chain_id) << k;
+    EXPECT_EQ(got[k].seq, got[k - 1].seq + 1) << k;
+  }
+
+  // Truth IMU poses at both scan times (interpolated; the scans fall on IMU sample instants).
+  std::vector<formats::TumPose> at_prev, at_curr;
+  for (const auto& m : got) {
+    formats::TumPose a, b;
+    a.stamp_ns = m.stamp_prev_ns;
+    b.stamp_ns = m.stamp_ns;
+    at_prev.push_back(a);
+    at_curr.push_back(b);
+  }
+  eval::AssociationParams ap;
+  ap.method = eval::AssociationMethod::kInterpolate;
+  const eval::AssociatedPoses tp = eval::AssociatePoses(*truth, at_prev, ap);
+  const eval::AssociatedPoses tc = eval::AssociatePoses(*truth, at_curr, ap);
+  ASSERT_EQ(tp.truth.size(), got.size());
+  ASSERT_EQ(tc.truth.size(), got.size());
+
+  std::vector<double> trans_err, rot_err, step;
+  for (size_t k = 0; k < got.size(); ++k) {
+    const Pose3 T_true = tp.truth[k].pose.Inverse() * tc.truth[k].pose;
+    const Pose3 E = T_true.Inverse() * got[k].T_prev_curr;
+    trans_err.push_back(E.p.norm());
+    rot_err.push_back(LogSO3(E.R).norm());
+    step.push_back(T_true.p.norm());
+  }
+  const double rms_t = std::sqrt(
+      std::inner_product(trans_err.begin(), trans_err.end(), trans_err.begin(), 0.0) /
+      trans_err.size());
+  const double p50 = Percentile(trans_err, 0.5), p99 = Percentile(trans_err, 0.99);
+  const double rot_p50 = Percentile(rot_err, 0.5), rot_p99 = Percentile(rot_err, 0.99);
+  std::printf("factors %zu, mean step %.3f m; translation error median %.4f m, p99 %.4f m, "
+              "rms %.4f m; rotation error median %.2e rad, p99 %.2e rad\n",
+              got.size(), std::accumulate(step.begin(), step.end(), 0.0) / step.size(), p50, p99,
+              rms_t, rot_p50, rot_p99);
+  // The simulated odometry (scenario defaults): per-pose jitter σ 8 mm per axis (so ≈ 11 mm per
+  // axis on an increment, ≈ 20 mm in 3D), 0.3 % step noise, ≤ 1 % scale error on ~1 m steps,
+  // 0.4 mrad rotation jitter; rare persistent outlier jumps (σ 0.5 m) hit single increments.
+  EXPECT_LT(p50, 0.04);
+  EXPECT_LT(p99, 0.08);
+  EXPECT_LT(rot_p50, 2e-3);
+  EXPECT_LT(rot_p99, 5e-3);
+  // The configured (constant) covariance arrives rotated into the IMU frame with the adjoint.
+  const config::LidarBridgeParams cfg = config::LoadLidarBridgeFile(
+      std::string(ROAMER_CONFIG_DIR) + "/lidar_bridge.yaml", kDataset + "/vehicle.yaml");
+  Mat6 cov_l = Mat6::Zero();
+  const double vr = cfg.chain.rot_sigma_rad * cfg.chain.rot_sigma_rad;
+  const double vt = cfg.chain.trans_sigma_m * cfg.chain.trans_sigma_m;
+  cov_l.diagonal() << vr, vr, vr, vt, vt, vt;
+  const Mat6 expect = lidar::LidarOdometryChain::CovarianceToImuFrame(cfg.chain.T_imu_lidar, cov_l);
+  EXPECT_LT((got[0].covariance - expect).norm(), 1e-12 * expect.norm()) << got[0].covariance;
+  EXPECT_GT(std::abs(expect(3, 1)), 0.0);  // lever arm 0.9 m up: pitch couples into x translation
+}
+
+}  // namespace
+}  // namespace roamer
