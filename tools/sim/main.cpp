@@ -1,0 +1,118 @@
+// roamer_sim: writes the dataset folder of one simulated drive, or prints its statistics.
+//
+//   roamer_sim --scenario config/scenarios/default.yaml --vehicle config/vehicle.yaml --seed 1
+//     --out datasets/default_s1
+//   roamer_sim --scenario config/scenarios/default.yaml --vehicle config/vehicle.yaml --stats-only
+//
+// Exit code 0 on success, 1 on a bad configuration or a write error, 2 on bad arguments.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "roamer/config/scenario_yaml.h"
+#include "roamer/config/vehicle_yaml.h"
+#include "roamer/dataset/writer.h"
+#include "roamer/sim/drive.h"
+
+namespace {
+
+void Usage() {
+  std::fprintf(stderr,
+               "usage: roamer_sim --scenario FILE --vehicle FILE [--seed N] (--out DIR | --stats-only)\n");
+}
+
+void PrintStats(const roamer::sim::ScenarioParams& sc, uint64_t seed, const roamer::sim::DriveStats& s) {
+  std::printf("scenario %s, seed %llu\n", sc.name.c_str(), static_cast<unsigned long long>(seed));
+  std::printf("  distance        %.1f m\n", s.distance_m);
+  std::printf("  top speed       %.2f m/s\n", s.top_speed_mps);
+  std::printf("  duration        %.2f s\n", s.duration_s);
+  std::printf("  at rest         %.1f %% of the time (|v| < 0.05 m/s)\n", 100.0 * s.rest_share);
+  std::printf("  max lat accel   %.2f m/s^2\n", s.max_lat_accel_mps2);
+  std::printf("  rms vert accel  %.2f m/s^2\n", s.rms_vert_accel_mps2);
+  std::printf("  max |roll|      %.1f deg, max |pitch| %.1f deg\n", s.max_abs_roll_rad * 180 / M_PI,
+              s.max_abs_pitch_rad * 180 / M_PI);
+  std::printf("  height range    %.1f m (ride height %.3f .. %.3f m)\n", s.max_height_m - s.min_height_m,
+              s.ride_height_min_m, s.ride_height_max_m);
+  std::printf("  end to start    %.1f m\n", s.end_to_start_m);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario_file, vehicle_file, out_dir;
+  uint64_t seed = 1;
+  bool stats_only = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string* out) {
+      if (i + 1 >= argc) return false;
+      *out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--scenario" && value(&scenario_file)) continue;
+    if (a == "--vehicle" && value(&vehicle_file)) continue;
+    if (a == "--out" && value(&out_dir)) continue;
+    if (a == "--seed" && value(&v)) {
+      char* end = nullptr;
+      seed = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end || v[0] == '-') {
+        std::fprintf(stderr, "roamer_sim: --seed expects a non-negative integer, got '%s'\n", v.c_str());
+        return 2;
+      }
+      continue;
+    }
+    if (a == "--stats-only") {
+      stats_only = true;
+      continue;
+    }
+    if (a == "--help" || a == "-h") {
+      Usage();
+      return 0;
+    }
+    std::fprintf(stderr, "roamer_sim: unknown or incomplete argument '%s'\n", a.c_str());
+    Usage();
+    return 2;
+  }
+  if (scenario_file.empty() || vehicle_file.empty() || (out_dir.empty() && !stats_only)) {
+    Usage();
+    return 2;
+  }
+  try {
+    const roamer::sim::ScenarioParams sc = roamer::config::LoadScenarioFile(scenario_file);
+    const roamer::VehicleParams vehicle = roamer::config::LoadVehicleFile(vehicle_file);
+    if (stats_only) {
+      const auto drive = roamer::sim::Drive::Build(sc, vehicle, seed);
+      if (!drive) {
+        std::fprintf(stderr, "roamer_sim: %s\n", drive.reason.c_str());
+        return 1;
+      }
+      PrintStats(sc, seed, drive->Stats());
+      return 0;
+    }
+    roamer::dataset::DatasetWriteOptions opt;
+    opt.out_dir = out_dir;
+    opt.scenario_file = scenario_file;
+    opt.vehicle_file = vehicle_file;
+    opt.seed = seed;
+    const auto rep = roamer::dataset::WriteDataset(sc, vehicle, opt);
+    if (!rep) {
+      std::fprintf(stderr, "roamer_sim: %s\n", rep.reason.c_str());
+      return 1;
+    }
+    PrintStats(sc, seed, rep->stats);
+    std::printf("  wrote %s: %llu IMU samples (%llu CAN frames), %llu LiDAR poses (%llu outliers), "
+                "radar scene %llu static + %llu moving\n",
+                out_dir.c_str(), static_cast<unsigned long long>(rep->imu_samples),
+                static_cast<unsigned long long>(rep->can_frames), static_cast<unsigned long long>(rep->lidar_samples),
+                static_cast<unsigned long long>(rep->lidar_outliers),
+                static_cast<unsigned long long>(rep->radar_static_reflectors),
+                static_cast<unsigned long long>(rep->radar_moving_reflectors));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "roamer_sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
