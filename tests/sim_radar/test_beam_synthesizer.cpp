@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <thread>
@@ -425,6 +426,24 @@ TEST(BeamSynthesizer, GivenInvalidParamsThenStatusSaysWhyAndBeamIsEmpty) {
   syn.Synthesize(TruthState{}, 0, 0, 0, 0, &b);
   EXPECT_EQ(b.n_pixels, 0);
   EXPECT_TRUE(b.power.empty());
+}
+
+TEST(BeamSynthesizer, GivenNonFiniteStateThenEmptyBeamNotGarbage) {
+  const VehicleParams veh = test::TestVehicle();
+  const test::FlatTerrain flat;
+  const RadarScene scene = RadarScene::FromObjects({}, {}, -50, -50, 50, 50, 7);
+  const BeamSynthesizer syn(veh, RadarSimParams(), flat, scene, 1);
+  TruthState s = test::MakeState(flat, 0, 0, 1.0, 0, 0, 0, {8, 0, 0}, {0, 0, 0});
+  s.v_world_mps.x() = std::nan("");
+  RadarBeam b;
+  syn.Synthesize(s, 0, 0.0, -2.5 * kDeg, 0, &b);
+  EXPECT_EQ(b.n_pixels, 0);
+  EXPECT_TRUE(b.power.empty());
+  s.v_world_mps.x() = 8.0;
+  syn.Synthesize(s, 0, std::numeric_limits<double>::infinity(), -2.5 * kDeg, 0, &b);
+  EXPECT_TRUE(b.power.empty());
+  syn.Synthesize(s, 0, 0.0, -2.5 * kDeg, 0, &b);
+  EXPECT_EQ(b.power.size(), veh.radar_waveform.cells_per_beam());
 }
 
 TEST(BeamSchedule, GivenBeamIndexThenTimeIsIndexTimesPeriodAndAzimuthFromSweep) {

@@ -495,6 +495,7 @@ struct BeamSynthesizer::Impl {
         if (kk < 0 || kk >= c.nd) kk = ((kk % c.nd) + c.nd) % c.nd;
         const float fr = std::sqrt(R2) * c.inv_rres;
         const int r0 = static_cast<int>(fr);
+        if (r0 < 0 || r0 >= c.nr) continue;
         const float w1 = fr - r0;
         for (int pix = 0; pix < np; ++pix) {
           const float pw = P * ga[pix % c.cols] * ge[pix / c.cols];
@@ -592,7 +593,12 @@ struct BeamSynthesizer::Impl {
     out->seq = static_cast<uint32_t>(beam_index);
     out->azimuth_rad = beam_az;
     out->elevation_rad = beam_el;
-    if (!status) {
+    // A state or angle that is not finite (a bad truth sample) gives an empty beam, which every
+    // consumer rejects as malformed, instead of writing garbage or out of bounds.
+    const bool finite = st.T_world_imu.R.allFinite() && st.T_world_imu.p.allFinite() &&
+                        st.v_world_mps.allFinite() && st.omega_imu_radps.allFinite() && std::isfinite(st.t_s) &&
+                        std::isfinite(beam_az) && std::isfinite(beam_el);
+    if (!status || !finite) {
       out->n_range = out->n_doppler = out->n_pixels = 0;
       out->power.clear();
       return;

@@ -65,6 +65,7 @@ class BeamSynthesizer {
 
   /// Fills *out (resized to n_pixels × n_range × n_doppler) with the beam whose dwell centre has
   /// the IMU state `imu_state_at_dwell_centre`. Thread-safe; identical bytes for identical inputs.
+  /// A non-finite state or angle (or refused params) gives an empty beam (n_pixels = 0).
   void Synthesize(const TruthState& imu_state_at_dwell_centre, uint64_t beam_index,
                   double beam_az_rad, double beam_el_rad, int64_t stamp_ns, RadarBeam* out) const;
 
