@@ -149,6 +149,7 @@ struct FixedLagSmoother::Impl {
   std::unique_ptr<MarginalizationPrior> marg;
   std::multimap<int64_t, Pending> pending;
   int64_t next_grid_ns = kNoNode;
+  int64_t init_stamp_ns = kNoNode;  ///< first node's time (measurements before it: no state)
   int64_t last_solve_ns = kNoNode;
   bool new_node_since_solve = false;
   // Covariance of the newest node after the last solve (rot, pos, vel order).
@@ -270,6 +271,10 @@ struct FixedLagSmoother::Impl {
       ++counters.lidar_withheld;
       return;
     }
+    if (m.stamp_prev_ns < init_stamp_ns) {
+      ++counters.before_init_dropped;
+      return;
+    }
     if (m.stamp_prev_ns < OldestNs()) {
       ++counters.lidar_too_old_dropped;
       return;
@@ -307,6 +312,10 @@ struct FixedLagSmoother::Impl {
   void ProcessRadar(const RadarVelocityMeasurement& m) {
     standstill.AddRadar(m);
     if (!params.UsesRadar()) return;
+    if (m.stamp_ns < init_stamp_ns) {
+      ++counters.before_init_dropped;
+      return;
+    }
     if (m.stamp_ns < OldestNs()) {
       ++counters.radar_too_old_dropped;
       return;
@@ -322,7 +331,10 @@ struct FixedLagSmoother::Impl {
     while (!pending.empty() && pending.begin()->first <= up_to_ns) {
       Pending p = std::move(pending.begin()->second);
       pending.erase(pending.begin());
-      if (!initialised) continue;
+      if (!initialised) {
+        ++counters.before_init_dropped;
+        continue;
+      }
       if (p.is_lidar) {
         ProcessLidar(p.lidar);
       } else {
@@ -652,6 +664,7 @@ struct FixedLagSmoother::Impl {
     nodes[t] = std::move(node);
     ++counters.nodes_created;
     next_grid_ns = t + SecondsToNs(params.node_period_s);
+    init_stamp_ns = t;
     initialised = true;
     // Output covariance until the first solve.
     newest_pose_cov.setZero();

@@ -70,6 +70,7 @@ struct SmootherCounters {
   uint64_t radar_late_inserted = 0;       ///< beam older than the newest node when processed
   uint64_t radar_too_old_dropped = 0;
   uint64_t radar_invalid = 0;             ///< NaN or implausible speed
+  uint64_t before_init_dropped = 0;       ///< LiDAR/radar sampled before initialisation
   uint64_t nodes_created = 0;
   uint64_t nodes_marginalised = 0;
   uint64_t marginalisation_failures = 0;  ///< prior not formed (previous prior kept)
