@@ -4,9 +4,15 @@
 // between the two scan times within the simulated odometry noise (which it could not if the
 // extrinsic conversion were wrong: the LiDAR is yawed 90°, so a wrong frame turns 1 m of forward
 // motion into 1 m of sideways error).
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -19,6 +25,7 @@
 #include "roamer/config/lidar_yaml.h"
 #include "roamer/eval/metrics.h"
 #include "roamer/formats/tum.h"
+#include "roamer/lidar/datagram.h"
 #include "roamer/testing/child_process.h"
 #include "roamer/transport/dds.h"
 #include "roamer/transport/topics.h"
@@ -136,6 +143,90 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
   const Mat6 expect = lidar::LidarOdometryChain::CovarianceToImuFrame(cfg.chain.T_imu_lidar, cov_l);
   EXPECT_LT((got[0].covariance - expect).norm(), 1e-12 * expect.norm()) << got[0].covariance;
   EXPECT_GT(std::abs(expect(3, 1)), 0.0);  // lever arm 0.9 m up: pitch couples into x translation
+}
+
+
+// GIVEN the bridge listening for UDP datagrams on loopback WHEN a fake odometry sends a straight
+// drive, one corrupt datagram, and restarts (sequence back to 0) THEN factors arrive in the IMU
+// frame (LiDAR x is IMU y), the corrupt datagram is dropped, and no factor spans the restart.
+TEST(LidarBridgeIntegration, UdpInputThroughTheService) {
+  const int domain = test::TestDomainId(63);
+  ::setenv("ROAMER_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  ::setenv("ROAMER_PROFILES", ROAMER_DEPLOY_DIR "/profiles/roamer_profiles.xml", 1);
+  // A free port: bind an ephemeral one, note it, release it for the bridge.
+  const int probe = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  ::inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+  ASSERT_EQ(::bind(probe, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  socklen_t len = sizeof addr;
+  ::getsockname(probe, reinterpret_cast<sockaddr*>(&addr), &len);
+  const int port = ntohs(addr.sin_port);
+  ::close(probe);
+
+  std::mutex mu;
+  std::vector<LidarOdometryMeasurement> got;
+  std::atomic<int> matched{0};
+  transport::ParticipantOptions po;
+  po.name = "test_lidar_udp_subscriber";
+  auto participant = transport::Participant::Create(po);
+  transport::ReaderEvents ev;
+  ev.on_matched = [&](int32_t n) { matched = n; };
+  auto reader = participant->CreateReader<msg::LidarOdometryPubSubType>(
+      transport::kTopicLidarOdometry, transport::kLidarReader,
+      [&](const msg::LidarOdometry& m, const transport::SampleMeta&) {
+        std::lock_guard<std::mutex> l(mu);
+        got.push_back(lidar_bridge::FromMsg(m));
+      },
+      ev);
+  test::ChildProcess bridge(
+      {test::BuildPath("services/lidar_bridge/roamer_lidar_bridge"), "--config",
+       std::string(ROAMER_CONFIG_DIR) + "/lidar_bridge.yaml", "--set", "source.type=udp", "--set",
+       "source.udp.port=" + std::to_string(port)},
+      {{"ROAMER_DOMAIN_ID", std::to_string(domain)}},
+      std::string(ROAMER_BINARY_DIR) + "/test_lidar_bridge_udp.log");
+  for (int i = 0; i < 300 && matched.load() == 0 && bridge.Running(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_GT(matched.load(), 0) << bridge.ReadLog();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let discovery settle both ways
+
+  const int tx = ::socket(AF_INET, SOCK_DGRAM, 0);
+  auto send = [&](const std::vector<uint8_t>& d) {
+    ::sendto(tx, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  };
+  const int64_t t0 = transport::HostNowNs();
+  auto pose = [&](uint32_t seq, int k, double x) {
+    lidar::LidarPoseSample s;
+    s.seq = seq;
+    s.stamp_ns = t0 + int64_t{100'000'000} * k;
+    s.p_odom_lidar_m = Vec3(x, 0, 0);
+    return lidar::EncodeLidarDatagram(s);
+  };
+  for (int k = 0; k < 10; ++k) send(pose(static_cast<uint32_t>(k), k, 1.0 * k));
+  std::vector<uint8_t> bad = pose(10, 10, 10.0);
+  bad[25] ^= 0x10;
+  send(bad);
+  // The upstream restarts: sequence from 0, its origin where the vehicle now is.
+  for (int k = 0; k < 5; ++k) send(pose(static_cast<uint32_t>(k), 11 + k, 1.0 * k));
+  ::close(tx);
+  for (int i = 0; i < 100; ++i) {
+    {
+      std::lock_guard<std::mutex> l(mu);
+      if (got.size() >= 13) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(bridge.Stop(), 0) << bridge.ReadLog();
+  reader->Close();
+  std::lock_guard<std::mutex> l(mu);
+  ASSERT_EQ(got.size(), 13u) << bridge.ReadLog();
+  for (size_t k = 0; k < got.size(); ++k) {
+    // 1 m along the LiDAR x is 1 m along the IMU y (vehicle.yaml: LiDAR yawed +90°).
+    EXPECT_LT((got[k].T_prev_curr.p - Vec3(0, 1, 0)).norm(), 1e-9) << k;
+    EXPECT_EQ(got[k].chain_id, got[0].chain_id + (k < 9 ? 0u : 1u)) << k;
+  }
+  EXPECT_EQ(got[9].stamp_prev_ns, t0 + int64_t{100'000'000} * 11);  // starts after the restart
 }
 
 }  // namespace
