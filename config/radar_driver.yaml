@@ -21,7 +21,7 @@ radar:
     max_range_m: 100.0      # [m]
     min_radial_speed_mps: -20.0   # approaching: forward driving reads negative [m/s]
     max_radial_speed_mps: 5.0     # [m/s] (reversing)
-    zero_doppler_notch_bins: 0    # columns |k - n/2| < this do not vote (0 = none)
+    zero_doppler_notch_bins: 3    # columns |k - n/2| < this do not vote (0 = none): the sim has a zero-Doppler leakage ridge
     cfar_envelope_only: true      # false: CFAR on the whole map (same detections inside)
   consensus:
     min_detections_per_pixel: 3   # a pixel whose best column has fewer detections abstains

@@ -197,6 +197,7 @@ RadarProcessorParams TestParams() {
   RadarProcessorParams p;
   p.cfar.pfa = 1e-4;
   p.trim.min_range_m = 1.0;
+  p.trim.zero_doppler_notch_bins = 0;
   p.trim.max_range_m = 35.0;
   p.trim.min_radial_speed_mps = -12.0;
   p.trim.max_radial_speed_mps = 4.0;

@@ -90,8 +90,7 @@ TEST(RadarYaml, RoundTripOfEveryField) {
 TEST(RadarYaml, ShippedFileLoadsAndMatchesInClassDefaults) {
   const std::string path = std::string(ROAMER_CONFIG_DIR) + "/radar_driver.yaml";
   // The shipped file has an empty dataset_dir (set per run), which Validate refuses for the
-  // simulation source; the DSP part must load and equal the in-class defaults except where the
-  // file says otherwise on purpose (min_range_m).
+  // simulation source; the DSP part must load and equal the in-class defaults.
   const ParamReader r = ParamReader::FromFile(path);
   const radar::RadarProcessorParams p = LoadRadarProcessor(r.Child("radar"));
   const radar::RadarProcessorParams d;
@@ -101,6 +100,11 @@ TEST(RadarYaml, ShippedFileLoadsAndMatchesInClassDefaults) {
   EXPECT_EQ(p.consensus.min_votes, d.consensus.min_votes);
   EXPECT_EQ(p.consensus.pool_radius_bins, d.consensus.pool_radius_bins);
   EXPECT_EQ(p.trim.zero_doppler_notch_bins, d.trim.zero_doppler_notch_bins);
+  EXPECT_DOUBLE_EQ(p.trim.min_range_m, d.trim.min_range_m);
+  EXPECT_DOUBLE_EQ(p.trim.max_range_m, d.trim.max_range_m);
+  EXPECT_DOUBLE_EQ(p.trim.min_radial_speed_mps, d.trim.min_radial_speed_mps);
+  EXPECT_EQ(p.consensus.pixel_tie, d.consensus.pixel_tie);
+  EXPECT_EQ(p.consensus.consensus_tie, d.consensus.consensus_tie);
   EXPECT_TRUE(p.Validate());
 }
 

@@ -40,14 +40,14 @@ const char* ToString(TieRule t);
 bool ParseTieRule(const std::string& s, TieRule* out);
 
 struct TrimParams {
-  double min_range_m = 1.0;              ///< nearest range used for voting [m]
+  double min_range_m = 1.5;              ///< nearest range used for voting [m]
   double max_range_m = 100.0;            ///< farthest range used for voting [m]
   double min_radial_speed_mps = -20.0;   ///< lowest radial speed used for voting [m/s]
   double max_radial_speed_mps = 5.0;     ///< highest radial speed used for voting [m/s]
   /// Doppler columns with |k − n_doppler/2| < this do not vote (0 = no notch, 1 = the zero bin,
   /// 2 = zero ± 1 …): rejects the zero-Doppler leakage ridge, at the cost of not measuring
   /// speeds inside the notch (a standing vehicle then gives kNoDetections/kTooFewPixels).
-  int zero_doppler_notch_bins = 0;
+  int zero_doppler_notch_bins = 3;
   bool cfar_envelope_only = true;        ///< run CFAR only on the envelope (+ window margin)
   Status Validate() const;
   /// The envelope as a cell rectangle of `wf` (may be empty if it misses the map entirely).
