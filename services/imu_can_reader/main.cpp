@@ -1,9 +1,14 @@
-// roamer_imu_can_reader: IMU/CAN reader: Xsens MTi over SocketCAN or candump replay -> Imu at 400 Hz.
+// roamer_imu_can_reader: IMU/CAN reader: Xsens MTi over SocketCAN or candump replay -> Imu at 400
+// Hz.
 #include "node.h"
 #include "roamer/service/service.h"
 
 int main(int argc, char** argv) {
   return roamer::service::RunService(
-      argc, argv, {"imu_can_reader", "IMU/CAN reader: Xsens MTi over SocketCAN or candump replay -> Imu at 400 Hz"},
-      [](roamer::service::Context& ctx) { return std::make_unique<roamer::ImuCanReaderNode>(ctx); });
+      argc, argv,
+      {"imu_can_reader",
+       "IMU/CAN reader: Xsens MTi over SocketCAN or candump replay -> Imu at 400 Hz"},
+      [](roamer::service::Context& ctx) {
+        return std::make_unique<roamer::ImuCanReaderNode>(ctx);
+      });
 }

@@ -23,12 +23,15 @@ constexpr int64_t kSilentNs = 200'000'000;
 void CheckAgainstVehicle(const can::XsensCanConfig& x, const ImuNoiseSpec& imu) {
   // vehicle.yaml describes the same sensor for the simulator and the estimator's noise model: a
   // different rate or scale there means one of the two files is wrong.
-  auto differs = [](double a, double b) { return std::abs(a - b) > 1e-9 * std::max(1.0, std::abs(b)); };
+  auto differs = [](double a, double b) {
+    return std::abs(a - b) > 1e-9 * std::max(1.0, std::abs(b));
+  };
   if (differs(x.output_rate_hz, imu.rate_hz)) {
     throw std::runtime_error("xsens.output_rate_hz " + std::to_string(x.output_rate_hz) +
                              " differs from vehicle imu.rate_hz " + std::to_string(imu.rate_hz));
   }
-  if (differs(x.accel_lsb_mps2, imu.accel_lsb_mps2) || differs(x.gyro_lsb_radps, imu.gyro_lsb_radps)) {
+  if (differs(x.accel_lsb_mps2, imu.accel_lsb_mps2) ||
+      differs(x.gyro_lsb_radps, imu.gyro_lsb_radps)) {
     throw std::runtime_error("xsens accel_lsb_mps2/gyro_lsb_radps differ from vehicle imu scales");
   }
 }
@@ -56,7 +59,7 @@ ImuCanReaderNode::ImuCanReaderNode(service::Context& ctx) : ctx_(ctx) {
   }
   pipeline_ = std::make_unique<can::XsensImuPipeline>(params_.xsens, params_.clock);
   writer_ = ctx.participant().CreateWriter<msg::ImuPubSubType>(transport::kTopicImu,
-                                                              transport::kImuWriter);
+                                                               transport::kImuWriter);
   start_ns_ = transport::HostNowNs();
   service::LogInfo("source: " + source_->Describe() + "; publishing on " + transport::kTopicImu +
                    " with QoS profile " + transport::kImuWriter);
@@ -70,9 +73,11 @@ void ImuCanReaderNode::Spin() {
   const int64_t now = transport::HostNowNs();
   if (waiting_for_readers_) {
     // A replay would otherwise start before discovery and its first samples would go nowhere.
-    if (writer_->MatchedReaders() > 0 || now - start_ns_ > SecondsToNs(params_.wait_for_subscribers_s)) {
+    if (writer_->MatchedReaders() > 0 ||
+        now - start_ns_ > SecondsToNs(params_.wait_for_subscribers_s)) {
       waiting_for_readers_ = false;
-      service::LogInfo("replay starts, " + std::to_string(writer_->MatchedReaders()) + " reader(s) matched");
+      service::LogInfo("replay starts, " + std::to_string(writer_->MatchedReaders()) +
+                       " reader(s) matched");
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       return;
@@ -81,7 +86,8 @@ void ImuCanReaderNode::Spin() {
   if (ended_ns_ != 0) {
     // A replay that could not publish because the config contradicts the data is a failure.
     const bool rejected = pipeline_->clock_state() == can::ClockState::kRejected;
-    if (params_.stop_at_end && now - ended_ns_ > kLingerAfterEndNs) ctx_.RequestStop(rejected ? 2 : 0);
+    if (params_.stop_at_end && now - ended_ns_ > kLingerAfterEndNs)
+      ctx_.RequestStop(rejected ? 2 : 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return;
   }
@@ -104,21 +110,23 @@ void ImuCanReaderNode::Spin() {
   if (pipeline_->clock_state() != logged_state_) {
     logged_state_ = pipeline_->clock_state();
     if (logged_state_ == can::ClockState::kRejected) {
-      service::LogError("configuration contradicts the data, not publishing: " + pipeline_->clock_reason());
+      service::LogError("configuration contradicts the data, not publishing: " +
+                        pipeline_->clock_reason());
     } else {
       service::LogInfo(std::string("sensor clock ") + can::ToString(logged_state_));
     }
   }
   if (pipeline_->clock_counters().resets != logged_resets_) {
     logged_resets_ = pipeline_->clock_counters().resets;
-    service::LogWarn("sensor clock reset (sensor restart?), total " + std::to_string(logged_resets_));
+    service::LogWarn("sensor clock reset (sensor restart?), total " +
+                     std::to_string(logged_resets_));
   }
   if (r.outcome == can::ReadOutcome::kEndOfStream) {
     pipeline_->Flush();
     ended_ns_ = transport::HostNowNs();
     const auto& c = pipeline_->counters();
-    service::LogInfo("end of the CAN log: " + std::to_string(source_->counters().frames) + " frames, " +
-                     std::to_string(c.published) + " samples published, " +
+    service::LogInfo("end of the CAN log: " + std::to_string(source_->counters().frames) +
+                     " frames, " + std::to_string(c.published) + " samples published, " +
                      std::to_string(source_->counters().parse_errors) + " bad lines");
   }
 }
@@ -158,15 +166,20 @@ void ImuCanReaderNode::UpdateHealth(int64_t now_ns) {
   h.Set("dropped_clock_reset", p.dropped_clock_reset);
   h.Set("dropped_out_of_order", p.dropped_out_of_order);
   h.Set("write_failed", write_failed_);
-  h.Set("clock_drift_ppb", static_cast<uint64_t>(std::llround(std::abs(pipeline_->drift_ppm()) * 1e3)));
+  h.Set("clock_drift_ppb",
+        static_cast<uint64_t>(std::llround(std::abs(pipeline_->drift_ppm()) * 1e3)));
   if (pipeline_->clock_state() == can::ClockState::kRejected) {
     h.SetDegraded("config contradicts data: " + pipeline_->clock_reason().substr(0, 100));
   } else if (ended_ns_ != 0) {
     h.SetRunning("replay finished");
   } else if (s.bus_off > 0 && now_ns - last_output_ns_ > kSilentNs) {
     h.SetDegraded("CAN bus-off, no IMU samples");
-  } else if (now_ns - (last_output_ns_ ? last_output_ns_ : start_ns_) > kSilentNs && !waiting_for_readers_) {
-    h.SetDegraded("no IMU samples for " + std::to_string(NsToSeconds(now_ns - (last_output_ns_ ? last_output_ns_ : start_ns_))) + " s");
+  } else if (now_ns - (last_output_ns_ ? last_output_ns_ : start_ns_) > kSilentNs &&
+             !waiting_for_readers_) {
+    h.SetDegraded(
+        "no IMU samples for " +
+        std::to_string(NsToSeconds(now_ns - (last_output_ns_ ? last_output_ns_ : start_ns_))) +
+        " s");
   } else {
     h.SetRunning();
   }

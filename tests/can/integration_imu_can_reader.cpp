@@ -169,15 +169,18 @@ TEST(ImuCanReaderIntegration, ReplayedCanLogMatchesTheSimulatorWithinQuantisatio
   EXPECT_LT(Percentile(settled, 0.5), 5e-3);
   EXPECT_LT(max_step_err_s, 5e-6);
   // Rate: the sensor rate in host time, 400 Hz × (1 + clock drift), from the published stamps.
-  const double rate_hz = (got.size() - 1) /
-                         ((got.back().header().stamp_ns() - got.front().header().stamp_ns()) * 1e-9);
-  const double true_rate_hz = 1.0 / sim::ImuModel(*drive, vehicle.imu, sc.imu, ds->seed()).true_period_s();
+  const double rate_hz =
+      (got.size() - 1) /
+      ((got.back().header().stamp_ns() - got.front().header().stamp_ns()) * 1e-9);
+  const double true_rate_hz =
+      1.0 / sim::ImuModel(*drive, vehicle.imu, sc.imu, ds->seed()).true_period_s();
   EXPECT_NEAR(rate_hz, true_rate_hz, 0.002);
-  std::printf("imu_can_reader replay: %zu samples, rate %.5f Hz (true %.5f), max |accel err| %.5f "
-              "m/s^2 (LSB/2 %.5f), max |gyro err| %.6f rad/s (LSB/2 %.6f), latency median %.1f us, "
-              "spread %.2f us, max step err %.3f us\n",
-              got.size(), rate_hz, true_rate_hz, max_accel_err, 0.5 * accel_lsb, max_gyro_err,
-              0.5 * gyro_lsb, Percentile(settled, 0.5) * 1e6, spread_s * 1e6, max_step_err_s * 1e6);
+  std::printf(
+      "imu_can_reader replay: %zu samples, rate %.5f Hz (true %.5f), max |accel err| %.5f "
+      "m/s^2 (LSB/2 %.5f), max |gyro err| %.6f rad/s (LSB/2 %.6f), latency median %.1f us, "
+      "spread %.2f us, max step err %.3f us\n",
+      got.size(), rate_hz, true_rate_hz, max_accel_err, 0.5 * accel_lsb, max_gyro_err,
+      0.5 * gyro_lsb, Percentile(settled, 0.5) * 1e6, spread_s * 1e6, max_step_err_s * 1e6);
 }
 
 }  // namespace

@@ -46,7 +46,10 @@ TEST(Candump, FlagsAndSpecialFrames) {
   ASSERT_TRUE(ParseCandumpLine("(1.000000) can0 20000044#0004000000000000", &f).ok);
   EXPECT_TRUE(f.frame.error);
   EXPECT_EQ(f.frame.id, 0x44u);  // CAN_ERR_CRTL | CAN_ERR_BUSOFF
-  ASSERT_TRUE(ParseCandumpLine("(1.000000) can0 123##5" "00112233445566778899AABB", &f).ok);
+  ASSERT_TRUE(ParseCandumpLine("(1.000000) can0 123##5"
+                               "00112233445566778899AABB",
+                               &f)
+                  .ok);
   EXPECT_TRUE(f.frame.fd);
   EXPECT_EQ(f.frame.fd_flags, 5);
   EXPECT_EQ(f.frame.len, 12);

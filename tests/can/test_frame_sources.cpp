@@ -111,7 +111,8 @@ TEST(CandumpReplay, PacedReplayIsNeverFasterThanTheRateFactor) {
   CandumpReplaySource src(p);
   const auto t0 = std::chrono::steady_clock::now();
   const auto frames = ReadAll(src);
-  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(frames.size(), 31u);
   EXPECT_GE(elapsed_s, 0.3 / 3.0 - 1e-3);
   // Logged stamps are kept.
@@ -192,7 +193,8 @@ TEST(SocketCan, LiveLoopbackOnVcan) {
     GTEST_SKIP() << "socket(AF_CAN) fails: " << std::strerror(e);
   }
   ::close(probe);
-  if (if_nametoindex("vcan0") == 0) GTEST_SKIP() << "no vcan0 interface (modprobe vcan; ip link add vcan0 type vcan)";
+  if (if_nametoindex("vcan0") == 0)
+    GTEST_SKIP() << "no vcan0 interface (modprobe vcan; ip link add vcan0 type vcan)";
   // Send on vcan0 through a second raw socket and receive through the source (loopback).
   SocketCanParams p;
   p.interface = "vcan0";

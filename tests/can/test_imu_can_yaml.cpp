@@ -36,7 +36,8 @@ candump:
 )";
 
 TEST(ImuCanYaml, CommittedFileLoadsWithTheDocumentedDefaults) {
-  const ImuCanReaderParams p = LoadImuCanReaderFile(std::string(ROAMER_CONFIG_DIR) + "/imu_can_reader.yaml");
+  const ImuCanReaderParams p =
+      LoadImuCanReaderFile(std::string(ROAMER_CONFIG_DIR) + "/imu_can_reader.yaml");
   const can::XsensCanConfig d;
   EXPECT_EQ(p.source, "socketcan");
   EXPECT_EQ(p.xsens.sample_time_id, d.sample_time_id);

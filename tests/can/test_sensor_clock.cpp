@@ -37,8 +37,8 @@ struct SimSensor {
 };
 
 struct Stats {
-  double max_abs_err_s = 0.0;     // |stamp − (true + min latency)| after convergence
-  double max_step_err_s = 0.0;    // |Δstamp − Δtrue| between consecutive samples
+  double max_abs_err_s = 0.0;   // |stamp − (true + min latency)| after convergence
+  double max_step_err_s = 0.0;  // |Δstamp − Δtrue| between consecutive samples
 };
 
 Stats RunSim(SimSensor& sim, SensorClockMapper& m, int n, int skip) {

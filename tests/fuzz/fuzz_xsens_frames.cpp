@@ -20,8 +20,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   SensorClockParams clock;
   clock.check_samples = 4 + (size > 1 ? data[1] % 8 : 0);  // reach tracking with short inputs
   XsensImuPipeline pipeline(cfg, clock);
-  const uint32_t ids[] = {cfg.sample_time_id, cfg.group_counter_id, cfg.status_word_id,
-                          cfg.rate_of_turn_id, cfg.acceleration_id, 0x051, 0x123};
+  const uint32_t ids[] = {cfg.sample_time_id,
+                          cfg.group_counter_id,
+                          cfg.status_word_id,
+                          cfg.rate_of_turn_id,
+                          cfg.acceleration_id,
+                          0x051,
+                          0x123};
   int64_t stamp_ns = 1'700'000'000'000'000'000LL;
   std::vector<ImuOutput> out;
   int64_t last_stamp = INT64_MIN;
@@ -49,7 +54,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (o.imu.stamp_ns <= last_stamp) std::abort();
       last_stamp = o.imu.stamp_ns;
       for (int a = 0; a < 3; ++a) {
-        if (!std::isfinite(o.imu.accel_mps2[a]) || !std::isfinite(o.imu.gyro_radps[a])) std::abort();
+        if (!std::isfinite(o.imu.accel_mps2[a]) || !std::isfinite(o.imu.gyro_radps[a]))
+          std::abort();
         if (std::abs(o.imu.accel_mps2[a]) > 32768 * cfg.accel_lsb_mps2) std::abort();
         if (std::abs(o.imu.gyro_radps[a]) > 32768 * cfg.gyro_lsb_radps) std::abort();
       }

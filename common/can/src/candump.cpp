@@ -99,7 +99,8 @@ Status ParseCandumpLine(const std::string& line, TimedFrame* out) {
   if (sec_text.size() > 10) return Status::Error("timestamp " + Quote(ts) + ": seconds too large");
   int64_t sec = 0;
   for (char c : sec_text) {
-    if (c < '0' || c > '9') return Status::Error("timestamp " + Quote(ts) + ": non-digit in seconds");
+    if (c < '0' || c > '9')
+      return Status::Error("timestamp " + Quote(ts) + ": non-digit in seconds");
     sec = sec * 10 + (c - '0');
   }
   int64_t usec = 0;

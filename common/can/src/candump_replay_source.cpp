@@ -122,7 +122,8 @@ ReadResult CandumpReplaySource::Read(std::vector<TimedFrame>* out, int timeout_m
       if (due > now) {
         if (out->size() > before) break;  // hand over what is due first
         if (due > deadline) {
-          std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<int64_t>(0, deadline - now)));
+          std::this_thread::sleep_for(
+              std::chrono::nanoseconds(std::max<int64_t>(0, deadline - now)));
           return {ReadOutcome::kTimeout, ""};
         }
         std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
@@ -148,8 +149,9 @@ std::vector<std::string> CandumpReplaySource::TakeMessages() {
 std::string CandumpReplaySource::Describe() const {
   std::string pace = p_.rate_factor > 0.0 ? (std::to_string(p_.rate_factor) + "x real time")
                                           : std::string("as fast as possible");
-  return "candump replay " + p_.path + " (" + pace + ", from +" + std::to_string(p_.start_offset_s) +
-         " s" + (p_.restamp_to_now ? ", restamped to now" : "") + ")";
+  return "candump replay " + p_.path + " (" + pace + ", from +" +
+         std::to_string(p_.start_offset_s) + " s" +
+         (p_.restamp_to_now ? ", restamped to now" : "") + ")";
 }
 
 }  // namespace roamer::can

@@ -39,9 +39,12 @@ Status SensorClockParams::Validate() const {
 
 const char* ToString(ClockState s) {
   switch (s) {
-    case ClockState::kStarting: return "starting";
-    case ClockState::kTracking: return "tracking";
-    case ClockState::kRejected: return "rejected";
+    case ClockState::kStarting:
+      return "starting";
+    case ClockState::kTracking:
+      return "tracking";
+    case ClockState::kRejected:
+      return "rejected";
   }
   return "?";
 }

@@ -21,21 +21,38 @@ namespace {
 std::string ErrnoText(int e) {
   const char* name = "";
   switch (e) {
-    case EAFNOSUPPORT: name = "EAFNOSUPPORT"; break;
-    case ENETDOWN: name = "ENETDOWN"; break;
-    case ENODEV: name = "ENODEV"; break;
-    case ENXIO: name = "ENXIO"; break;
-    case EPERM: name = "EPERM"; break;
-    case EACCES: name = "EACCES"; break;
-    case EPROTONOSUPPORT: name = "EPROTONOSUPPORT"; break;
-    default: break;
+    case EAFNOSUPPORT:
+      name = "EAFNOSUPPORT";
+      break;
+    case ENETDOWN:
+      name = "ENETDOWN";
+      break;
+    case ENODEV:
+      name = "ENODEV";
+      break;
+    case ENXIO:
+      name = "ENXIO";
+      break;
+    case EPERM:
+      name = "EPERM";
+      break;
+    case EACCES:
+      name = "EACCES";
+      break;
+    case EPROTONOSUPPORT:
+      name = "EPROTONOSUPPORT";
+      break;
+    default:
+      break;
   }
   std::string s = std::strerror(e);
   if (*name) s += std::string(" (") + name + ")";
   return s;
 }
 
-bool IsInterfaceGone(int e) { return e == ENETDOWN || e == ENODEV || e == ENXIO || e == ENETUNREACH; }
+bool IsInterfaceGone(int e) {
+  return e == ENETDOWN || e == ENODEV || e == ENXIO || e == ENETUNREACH;
+}
 
 int64_t RealtimeNs() {
   timespec ts{};
@@ -172,7 +189,8 @@ void SocketCanSource::InterfaceLost(const std::string& why) {
     messages_.push_back(p_.interface + ": " + why + "; re-opening with backoff");
   }
   down_ = true;
-  backoff_s_ = backoff_s_ <= 0.0 ? p_.reconnect_min_s : std::min(backoff_s_ * 2.0, p_.reconnect_max_s);
+  backoff_s_ =
+      backoff_s_ <= 0.0 ? p_.reconnect_min_s : std::min(backoff_s_ * 2.0, p_.reconnect_max_s);
   next_open_ns_ = MonotonicNs() + static_cast<int64_t>(backoff_s_ * 1e9);
 }
 

@@ -65,8 +65,8 @@ Status XsensCanConfig::Validate() const {
     }
     const auto [it, inserted] = seen.emplace(id, name);
     if (!inserted) {
-      return Status::Error(std::string(name) + " " + std::to_string(id) + " is also " +
-                           it->second + " (each message needs its own id)");
+      return Status::Error(std::string(name) + " " + std::to_string(id) + " is also " + it->second +
+                           " (each message needs its own id)");
     }
     return Status::Ok();
   };
@@ -77,11 +77,10 @@ Status XsensCanConfig::Validate() const {
                           {"acceleration_id", acceleration_id}}) {
     if (Status st = check_id(name, id); !st) return st;
   }
-  for (auto [name, id] :
-       {std::pair<const char*, std::optional<uint32_t>>{"delta_v_id", delta_v_id},
-        {"delta_q_id", delta_q_id},
-        {"free_acceleration_id", free_acceleration_id},
-        {"temperature_id", temperature_id}}) {
+  for (auto [name, id] : {std::pair<const char*, std::optional<uint32_t>>{"delta_v_id", delta_v_id},
+                          {"delta_q_id", delta_q_id},
+                          {"free_acceleration_id", free_acceleration_id},
+                          {"temperature_id", temperature_id}}) {
     if (id) {
       if (Status st = check_id(name, *id); !st) return st;
     }
@@ -124,7 +123,8 @@ std::vector<CanFrame> EncodeXsensSample(const XsensSample& s, const XsensCanConf
   if (cfg.delta_q_id && s.delta_q_wxyz) {
     CanFrame q = MakeFrame(*cfg.delta_q_id, cfg, 8);
     for (int i = 0; i < 4; ++i) {
-      PutU16(q.data + 2 * i, static_cast<uint16_t>(Quantise((*s.delta_q_wxyz)[i], cfg.delta_q_lsb)));
+      PutU16(q.data + 2 * i,
+             static_cast<uint16_t>(Quantise((*s.delta_q_wxyz)[i], cfg.delta_q_lsb)));
     }
     out.push_back(q);
   }
@@ -142,16 +142,26 @@ std::vector<CanFrame> EncodeXsensSample(const XsensSample& s, const XsensCanConf
 
 const char* ToString(XsensMessage m) {
   switch (m) {
-    case XsensMessage::kSampleTime: return "SampleTime";
-    case XsensMessage::kGroupCounter: return "GroupCounter";
-    case XsensMessage::kStatusWord: return "StatusWord";
-    case XsensMessage::kRateOfTurn: return "RateOfTurn";
-    case XsensMessage::kAcceleration: return "Acceleration";
-    case XsensMessage::kDeltaV: return "DeltaV";
-    case XsensMessage::kDeltaQ: return "DeltaQ";
-    case XsensMessage::kFreeAcceleration: return "FreeAcceleration";
-    case XsensMessage::kTemperature: return "Temperature";
-    case XsensMessage::kUnknown: break;
+    case XsensMessage::kSampleTime:
+      return "SampleTime";
+    case XsensMessage::kGroupCounter:
+      return "GroupCounter";
+    case XsensMessage::kStatusWord:
+      return "StatusWord";
+    case XsensMessage::kRateOfTurn:
+      return "RateOfTurn";
+    case XsensMessage::kAcceleration:
+      return "Acceleration";
+    case XsensMessage::kDeltaV:
+      return "DeltaV";
+    case XsensMessage::kDeltaQ:
+      return "DeltaQ";
+    case XsensMessage::kFreeAcceleration:
+      return "FreeAcceleration";
+    case XsensMessage::kTemperature:
+      return "Temperature";
+    case XsensMessage::kUnknown:
+      break;
   }
   return "Unknown";
 }
@@ -174,16 +184,26 @@ XsensMessage ClassifyXsensFrame(const CanFrame& f, const XsensCanConfig& cfg) {
 
 uint8_t XsensMessageLength(XsensMessage m) {
   switch (m) {
-    case XsensMessage::kSampleTime: return 4;
-    case XsensMessage::kGroupCounter: return 2;
-    case XsensMessage::kStatusWord: return 4;
-    case XsensMessage::kRateOfTurn: return 6;
-    case XsensMessage::kAcceleration: return 6;
-    case XsensMessage::kDeltaV: return 6;
-    case XsensMessage::kDeltaQ: return 8;
-    case XsensMessage::kFreeAcceleration: return 6;
-    case XsensMessage::kTemperature: return 2;
-    case XsensMessage::kUnknown: break;
+    case XsensMessage::kSampleTime:
+      return 4;
+    case XsensMessage::kGroupCounter:
+      return 2;
+    case XsensMessage::kStatusWord:
+      return 4;
+    case XsensMessage::kRateOfTurn:
+      return 6;
+    case XsensMessage::kAcceleration:
+      return 6;
+    case XsensMessage::kDeltaV:
+      return 6;
+    case XsensMessage::kDeltaQ:
+      return 8;
+    case XsensMessage::kFreeAcceleration:
+      return 6;
+    case XsensMessage::kTemperature:
+      return 2;
+    case XsensMessage::kUnknown:
+      break;
   }
   return 0;
 }
@@ -198,22 +218,37 @@ Status DecodeXsensFrame(const CanFrame& f, XsensMessage m, const XsensCanConfig&
   }
   const uint8_t* p = f.data;
   switch (m) {
-    case XsensMessage::kSampleTime: s->sample_time_ticks = GetU32(p); break;
-    case XsensMessage::kGroupCounter: s->group_counter = GetU16(p); break;
-    case XsensMessage::kStatusWord: s->status = GetU32(p); break;
-    case XsensMessage::kRateOfTurn: s->gyro_radps = GetVec3(p, cfg.gyro_lsb_radps); break;
-    case XsensMessage::kAcceleration: s->accel_mps2 = GetVec3(p, cfg.accel_lsb_mps2); break;
-    case XsensMessage::kDeltaV: s->delta_v_mps = GetVec3(p, cfg.delta_v_lsb_mps); break;
+    case XsensMessage::kSampleTime:
+      s->sample_time_ticks = GetU32(p);
+      break;
+    case XsensMessage::kGroupCounter:
+      s->group_counter = GetU16(p);
+      break;
+    case XsensMessage::kStatusWord:
+      s->status = GetU32(p);
+      break;
+    case XsensMessage::kRateOfTurn:
+      s->gyro_radps = GetVec3(p, cfg.gyro_lsb_radps);
+      break;
+    case XsensMessage::kAcceleration:
+      s->accel_mps2 = GetVec3(p, cfg.accel_lsb_mps2);
+      break;
+    case XsensMessage::kDeltaV:
+      s->delta_v_mps = GetVec3(p, cfg.delta_v_lsb_mps);
+      break;
     case XsensMessage::kDeltaQ:
-      s->delta_q_wxyz = Eigen::Vector4d(GetI16(p) * cfg.delta_q_lsb, GetI16(p + 2) * cfg.delta_q_lsb,
-                                        GetI16(p + 4) * cfg.delta_q_lsb,
-                                        GetI16(p + 6) * cfg.delta_q_lsb);
+      s->delta_q_wxyz =
+          Eigen::Vector4d(GetI16(p) * cfg.delta_q_lsb, GetI16(p + 2) * cfg.delta_q_lsb,
+                          GetI16(p + 4) * cfg.delta_q_lsb, GetI16(p + 6) * cfg.delta_q_lsb);
       break;
     case XsensMessage::kFreeAcceleration:
       s->free_accel_mps2 = GetVec3(p, cfg.free_accel_lsb_mps2);
       break;
-    case XsensMessage::kTemperature: s->temperature_degc = GetI16(p) * cfg.temperature_lsb_degc; break;
-    case XsensMessage::kUnknown: break;
+    case XsensMessage::kTemperature:
+      s->temperature_degc = GetI16(p) * cfg.temperature_lsb_degc;
+      break;
+    case XsensMessage::kUnknown:
+      break;
   }
   return Status::Ok();
 }

@@ -21,14 +21,14 @@ constexpr uint8_t kFdFlagFdf = 0x04;  ///< FD frame (set by newer kernels/can-ut
 /// A CAN frame. `id` is the bare identifier (no EFF/RTR/ERR flag bits); for error frames it holds
 /// the error class bits (linux/can/error.h CAN_ERR_*), and data[] the error details.
 struct CanFrame {
-  uint32_t id = 0;         ///< 11-bit or 29-bit identifier, or error class bits if `error`
-  bool extended = false;   ///< 29-bit identifier (CAN_EFF_FLAG)
-  bool rtr = false;        ///< remote transmission request (classic CAN only)
-  bool error = false;      ///< error frame (CAN_ERR_FLAG), reported by the controller/driver
-  bool fd = false;         ///< CAN FD frame
-  uint8_t len = 0;         ///< payload length [bytes]: 0..8 classic, FD lengths 0..64
-  uint8_t data[64] = {};   ///< payload, big-endian fields as sent by the sensor
-  uint8_t fd_flags = 0;    ///< CAN FD flags (kFdFlagBrs | kFdFlagEsi), only if `fd`
+  uint32_t id = 0;        ///< 11-bit or 29-bit identifier, or error class bits if `error`
+  bool extended = false;  ///< 29-bit identifier (CAN_EFF_FLAG)
+  bool rtr = false;       ///< remote transmission request (classic CAN only)
+  bool error = false;     ///< error frame (CAN_ERR_FLAG), reported by the controller/driver
+  bool fd = false;        ///< CAN FD frame
+  uint8_t len = 0;        ///< payload length [bytes]: 0..8 classic, FD lengths 0..64
+  uint8_t data[64] = {};  ///< payload, big-endian fields as sent by the sensor
+  uint8_t fd_flags = 0;   ///< CAN FD flags (kFdFlagBrs | kFdFlagEsi), only if `fd`
 };
 
 /// A frame with its receive stamp and the interface it came from.

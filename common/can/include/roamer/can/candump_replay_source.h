@@ -20,12 +20,12 @@
 namespace roamer::can {
 
 struct CandumpReplayParams {
-  std::string path;               ///< candump log file
-  double rate_factor = 1.0;       ///< replay speed (1 real time, 2 twice as fast, 0 unpaced) [1]
-  double start_offset_s = 0.0;    ///< skip the log's first seconds [s]
-  double duration_s = 0.0;        ///< replay only this much log time after the start (0: all) [s]
-  bool restamp_to_now = false;    ///< shift stamps so the first replayed frame is "now"
-  size_t max_reported_errors = 50;///< parse errors reported one by one (all are counted)
+  std::string path;                 ///< candump log file
+  double rate_factor = 1.0;         ///< replay speed (1 real time, 2 twice as fast, 0 unpaced) [1]
+  double start_offset_s = 0.0;      ///< skip the log's first seconds [s]
+  double duration_s = 0.0;          ///< replay only this much log time after the start (0: all) [s]
+  bool restamp_to_now = false;      ///< shift stamps so the first replayed frame is "now"
+  size_t max_reported_errors = 50;  ///< parse errors reported one by one (all are counted)
 
   Status Validate() const;
 };
@@ -57,9 +57,9 @@ class CandumpReplaySource : public CanFrameSource {
   bool have_pending_ = false;
   TimedFrame pending_;
   bool started_ = false;
-  int64_t first_log_ns_ = 0;     // stamp of the log's first frame
-  int64_t start_log_ns_ = 0;     // first replayed log stamp
-  int64_t start_mono_ns_ = 0;    // monotonic time the replay started
+  int64_t first_log_ns_ = 0;   // stamp of the log's first frame
+  int64_t start_log_ns_ = 0;   // first replayed log stamp
+  int64_t start_mono_ns_ = 0;  // monotonic time the replay started
   int64_t restamp_shift_ns_ = 0;
   int64_t last_log_ns_ = 0;
   bool have_first_ = false;

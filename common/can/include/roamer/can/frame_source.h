@@ -28,11 +28,11 @@ struct SourceCounters {
   uint64_t bus_off = 0;              ///< error frames reporting bus-off
   uint64_t controller_problems = 0;  ///< error frames reporting controller problems (CAN_ERR_CRTL)
   uint64_t protocol_violations = 0;  ///< error frames reporting protocol violations
-  uint64_t other_errors = 0;         ///< other error classes (ACK, lost arbitration, transceiver...)
-  uint64_t kernel_drops = 0;         ///< frames the socket dropped (SO_RXQ_OVFL)
-  uint64_t interface_down = 0;       ///< times the interface went away (ENETDOWN/ENODEV/...)
-  uint64_t reconnects = 0;           ///< successful re-opens after the interface came back
-  uint64_t parse_errors = 0;         ///< log lines that did not parse
+  uint64_t other_errors = 0;    ///< other error classes (ACK, lost arbitration, transceiver...)
+  uint64_t kernel_drops = 0;    ///< frames the socket dropped (SO_RXQ_OVFL)
+  uint64_t interface_down = 0;  ///< times the interface went away (ENETDOWN/ENODEV/...)
+  uint64_t reconnects = 0;      ///< successful re-opens after the interface came back
+  uint64_t parse_errors = 0;    ///< log lines that did not parse
   uint64_t out_of_order_stamps = 0;  ///< log stamps earlier than the previous line's
 };
 

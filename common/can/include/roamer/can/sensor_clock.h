@@ -6,12 +6,12 @@
 // time r = a + b·s + d, with offset a, rate b = 1 + drift (crystal, tens of ppm) and a delay
 // d = d_min + q, q ≥ 0 (bus queueing, driver and scheduling latency: one-sided, heavy-tailed).
 // A least-squares line through (s, r) would be biased by the mean of q and pulled by its tail; the
-// points with the smallest delay are the informative ones. So, as in Moon, Skelly & Towsley, "Estimation
-// and removal of clock skew from network delay measurements" (INFOCOM 1999), we fit the line that
-// lies under all points and minimises the sum of their distances to it. Its solution is the edge
-// of the lower convex hull of the points that spans their mean s. To bound cost at 400 Hz we first
-// min-filter the points into bins (bin_s) and keep a sliding window (window_s) of bin minima, so
-// the estimate follows drift changes (temperature) and forgets start-up transients.
+// points with the smallest delay are the informative ones. So, as in Moon, Skelly & Towsley,
+// "Estimation and removal of clock skew from network delay measurements" (INFOCOM 1999), we fit the
+// line that lies under all points and minimises the sum of their distances to it. Its solution is
+// the edge of the lower convex hull of the points that spans their mean s. To bound cost at 400 Hz
+// we first min-filter the points into bins (bin_s) and keep a sliding window (window_s) of bin
+// minima, so the estimate follows drift changes (temperature) and forgets start-up transients.
 //
 // The mapped stamp a + b·s − latency_s is the sample instant on the host clock up to the unknown
 // constant d_min (latency_s lets the user remove a known transport latency). It moves smoothly:
@@ -37,13 +37,13 @@
 namespace roamer::can {
 
 struct SensorClockParams {
-  double window_s = 30.0;           ///< sliding window of the lower-envelope fit [s]
-  double bin_s = 0.25;              ///< min-filter bin length [s]
-  double max_drift_ppm = 500.0;     ///< fitted rate is clamped to 1 ± this [ppm]
-  double reset_threshold_s = 0.5;   ///< |Δsensor − Δhost| above this re-initialises [s]
-  int check_samples = 40;           ///< increments used by the tick-unit check
-  double period_tolerance = 0.1;    ///< allowed relative period mismatch in the check [1]
-  double latency_s = 0.0;           ///< known constant transport latency subtracted [s]
+  double window_s = 30.0;          ///< sliding window of the lower-envelope fit [s]
+  double bin_s = 0.25;             ///< min-filter bin length [s]
+  double max_drift_ppm = 500.0;    ///< fitted rate is clamped to 1 ± this [ppm]
+  double reset_threshold_s = 0.5;  ///< |Δsensor − Δhost| above this re-initialises [s]
+  int check_samples = 40;          ///< increments used by the tick-unit check
+  double period_tolerance = 0.1;   ///< allowed relative period mismatch in the check [1]
+  double latency_s = 0.0;          ///< known constant transport latency subtracted [s]
 
   Status Validate() const;
 };
@@ -106,7 +106,7 @@ class SensorClockMapper {
   int64_t epoch_receive_ns_ = 0;  // receive stamp of the epoch's first observation
 
   std::deque<std::pair<int64_t, Point>> bins_;  // (bin index, min-delay point), oldest first
-  double alpha_ = 0.0;  // r = alpha + beta·s  [s]
+  double alpha_ = 0.0;                          // r = alpha + beta·s  [s]
   double beta_ = 1.0;
 
   std::vector<int64_t> tick_increments_;

@@ -23,13 +23,13 @@ struct can_filter;
 namespace roamer::can {
 
 struct SocketCanParams {
-  std::string interface = "can0";      ///< SocketCAN interface name
-  std::vector<uint32_t> ids;           ///< ids to receive (empty: all)
-  bool extended_ids = false;           ///< the ids are 29-bit
-  bool receive_error_frames = true;    ///< enable error frames (CAN_RAW_ERR_FILTER)
-  int receive_buffer_bytes = 0;        ///< SO_RCVBUF (0: kernel default) [bytes]
-  double reconnect_min_s = 0.1;        ///< first re-open delay after the interface went down [s]
-  double reconnect_max_s = 5.0;        ///< backoff cap [s]
+  std::string interface = "can0";    ///< SocketCAN interface name
+  std::vector<uint32_t> ids;         ///< ids to receive (empty: all)
+  bool extended_ids = false;         ///< the ids are 29-bit
+  bool receive_error_frames = true;  ///< enable error frames (CAN_RAW_ERR_FILTER)
+  int receive_buffer_bytes = 0;      ///< SO_RCVBUF (0: kernel default) [bytes]
+  double reconnect_min_s = 0.1;      ///< first re-open delay after the interface went down [s]
+  double reconnect_max_s = 5.0;      ///< backoff cap [s]
 
   Status Validate() const;
 };
@@ -67,9 +67,9 @@ class SocketCanSource : public CanFrameSource {
   std::vector<std::string> messages_;
   int fd_ = -1;
   int epoll_fd_ = -1;
-  int open_errno_ = 0;           // errno of the last failed Open()
-  bool down_ = false;            // lost the interface; reopening with backoff
-  int64_t next_open_ns_ = 0;     // monotonic time of the next re-open attempt
+  int open_errno_ = 0;        // errno of the last failed Open()
+  bool down_ = false;         // lost the interface; reopening with backoff
+  int64_t next_open_ns_ = 0;  // monotonic time of the next re-open attempt
   double backoff_s_ = 0.0;
   bool have_ovfl_ = false;
   uint32_t last_ovfl_ = 0;

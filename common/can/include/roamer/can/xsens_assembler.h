@@ -24,17 +24,17 @@ namespace roamer::can {
 
 /// Why frames or samples were dropped, and what was seen (monotonic counts since construction).
 struct XsensCounters {
-  uint64_t frames = 0;            ///< frames pushed
-  uint64_t data_frames = 0;       ///< frames that carried a configured Xsens message
-  uint64_t samples = 0;           ///< complete samples emitted
-  uint64_t unknown_id = 0;        ///< data frames with an id not in the configuration
-  uint64_t non_data_frames = 0;   ///< error, remote or CAN FD frames (not Xsens data)
-  uint64_t wrong_dlc = 0;         ///< configured id with the wrong payload length
-  uint64_t duplicate_frames = 0;  ///< identical repeat of a message already in the group
-  uint64_t conflicting_frames = 0;///< different payload for a message already in the group
-  uint64_t orphan_frames = 0;     ///< data frames with no open group (before the first SampleTime)
-  uint64_t incomplete_samples = 0;///< groups dropped because a message was missing
-  uint64_t conflicted_samples = 0;///< groups dropped because of a conflicting frame
+  uint64_t frames = 0;              ///< frames pushed
+  uint64_t data_frames = 0;         ///< frames that carried a configured Xsens message
+  uint64_t samples = 0;             ///< complete samples emitted
+  uint64_t unknown_id = 0;          ///< data frames with an id not in the configuration
+  uint64_t non_data_frames = 0;     ///< error, remote or CAN FD frames (not Xsens data)
+  uint64_t wrong_dlc = 0;           ///< configured id with the wrong payload length
+  uint64_t duplicate_frames = 0;    ///< identical repeat of a message already in the group
+  uint64_t conflicting_frames = 0;  ///< different payload for a message already in the group
+  uint64_t orphan_frames = 0;  ///< data frames with no open group (before the first SampleTime)
+  uint64_t incomplete_samples = 0;  ///< groups dropped because a message was missing
+  uint64_t conflicted_samples = 0;  ///< groups dropped because of a conflicting frame
   uint64_t duplicate_groups = 0;  ///< complete groups repeating the previous GroupCounter (dropped)
   uint64_t lost_groups = 0;       ///< groups never seen at all (GroupCounter jumps)
   uint64_t counter_restarts = 0;  ///< GroupCounter went backwards (sensor restart)

@@ -15,9 +15,9 @@ namespace roamer::can {
 
 /// One output sample with the sensor-side diagnostics the Imu topic carries.
 struct ImuOutput {
-  ImuSample imu;                    ///< stamp_ns mapped to the host clock; seq = GroupCounter
-  uint32_t sample_time_ticks = 0;   ///< raw SampleTimeFine [ticks]
-  int64_t receive_stamp_ns = 0;     ///< host receive time of the SampleTime frame [ns]
+  ImuSample imu;                   ///< stamp_ns mapped to the host clock; seq = GroupCounter
+  uint32_t sample_time_ticks = 0;  ///< raw SampleTimeFine [ticks]
+  int64_t receive_stamp_ns = 0;    ///< host receive time of the SampleTime frame [ns]
 };
 
 struct ImuPipelineCounters {
@@ -25,8 +25,8 @@ struct ImuPipelineCounters {
   uint64_t dropped_rejected = 0;     ///< samples not output because the config contradicts data
   uint64_t dropped_clock_reset = 0;  ///< held start-up samples discarded by a clock reset
   uint64_t dropped_nonfinite = 0;    ///< samples with a non-finite value (cannot happen from int16)
-  uint64_t dropped_out_of_order = 0; ///< mapped stamp not after the previous output's
-  uint64_t dropped_unchecked = 0;    ///< held samples when the stream ended before the check
+  uint64_t dropped_out_of_order = 0;  ///< mapped stamp not after the previous output's
+  uint64_t dropped_unchecked = 0;     ///< held samples when the stream ended before the check
 };
 
 class XsensImuPipeline {

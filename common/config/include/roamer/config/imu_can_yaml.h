@@ -14,14 +14,14 @@ namespace roamer::config {
 
 /// Everything the imu_can_reader service needs besides the common `service:` keys.
 struct ImuCanReaderParams {
-  std::string source = "socketcan";      ///< "socketcan" or "candump"
-  can::SocketCanParams socketcan;        ///< used if source == "socketcan" (ids from xsens)
-  can::CandumpReplayParams candump;      ///< used if source == "candump"
-  bool stop_at_end = true;               ///< candump: stop the service when the log is done
-  double wait_for_subscribers_s = 0.0;   ///< candump: hold the replay until a reader matched,
-                                         ///< at most this long [s] (0: start at once)
-  can::XsensCanConfig xsens;             ///< message ids, id length, scales, tick, rate
-  can::SensorClockParams clock;          ///< SampleTime → host clock estimator
+  std::string source = "socketcan";     ///< "socketcan" or "candump"
+  can::SocketCanParams socketcan;       ///< used if source == "socketcan" (ids from xsens)
+  can::CandumpReplayParams candump;     ///< used if source == "candump"
+  bool stop_at_end = true;              ///< candump: stop the service when the log is done
+  double wait_for_subscribers_s = 0.0;  ///< candump: hold the replay until a reader matched,
+                                        ///< at most this long [s] (0: start at once)
+  can::XsensCanConfig xsens;            ///< message ids, id length, scales, tick, rate
+  can::SensorClockParams clock;         ///< SampleTime → host clock estimator
 
   Status Validate() const;
 };
