@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <cstring>
+#include <thread>
 
 #include "radar_rng.h"
 #include "roamer/core/time.h"
@@ -277,7 +278,9 @@ struct BeamSynthesizer::Impl {
   }
 
   void BuildTerrainGrid() {
-    const double margin = max_range_m + 10.0;
+    // A generated scene's box is the route's box grown by object_corridor_m; the radar, on the
+    // route, reaches max_range_m from it: grow the box by the difference (+10 m).
+    const double margin = std::max(10.0, max_range_m + 10.0 - p.object_corridor_m);
     gstep = p.terrain_grid_step_m;
     gx0 = scene.x_min_m() - margin;
     gy0 = scene.y_min_m() - margin;
@@ -291,15 +294,25 @@ struct BeamSynthesizer::Impl {
     gx0f = static_cast<float>(gx0);
     gy0f = static_cast<float>(gy0);
     ginv = static_cast<float>(1.0 / gstep);
-    double rmax = 1.0;
-    for (int j = 0; j < gny; ++j) {
-      for (int i = 0; i < gnx; ++i) {
-        const double x = gx0 + i * gstep, y = gy0 + j * gstep;
-        const double rf = std::max(0.0, terrain.Reflectivity(x, y));
-        grid[static_cast<size_t>(j) * gnx + i] = {static_cast<float>(terrain.Height(x, y)), static_cast<float>(rf)};
-        rmax = std::max(rmax, rf);
+    // Rows are independent, so they are filled by all cores (the terrain model's queries are
+    // const; a procedural terrain costs a few µs per node and a drive's box has millions).
+    const int n_threads = std::max(1, std::min<int>(8, static_cast<int>(std::thread::hardware_concurrency())));
+    std::vector<double> rmax_of(n_threads, 1.0);
+    auto fill = [&](int t) {
+      for (int j = t; j < gny; j += n_threads) {
+        for (int i = 0; i < gnx; ++i) {
+          const double x = gx0 + i * gstep, y = gy0 + j * gstep;
+          const double rf = std::max(0.0, terrain.Reflectivity(x, y));
+          grid[static_cast<size_t>(j) * gnx + i] = {static_cast<float>(terrain.Height(x, y)), static_cast<float>(rf)};
+          rmax_of[t] = std::max(rmax_of[t], rf);
+        }
       }
-    }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < n_threads; ++t) pool.emplace_back(fill, t);
+    fill(0);
+    for (std::thread& th : pool) th.join();
+    const double rmax = *std::max_element(rmax_of.begin(), rmax_of.end());
     refl_max = rmax;
   }
 

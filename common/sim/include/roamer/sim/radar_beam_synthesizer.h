@@ -51,9 +51,12 @@ RadarKinematics RadarMotion(const TruthState& imu_state, const Pose3& T_imu_rada
 
 class BeamSynthesizer {
  public:
-  /// The terrain must outlive the synthesizer; the scene is copied. Heights and reflectivity
-  /// are cached on a grid over the scene's corridor box (plus the radar's range), so the
-  /// per-beam cost does not depend on how expensive the terrain model is.
+  /// The terrain must outlive the synthesizer and answer const queries from several threads; the
+  /// scene is copied. Heights and reflectivity are cached on a terrain_grid_step_m grid over the
+  /// scene's box grown by (max range + 10 m − object_corridor_m), i.e. what the radar can reach
+  /// from the route of a generated scene, so the per-beam cost does not depend on how expensive
+  /// the terrain model is (outside the grid the terrain is queried directly: correct, slower).
+  /// Building the grid costs one Height() and one Reflectivity() per node, on all cores.
   BeamSynthesizer(const VehicleParams& vehicle, const RadarSimParams& params,
                   const TerrainModel& terrain, const RadarScene& scene, uint64_t seed);
   ~BeamSynthesizer();
