@@ -168,12 +168,12 @@ int Run(const Args& a) {
       }
     }
     char buf[200];
-    std::snprintf(buf, sizeof(buf), "px %d  az %+.1f el %+.1f deg  %s bin %d (%d det, %d in col)", i,
+    std::snprintf(buf, sizeof(buf), "px%d az%+.1f el%+.1f %s %d (%d/%d det)", i,
                   wf.PixelAzimuth(beam.azimuth_rad, i) * 180 / M_PI,
                   wf.PixelElevation(beam.elevation_rad, i) * 180 / M_PI,
-                  px.voted ? "votes" : (px.best_bin >= 0 ? "abstains," : "no detections,"),
-                  px.best_bin, px.detections_in_envelope, px.best_count);
-    Text(img, buf, cv::Point(x0, y0 - 10), 0.45, px.voted ? kChosen : kAbstain);
+                  px.voted ? "bin" : (px.best_bin >= 0 ? "abstain" : "none"), px.best_bin,
+                  px.best_count, px.detections_in_envelope);
+    Text(img, buf, cv::Point(x0, y0 - 10), 0.42, px.voted ? kChosen : kAbstain);
   }
   char title[300];
   if (m.valid) {
