@@ -1,5 +1,4 @@
 #!/usr/bin/env bash
-# The main job (issue 9). Until every service exists this runs what exists and says so.
+# tools/roamer demo → tools/demo/demo.py (Debian's python3 with matplotlib).
 set -euo pipefail
-echo "[demo] not yet assembled: run 'tools/roamer test' for what exists" >&2
-exit 1
+exec /usr/bin/python3 "$(dirname "$0")/demo.py" "$@"

@@ -1,0 +1,109 @@
+// roamer_state_logger: subscribes to roamer/state and roamer/sensor_status on a domain and writes
+//   PREFIX.tum           the estimate at IMU rate (T_world_imu, TUM, sample stamps)
+//   PREFIX_velocity.csv  t_s,v_fwd_mps,v_lat_mps,v_vert_mps,vx_world,vy_world,vz_world,mode,flags
+//   PREFIX_arrivals.csv  host_s,stamp_s,mode  for every State (gaps, restarts)
+//   PREFIX_status.csv    host_s,stamp_s,sensor,state,since_s,reason  at every change of a sensor's state
+// until SIGINT/SIGTERM or --seconds. Used by the demo and by the fault-injection tests, which read
+// these files to measure detection times, gaps and errors against the truth.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "roamer/transport/dds.h"
+#include "roamer/transport/topics.h"
+#include "roamer_msgs/HealthPubSubTypes.h"
+#include "roamer_msgs/StatePubSubTypes.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::string prefix;
+  double seconds = -1.0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--prefix")) prefix = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--domain")) ::setenv("ROAMER_DOMAIN_ID", argv[i + 1], 1);
+  }
+  if (prefix.empty()) {
+    std::fprintf(stderr, "usage: roamer_state_logger --prefix PATH [--domain N] [--seconds S]\n");
+    return 1;
+  }
+  FILE* tum = std::fopen((prefix + ".tum").c_str(), "w");
+  FILE* vel = std::fopen((prefix + "_velocity.csv").c_str(), "w");
+  FILE* arr = std::fopen((prefix + "_arrivals.csv").c_str(), "w");
+  FILE* st = std::fopen((prefix + "_status.csv").c_str(), "w");
+  if (!tum || !vel || !arr || !st) {
+    std::fprintf(stderr, "roamer_state_logger: cannot write %s.*\n", prefix.c_str());
+    return 1;
+  }
+  std::fprintf(tum, "# t x y z qx qy qz qw  (T_world_imu from roamer/state)\n");
+  std::fprintf(vel, "t_s,v_fwd_mps,v_lat_mps,v_vert_mps,vx_world,vy_world,vz_world,mode,flags\n");
+  std::fprintf(arr, "host_s,stamp_s,mode\n");
+  std::fprintf(st, "host_s,stamp_s,sensor,state,since_s,reason\n");
+  std::mutex mu;
+  std::map<std::string, int> last_state;
+  size_t n_states = 0;
+  try {
+    roamer::transport::ParticipantOptions po;
+    po.name = "roamer_state_logger";
+    auto p = roamer::transport::Participant::Create(po);
+    auto sr = p->CreateReader<roamer::msg::StatePubSubType>(
+        roamer::transport::kTopicState, roamer::transport::kStateReader,
+        [&](const roamer::msg::State& s, const roamer::transport::SampleMeta& meta) {
+          std::lock_guard<std::mutex> l(mu);
+          const double t = s.header().stamp_ns() * 1e-9;
+          std::fprintf(arr, "%.6f,%.6f,%u\n", meta.reception_ns * 1e-9, t, s.mode());
+          ++n_states;
+          if (s.mode() == 0) return;  // initialising: no estimate yet
+          const auto& pp = s.p_world_imu_m();
+          const auto& q = s.q_world_imu_xyzw();
+          std::fprintf(tum, "%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", t, pp[0], pp[1], pp[2], q[0], q[1], q[2], q[3]);
+          const auto& vb = s.v_body_mps();
+          const auto& vw = s.v_world_mps();
+          std::fprintf(vel, "%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u\n", t, vb[0], vb[1], vb[2], vw[0], vw[1], vw[2],
+                       s.mode(), s.flags());
+        });
+    auto ss = p->CreateReader<roamer::msg::SensorStatusPubSubType>(
+        roamer::transport::kTopicSensorStatus, roamer::transport::kStatusReader,
+        [&](const roamer::msg::SensorStatus& m, const roamer::transport::SampleMeta& meta) {
+          std::lock_guard<std::mutex> l(mu);
+          for (const auto& s : m.sensors()) {
+            const std::string name = s.sensor().to_string();
+            auto it = last_state.find(name);
+            if (it != last_state.end() && it->second == s.state()) continue;
+            last_state[name] = s.state();
+            std::string reason = s.reason().to_string();
+            for (char& c : reason)
+              if (c == ',') c = ';';
+            std::fprintf(st, "%.6f,%.6f,%s,%u,%.6f,%s\n", meta.reception_ns * 1e-9, m.header().stamp_ns() * 1e-9,
+                         name.c_str(), s.state(), s.since_ns() * 1e-9, reason.c_str());
+            std::fflush(st);
+          }
+        });
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!g_stop.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (seconds > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds) break;
+    }
+    sr->Close();
+    ss->Close();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "roamer_state_logger: %s\n", e.what());
+    return 1;
+  }
+  for (FILE* f : {tum, vel, arr, st}) std::fclose(f);
+  std::fprintf(stderr, "roamer_state_logger: %zu states\n", n_states);
+  return 0;
+}

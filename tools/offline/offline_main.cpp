@@ -1,0 +1,184 @@
+// roamer_offline: runs the fixed-lag smoother on a simulated dataset without DDS, through the same
+// cores as the services (see offline_inputs.h), and writes the estimate.
+//
+//   roamer_offline --dataset DIR --out DIR [--mode LI|RI|LRI] [--radar-factor forward|radial]
+//                  [--dropout START END] [--radar-log FILE] [--config-dir config]
+//                  [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]
+//
+// Writes DIR/trajectory.tum (T_world_imu at IMU rate), DIR/velocity.csv (world and body
+// velocities, biases, mode) and DIR/run.json (counters, solve-time percentiles, real-time factor).
+// --replay-inputs feeds an input log recorded by the smoother service (node.record_inputs) instead
+// of the dataset: the same inputs in the same order give the same estimate as the service.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+#include "offline_inputs.h"
+#include "roamer/config/estimation_yaml.h"
+#include "roamer/config/vehicle_yaml.h"
+#include "roamer/estimation/estimate_writer.h"
+#include "roamer/estimation/smoother.h"
+
+using namespace roamer;
+
+namespace {
+
+[[noreturn]] void Usage(int code) {
+  std::fprintf(code ? stderr : stdout,
+               "usage: roamer_offline --dataset DIR --out DIR [--mode LI|RI|LRI] [--radar-factor forward|radial]\n"
+               "                      [--dropout START_S END_S] [--radar-log FILE] [--config-dir DIR]\n"
+               "                      [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]\n"
+               "                      [--radar-threads N] [--quiet]\n");
+  std::exit(code);
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  offline::InputOptions in;
+  std::string out_dir, mode, radar_factor, config_dir = ROAMER_DEFAULT_CONFIG_DIR, record, replay;
+  std::vector<std::pair<std::string, std::string>> sets;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto v = [&]() -> std::string {
+      if (i + 1 >= argc) Usage(1);
+      return argv[++i];
+    };
+    if (k == "--dataset") in.dataset_dir = v();
+    else if (k == "--out") out_dir = v();
+    else if (k == "--mode") mode = v();
+    else if (k == "--radar-factor") radar_factor = v();
+    else if (k == "--dropout") {
+      in.lidar_dropout = true;
+      in.dropout_start_s = std::atof(v().c_str());
+      in.dropout_end_s = std::atof(v().c_str());
+    } else if (k == "--radar-log") in.radar_log = v();
+    else if (k == "--radar-threads") in.radar_threads = std::atoi(v().c_str());
+    else if (k == "--config-dir") config_dir = v();
+    else if (k == "--record-inputs") record = v();
+    else if (k == "--replay-inputs") replay = v();
+    else if (k == "--quiet") quiet = true;
+    else if (k == "--set") {
+      const std::string kv = v();
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos) Usage(1);
+      sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (k == "--help" || k == "-h") Usage(0);
+    else {
+      std::fprintf(stderr, "roamer_offline: unknown argument '%s'\n", k.c_str());
+      Usage(1);
+    }
+  }
+  if (out_dir.empty() || (in.dataset_dir.empty() && replay.empty())) Usage(1);
+  in.imu_config = config_dir + "/imu_can_reader.yaml";
+  in.lidar_config = config_dir + "/lidar_bridge.yaml";
+  in.radar_config = config_dir + "/radar_driver.yaml";
+  try {
+    ::mkdir(out_dir.c_str(), 0755);
+    auto cfg = config::ParamReader::FromFile(config_dir + "/fusion_smoother.yaml");
+    for (const auto& [k, val] : sets) cfg.Override(k, val);
+    if (!mode.empty()) cfg.Override("smoother.mode", mode);
+    if (!radar_factor.empty()) cfg.Override("smoother.radar_factor", radar_factor);
+    const estimation::SmootherParams sp = config::LoadSmoother(cfg.Child("smoother"));
+    const std::string vehicle_path = in.dataset_dir.empty() ? config_dir + "/vehicle.yaml"
+                                                            : in.dataset_dir + "/vehicle.yaml";
+    const VehicleParams vehicle = config::LoadVehicleFile(vehicle_path);
+
+    const auto t_inputs = std::chrono::steady_clock::now();
+    offline::InputReport rep;
+    std::vector<formats::InputEvent> events = replay.empty() ? offline::BuildInputs(in, &rep) : offline::ReadInputLog(replay);
+    const double inputs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_inputs).count();
+    if (!quiet)
+      std::fprintf(stderr, "roamer_offline: %zu events (imu %zu, lidar factors %zu of %zu poses, withheld %zu, radar %zu beams, %zu valid) in %.1f s\n",
+                   events.size(), rep.imu_samples, rep.lidar_factors, rep.lidar_poses, rep.lidar_withheld,
+                   rep.radar_beams, rep.radar_valid, inputs_s);
+
+    estimation::FixedLagSmoother smoother(sp, vehicle);
+    estimation::EstimateWriter writer;
+    if (auto s = writer.Open(out_dir + "/trajectory.tum", out_dir + "/velocity.csv"); !s) throw std::runtime_error(s.reason);
+    size_t states = 0;
+    smoother.SetStateCallback([&](const estimation::EstimatorState& s) {
+      writer.Write(s);
+      ++states;
+    });
+    std::vector<double> solve_ms;
+    smoother.SetSmoothedCallback([&](const estimation::SmoothedOutput& o) { solve_ms.push_back(o.solve_time_s * 1e3); });
+    formats::InputLogWriter rec;
+    if (!record.empty()) {
+      if (auto s = rec.Open(record); !s) throw std::runtime_error(s.reason);
+    }
+    int64_t first_ns = 0, last_ns = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const auto& e : events) {
+      rec.Write(e);
+      if (const auto* imu = std::get_if<ImuSample>(&e)) {
+        if (!first_ns) first_ns = imu->stamp_ns;
+        last_ns = imu->stamp_ns;
+        smoother.AddImu(*imu);
+      } else if (const auto* l = std::get_if<LidarOdometryMeasurement>(&e)) {
+        smoother.AddLidar(*l);
+      } else if (const auto* r = std::get_if<RadarVelocityMeasurement>(&e)) {
+        smoother.AddRadar(*r);
+      } else if (const auto* a = std::get_if<formats::SensorStatusEvent>(&e)) {
+        using K = formats::SensorStatusEvent::Kind;
+        if (a->kind == K::kLidarAvailable) smoother.SetLidarAvailable(a->value);
+        else if (a->kind == K::kLidarDegraded) smoother.SetLidarDegraded(a->value, a->stamp_ns);
+        else smoother.SetRadarAvailable(a->value);
+      } else if (const auto* p = std::get_if<formats::PriorStateEvent>(&e)) {
+        estimation::EstimatorState s;
+        s.stamp_ns = p->stamp_ns;
+        s.T_world_imu = p->T_world_imu;
+        s.v_world_mps = p->v_world_mps;
+        s.accel_bias_mps2 = p->accel_bias_mps2;
+        s.gyro_bias_radps = p->gyro_bias_radps;
+        s.gravity_mps2 = p->gravity_mps2;
+        s.pose_covariance_rot_pos = p->pose_covariance_rot_pos;
+        s.velocity_covariance_world = p->velocity_covariance_world;
+        smoother.InitialiseFromState(s);
+      }
+    }
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    writer.Close();
+    rec.Close();
+    const double data_s = (last_ns - first_ns) * 1e-9;
+    const auto& c = smoother.counters();
+    std::ofstream js(out_dir + "/run.json");
+    js << "{\n  \"mode\": \"" << estimation::ToString(sp.mode) << "\",\n"
+       << "  \"radar_factor\": \"" << (sp.radar_factor == estimation::RadarFactorType::kRadial ? "radial" : "forward") << "\",\n"
+       << "  \"lidar_dropout\": " << (in.lidar_dropout ? "true" : "false") << ",\n"
+       << "  \"states\": " << states << ",\n  \"data_s\": " << data_s << ",\n  \"wall_s\": " << wall_s << ",\n"
+       << "  \"realtime_factor\": " << (wall_s > 0 ? data_s / wall_s : 0.0) << ",\n"
+       << "  \"solves\": " << solve_ms.size() << ",\n"
+       << "  \"solve_ms_p50\": " << Percentile(solve_ms, 0.5) << ",\n  \"solve_ms_p99\": " << Percentile(solve_ms, 0.99)
+       << ",\n  \"solve_ms_max\": " << Percentile(solve_ms, 1.0) << ",\n"
+       << "  \"lidar_used\": " << c.lidar_used << ",\n  \"lidar_late_inserted\": " << c.lidar_late_inserted
+       << ",\n  \"lidar_too_old_dropped\": " << c.lidar_too_old_dropped << ",\n  \"radar_used\": " << c.radar_used
+       << ",\n  \"radar_too_old_dropped\": " << c.radar_too_old_dropped << ",\n  \"nodes_created\": " << c.nodes_created
+       << ",\n  \"solve_failures\": " << c.solve_failures << "\n}\n";
+    if (!quiet)
+      std::fprintf(stderr, "roamer_offline: %s %s: %zu states, %.1f s of data in %.2f s (%.1fx real time), solve p50 %.2f ms p99 %.2f ms max %.2f ms\n",
+                   estimation::ToString(sp.mode), out_dir.c_str(), states, data_s, wall_s, wall_s > 0 ? data_s / wall_s : 0.0,
+                   Percentile(solve_ms, 0.5), Percentile(solve_ms, 0.99), Percentile(solve_ms, 1.0));
+    if (states == 0) {
+      std::fprintf(stderr, "roamer_offline: the smoother produced no state (%s)\n", smoother.InitialisationStatus().c_str());
+      return 2;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "roamer_offline: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
