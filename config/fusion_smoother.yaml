@@ -14,7 +14,7 @@ smoother:
   solve_period_s: 0.1         # per_imu policy: optimise this often [s]
   lag_s: 1.5                  # fixed lag; older nodes are marginalised into a prior [s]
   max_iterations: 4           # Ceres LM iterations per solve (fixed cap: deterministic)
-  linear_solver: dense_schur  # dense_schur | sparse_normal_cholesky | dense_qr
+  linear_solver: sparse_normal_cholesky  # | dense_schur | dense_qr (bench_smoother: 3.8 vs 4.5 vs 26 ms)
   compute_covariance: true    # pose/velocity covariance of the newest node after each solve
   lidar_huber_scale: 1.0      # Huber scale on the whitened LiDAR residual [sigma]
   radar_huber_scale: 1.0      # Huber scale on the whitened radar residual [sigma]

@@ -10,12 +10,24 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
+
 #include "harness.h"
 #include "roamer/estimation/smoother.h"
 
 using namespace roamer;
 using namespace roamer::estimation;
 using namespace roamer::smoother_test;
+
+namespace {
+/// CPU time of this thread [s]: on a machine shared with other jobs, wall time measures the
+/// scheduler; thread CPU time measures the estimator.
+double ThreadCpuS() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   SmootherParams p;
@@ -75,15 +87,24 @@ int main(int argc, char** argv) {
   std::vector<EstimatorState> states;
   states.reserve(d.imu.size());
   s.SetStateCallback([&](const EstimatorState& st) { states.push_back(st); });
+  std::vector<double> update_cpu_ms;
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ThreadCpuS();
   for (const StreamItem& it : stream) {
     switch (it.kind) {
-      case StreamItem::kImu: s.AddImu(it.imu); break;
+      case StreamItem::kImu: {
+        const uint64_t solves = s.counters().solves;
+        const double c0 = ThreadCpuS();
+        s.AddImu(it.imu);
+        if (s.counters().solves != solves) update_cpu_ms.push_back((ThreadCpuS() - c0) * 1e3);
+        break;
+      }
       case StreamItem::kLidar: s.AddLidar(it.lidar); break;
       case StreamItem::kRadar: s.AddRadar(it.radar); break;
     }
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_s = ThreadCpuS() - cpu0;
   if (solve_ms.empty() || states.empty()) {
     std::fprintf(stderr, "no solves\n");
     return 2;
@@ -101,10 +122,12 @@ int main(int argc, char** argv) {
               ToString(p.node_policy), ToString(p.mode), ToString(p.radar_factor),
               ToString(p.linear_solver), p.max_iterations, p.compute_covariance ? 1 : 0, duration);
   std::printf("  solves %zu, mean window nodes %.1f\n", solve_ms.size(), mean_nodes);
-  std::printf("  per-update solve time [ms]: p50 %.3f  p99 %.3f  max %.3f  (covariance p50 %.3f)\n",
+  std::printf("  per-update time, thread CPU [ms]: p50 %.3f  p99 %.3f  max %.3f\n",
+              pct(update_cpu_ms, 0.5), pct(update_cpu_ms, 0.99), pct(update_cpu_ms, 1.0));
+  std::printf("  per-update solve time, wall [ms]: p50 %.3f  p99 %.3f  max %.3f  (covariance p50 %.3f)\n",
               pct(solve_ms, 0.5), pct(solve_ms, 0.99), pct(solve_ms, 1.0), pct(cov_ms, 0.5));
-  std::printf("  whole run: %.3f s wall for %.1f s of data = %.1fx real time (one core)\n", wall_s,
-              duration, duration / wall_s);
+  std::printf("  whole run: %.3f s CPU (%.3f s wall) for %.1f s of data = %.1fx real time on CPU (%.1fx wall), one thread\n",
+              cpu_s, wall_s, duration, duration / cpu_s, duration / wall_s);
   std::printf("  accuracy (t >= 8 s): v_body_rmse %.4f m/s  fwd %.4f  lat %.4f  vert %.4f  pos_final %.3f m  rot_max %.3f deg\n",
               e.v_body_rmse, e.v_fwd_rmse, e.v_lat_rmse, e.v_vert_rmse, e.pos_final, e.rot_max_deg);
   return 0;

@@ -55,7 +55,7 @@ struct SmootherParams {
 
   // Solver (deterministic: a fixed iteration cap, never a wall-clock limit).
   int max_iterations = 4;
-  LinearSolver linear_solver = LinearSolver::kDenseSchur;
+  LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;  ///< measured fastest (bench_smoother)
   bool compute_covariance = true;       ///< covariance of the newest node after each solve
 
   // Robust losses (paper, "Implementation Details": Huber on LiDAR and radar).
