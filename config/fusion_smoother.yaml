@@ -56,3 +56,4 @@ node:
   use_prior_state: true       # a restarted smoother starts from the supervisor's roamer/state_backup
   max_prior_age_s: 3.0        # ... if that state is at most this old (vs the newest IMU sample)
   follow_sensor_status: true  # LiDAR dropout/degraded and radar dropout from roamer/sensor_status
+  output_thread: true         # 400 Hz State propagated in the IMU callback: solves never delay it

@@ -47,6 +47,7 @@ candump:
   path: ""                  # candump -l log to replay (source: candump)
   rate_factor: 1.0          # optional: 1 real time, 2 twice as fast, 0 as fast as possible
   start_offset_s: 0.0       # optional: skip the log's first seconds
+  start_at_unix_s: 0.0      # optional: host time at which log time first + start_offset_s is due (0 = at start)
   duration_s: 0.0           # optional: replay only this many seconds of log (0 = all)
   restamp_to_now: false     # optional: shift stamps so the replay starts "now"
   stop_at_end: true         # optional: stop the service at the end of the log

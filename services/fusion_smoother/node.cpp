@@ -20,6 +20,7 @@ FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
   node.Get("use_prior_state", &p_.use_prior_state);
   node.Get("max_prior_age_s", &p_.max_prior_age_s);
   node.Get("follow_sensor_status", &p_.follow_sensor_status);
+  node.GetOr("output_thread", &p_.output_thread);
   if (!(p_.max_prior_age_s > 0.0)) node.Fail("max_prior_age_s", "must be > 0");
   if (!p_.record_inputs.empty()) {
     if (auto s = input_log_.Open(p_.record_inputs); !s) node.Fail("record_inputs", s.reason);
@@ -29,21 +30,34 @@ FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
   state_writer_ = ctx.participant().CreateWriter<msg::StatePubSubType>(transport::kTopicState, transport::kStateWriter);
   smoothed_writer_ = ctx.participant().CreateWriter<msg::StatePubSubType>(transport::kTopicStateSmoothed,
                                                                           transport::kStateWriter);
+  propagator_ = std::make_unique<estimation::StatePropagator>(ctx.vehicle().imu);
   smoother_->SetStateCallback([this](const estimation::EstimatorState& s) {
-    msg::State m;
-    fusion::ToMsg(s, state_seq_++, &m);
-    if (!state_writer_->Write(m)) ++write_failures_;
-    state_out_.Tick();
+    if (!p_.output_thread) {
+      Publish(s);
+      return;
+    }
+    std::lock_guard<std::mutex> l(out_mu_);
+    out_mode_ = static_cast<uint8_t>(s.mode);
+    out_flags_ = s.flags & ~static_cast<uint32_t>(estimation::kFlagSmoothed);
   });
   smoother_->SetSmoothedCallback([this](const estimation::SmoothedOutput& o) {
     msg::State m;
     fusion::ToMsg(o.state, smoothed_seq_++, &m);
     if (!smoothed_writer_->Write(m)) ++write_failures_;
+    if (p_.output_thread) {
+      std::lock_guard<std::mutex> l(out_mu_);
+      base_ = o.state;
+    }
   });
 
   auto& p = ctx.participant();
   imu_reader_ = p.CreateReader<msg::ImuPubSubType>(transport::kTopicImu, transport::kImuReader,
-      [this](const msg::Imu& m, const transport::SampleMeta&) { imu_in_.Tick(); Push(fusion::FromMsg(m)); });
+      [this](const msg::Imu& m, const transport::SampleMeta&) {
+        imu_in_.Tick();
+        const ImuSample s = fusion::FromMsg(m);
+        Push(s);
+        if (p_.output_thread) PublishPropagated(s);
+      });
   lidar_reader_ = p.CreateReader<msg::LidarOdometryPubSubType>(transport::kTopicLidarOdometry, transport::kLidarReader,
       [this](const msg::LidarOdometry& m, const transport::SampleMeta&) {
         lidar_in_.Tick();
@@ -81,6 +95,59 @@ FusionSmootherNode::~FusionSmootherNode() {
   if (lidar_reader_) lidar_reader_->Close();
   if (imu_reader_) imu_reader_->Close();
   input_log_.Close();
+}
+
+void FusionSmootherNode::Publish(const estimation::EstimatorState& s) {
+  std::lock_guard<std::mutex> l(pub_mu_);
+  msg::State m;
+  fusion::ToMsg(s, state_seq_++, &m);
+  if (!state_writer_->Write(m)) ++write_failures_;
+  state_out_.Tick();
+}
+
+// Strapdown from the newest optimised node with each IMU sample (zero-order hold: sample k's
+// values over [t_k, t_k+1]), restarted whenever a newer node arrives, re-integrating the samples
+// since that node. The solver thread never blocks this path.
+void FusionSmootherNode::PublishPropagated(const ImuSample& s) {
+  std::optional<estimation::EstimatorState> out;
+  {
+    std::lock_guard<std::mutex> l(out_mu_);
+    if (!s.accel_mps2.allFinite() || !s.gyro_radps.allFinite()) return;
+    if (!out_imu_.empty() && s.stamp_ns <= out_imu_.back().stamp_ns) return;  // smoother counts it
+    out_imu_.push_back(s);
+    while (out_imu_.size() > 1600) out_imu_.pop_front();  // 4 s at 400 Hz
+    if (base_) {
+      const estimation::EstimatorState b = *base_;
+      base_.reset();
+      if (b.stamp_ns >= out_imu_.front().stamp_ns && b.stamp_ns <= s.stamp_ns) {
+        propagator_->Reset(b);
+        out_last_stamp_ns_ = b.stamp_ns;
+        // The sample in force at the node's time, then every later one up to s.
+        size_t k = 0;
+        while (k + 1 < out_imu_.size() && out_imu_[k + 1].stamp_ns <= b.stamp_ns) ++k;
+        for (size_t j = k; j + 1 < out_imu_.size(); ++j) {
+          const int64_t t0 = std::max(out_imu_[j].stamp_ns, out_last_stamp_ns_);
+          const int64_t t1 = out_imu_[j + 1].stamp_ns;
+          if (t1 > t0) propagator_->Integrate(out_imu_[j].accel_mps2, out_imu_[j].gyro_radps, (t1 - t0) * 1e-9);
+          out_last_stamp_ns_ = t1;
+        }
+        propagator_->set_stamp(s.stamp_ns);
+        out_ready_ = true;
+      }
+    } else if (out_ready_ && out_imu_.size() >= 2) {
+      const ImuSample& prev = out_imu_[out_imu_.size() - 2];
+      const int64_t t0 = std::max(prev.stamp_ns, out_last_stamp_ns_);
+      if (s.stamp_ns > t0) propagator_->Integrate(prev.accel_mps2, prev.gyro_radps, (s.stamp_ns - t0) * 1e-9);
+      out_last_stamp_ns_ = s.stamp_ns;
+      propagator_->set_stamp(s.stamp_ns);
+    }
+    if (!out_ready_) return;
+    out = propagator_->state();
+    out->mode = static_cast<estimation::OutputMode>(out_mode_);
+    out->flags = out_flags_;
+    out->omega_imu_radps = s.gyro_radps - out->gyro_bias_radps;
+  }
+  Publish(*out);
 }
 
 void FusionSmootherNode::Push(InputEvent e) {

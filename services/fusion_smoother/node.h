@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "roamer/estimation/smoother.h"
+#include "roamer/estimation/state_propagator.h"
 #include "roamer/formats/input_log.h"
 #include "roamer/service/service.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
@@ -25,6 +26,10 @@ struct FusionNodeParams {
   bool use_prior_state = true;      ///< restart in motion from the supervisor's state backup
   double max_prior_age_s = 3.0;     ///< a backup older than this (vs the newest IMU sample) is ignored
   bool follow_sensor_status = true; ///< react to the supervisor's LiDAR/radar status
+  /// Publish the 400 Hz State from the IMU callback, propagated from the newest optimised node,
+  /// so that a solve on the main thread never delays it (false: publish from inside the solver
+  /// loop, exactly the offline runner's IMU-rate output).
+  bool output_thread = true;
 };
 
 class FusionSmootherNode : public service::Node {
@@ -38,6 +43,9 @@ class FusionSmootherNode : public service::Node {
   void Push(formats::InputEvent e);
   void Feed(const formats::InputEvent& e);
   void OnSensorStatus(const msg::SensorStatus& m);
+  /// IMU-rate output from the newest optimised node (listener thread).
+  void PublishPropagated(const ImuSample& s);
+  void Publish(const estimation::EstimatorState& s);
 
   service::Context& ctx_;
   FusionNodeParams p_;
@@ -56,6 +64,17 @@ class FusionSmootherNode : public service::Node {
   uint32_t state_seq_ = 0, smoothed_seq_ = 0;
   uint64_t dropped_bad_lidar_msg_ = 0, dropped_bad_prior_ = 0, write_failures_ = 0;
   service::RateMeter imu_in_, state_out_, lidar_in_, radar_in_;
+
+  // Output path (output_thread): the newest smoothed node, the IMU samples since, a propagator.
+  std::mutex out_mu_;
+  std::unique_ptr<estimation::StatePropagator> propagator_;
+  std::optional<estimation::EstimatorState> base_;   // newest smoothed node not yet applied
+  std::deque<ImuSample> out_imu_;                    // recent IMU samples (for re-propagation)
+  bool out_ready_ = false;
+  uint8_t out_mode_ = 0;
+  uint32_t out_flags_ = 0;
+  int64_t out_last_stamp_ns_ = 0;
+  std::mutex pub_mu_;
 
   std::unique_ptr<transport::Writer<msg::StatePubSubType>> state_writer_, smoothed_writer_;
   std::unique_ptr<transport::Reader<msg::ImuPubSubType>> imu_reader_;

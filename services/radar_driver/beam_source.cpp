@@ -51,7 +51,15 @@ double Pacer::MsUntilDue(int64_t stamp_ns) {
     started_ = true;
     first_stamp_ns_ = stamp_ns;
     first_wall_ = now;
-    return 0.0;
+    if (start_at_unix_s_ > 0.0) {
+      // The first beam is due at the anchor (realtime clock), mapped onto the steady clock.
+      const double until_s = start_at_unix_s_ - std::chrono::duration<double>(
+                                                    std::chrono::system_clock::now().time_since_epoch()).count();
+      first_wall_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(until_s));
+    } else {
+      return 0.0;
+    }
   }
   const double due_s = static_cast<double>(stamp_ns - first_stamp_ns_) * 1e-9 / rate_factor_;
   const double elapsed_s = std::chrono::duration<double>(now - first_wall_).count();
@@ -72,7 +80,7 @@ struct FileBeamSource::Impl {
 
 FileBeamSource::FileBeamSource(const radar::RadarSourceParams& p) : impl_(new Impl) {
   impl_->p = p;
-  impl_->pacer = Pacer(p.rate_factor);
+  impl_->pacer = Pacer(p.rate_factor, p.start_at_unix_s);
 }
 FileBeamSource::~FileBeamSource() = default;
 
@@ -131,7 +139,7 @@ Result<std::unique_ptr<SimBeamSource>> SimBeamSource::Open(const radar::RadarSou
   std::unique_ptr<SimBeamSource> s(new SimBeamSource());
   Impl& m = *s->impl_;
   m.p = p;
-  m.pacer = Pacer(p.rate_factor);
+  m.pacer = Pacer(p.rate_factor, p.start_at_unix_s);
   auto ds = dataset::OpenDataset(p.dataset_dir);
   if (!ds) return R::Error(ds.reason);
   sim::ScenarioParams scenario;
@@ -154,7 +162,9 @@ Result<std::unique_ptr<SimBeamSource>> SimBeamSource::Open(const radar::RadarSou
                                                    *scene, m.seed);
   if (!m.synth->status()) return R::Error("beam synthesizer: " + m.synth->status().reason);
   m.count = sim::BeamCount(m.vehicle.radar_sweep, m.drive->duration_s());
-  m.next = std::min(p.start_beam, m.count);
+  const uint64_t offset_beam =
+      static_cast<uint64_t>(std::ceil(p.start_offset_s / m.vehicle.radar_sweep.beam_period_s - 1e-9));
+  m.next = std::min(std::max(p.start_beam, offset_beam), m.count);
   m.end = p.max_beams ? std::min(m.count, m.next + p.max_beams) : m.count;
   m.name = ds->scenario_name();
   return R::Ok(std::move(s));

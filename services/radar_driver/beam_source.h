@@ -38,12 +38,14 @@ class BeamSource {
 /// Paces beams against their stamps (shared by the finite sources).
 class Pacer {
  public:
-  explicit Pacer(double rate_factor) : rate_factor_(rate_factor) {}
+  explicit Pacer(double rate_factor, double start_at_unix_s = 0.0)
+      : rate_factor_(rate_factor), start_at_unix_s_(start_at_unix_s) {}
   /// Milliseconds until a beam with this stamp is due (≤ 0: now).
   double MsUntilDue(int64_t stamp_ns);
 
  private:
   double rate_factor_;
+  double start_at_unix_s_ = 0.0;
   bool started_ = false;
   int64_t first_stamp_ns_ = 0;
   std::chrono::steady_clock::time_point first_wall_;

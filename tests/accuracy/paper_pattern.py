@@ -49,7 +49,7 @@ def main():
         js = os.path.join(d, "metrics.json")
         r = subprocess.run([os.path.join(a.build, "tools/eval/roamer_eval"), "--truth", os.path.join(a.dataset, "truth.tum"),
                             "--truth-vel", os.path.join(a.dataset, "truth_velocity.csv"), "--est",
-                            os.path.join(d, "trajectory.tum"), "--est-vel", os.path.join(d, "velocity.csv"), "--json", js],
+                            os.path.join(d, "trajectory.tum"), "--est-vel", os.path.join(d, "velocity.csv"), "--json", js, "--align", "se3"],
                            capture_output=True, text=True)
         if r.returncode:
             print("FAILED: roamer_eval %s\n%s%s" % (name, r.stdout, r.stderr))

@@ -185,8 +185,10 @@ def main():
             return None
         def lines(p):
             with open(p) as f:
-                return {l.split()[0]: l.split()[1:4] for l in f if not l.startswith("#")}
-        svc, offl = lines(os.path.join(run_dir, "dds.tum")), lines(os.path.join(off, "trajectory.tum"))
+                return {round(float(l.split()[0]), 6): l.split()[1:4] for l in f if not l.startswith("#")}
+        # The smoothed node states: the 400 Hz output is propagated on the IMU thread, whose
+        # base node depends on when a solve finished (timing), the smoothed states do not.
+        svc, offl = lines(os.path.join(run_dir, "dds_smoothed.tum")), lines(os.path.join(off, "smoothed.tum"))
         common = set(svc) & set(offl)
         if not common:
             return None

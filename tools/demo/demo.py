@@ -105,7 +105,7 @@ def evaluate(build, out, name, logs, t_window=None):
     js = os.path.join(d, "metrics.json")
     argv = [os.path.join(build, "tools/eval/roamer_eval"), "--truth", os.path.join(out, "truth.tum"), "--truth-vel",
             os.path.join(out, "truth_velocity.csv"), "--est", os.path.join(d, "trajectory.tum"), "--est-vel",
-            os.path.join(d, "velocity.csv"), "--json", js]
+            os.path.join(d, "velocity.csv"), "--json", js, "--align", "se3"]
     run(argv, os.path.join(logs, "eval_%s.log" % name), "evaluation of " + name)
     with open(js) as f:
         return json.load(f)
@@ -214,8 +214,8 @@ def main():
     vehicle = os.path.join(SRC, "config/vehicle.yaml")
     progress(1, total, "simulated drive: %s, seed %d" % (os.path.relpath(a.scenario, SRC), a.seed))
     ds, reused = ensure_dataset(a.build, a.scenario, a.seed, vehicle, out, logs)
-    print("[demo]   %s %s (%s m, %s s)" % ("reused" if reused else "wrote", ds, manifest_value(ds, "distance_m")
-                                          if False else "", manifest_value(ds, "duration_s")), flush=True)
+    print("[demo]   %s %s (%.0f m in %.1f s)" % ("reused" if reused else "wrote", ds, float(manifest_value(ds, "distance_m")),
+                                             float(manifest_value(ds, "duration_s"))), flush=True)
     shutil.copy(os.path.join(ds, "truth.tum"), os.path.join(out, "truth.tum"))
     shutil.copy(os.path.join(ds, "truth_velocity.csv"), os.path.join(out, "truth_velocity.csv"))
     progress(2, total, "radar: synthesising and processing every beam (CA-CFAR + consensus)")

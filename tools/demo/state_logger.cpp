@@ -2,6 +2,7 @@
 //   PREFIX.tum           the estimate at IMU rate (T_world_imu, TUM, sample stamps)
 //   PREFIX_velocity.csv  t_s,v_fwd_mps,v_lat_mps,v_vert_mps,vx_world,vy_world,vz_world,mode,flags
 //   PREFIX_arrivals.csv  host_s,stamp_s,mode  for every State (gaps, restarts)
+//   PREFIX_smoothed.tum  the smoothed newest node after every solve (roamer/state_smoothed)
 //   PREFIX_status.csv    host_s,stamp_s,sensor,state,since_s,reason  at every change of a sensor's state
 // until SIGINT/SIGTERM or --seconds. Used by the demo and by the fault-injection tests, which read
 // these files to measure detection times, gaps and errors against the truth.
@@ -44,7 +45,8 @@ int main(int argc, char** argv) {
   FILE* vel = std::fopen((prefix + "_velocity.csv").c_str(), "w");
   FILE* arr = std::fopen((prefix + "_arrivals.csv").c_str(), "w");
   FILE* st = std::fopen((prefix + "_status.csv").c_str(), "w");
-  if (!tum || !vel || !arr || !st) {
+  FILE* sm = std::fopen((prefix + "_smoothed.tum").c_str(), "w");
+  if (!tum || !vel || !arr || !st || !sm) {
     std::fprintf(stderr, "roamer_state_logger: cannot write %s.*\n", prefix.c_str());
     return 1;
   }
@@ -75,6 +77,15 @@ int main(int argc, char** argv) {
           std::fprintf(vel, "%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u\n", t, vb[0], vb[1], vb[2], vw[0], vw[1], vw[2],
                        s.mode(), s.flags());
         });
+    auto smr = p->CreateReader<roamer::msg::StatePubSubType>(
+        roamer::transport::kTopicStateSmoothed, roamer::transport::kStateReader,
+        [&](const roamer::msg::State& s, const roamer::transport::SampleMeta&) {
+          std::lock_guard<std::mutex> l(mu);
+          const auto& pp = s.p_world_imu_m();
+          const auto& q = s.q_world_imu_xyzw();
+          std::fprintf(sm, "%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", s.header().stamp_ns() * 1e-9, pp[0], pp[1], pp[2],
+                       q[0], q[1], q[2], q[3]);
+        });
     auto ss = p->CreateReader<roamer::msg::SensorStatusPubSubType>(
         roamer::transport::kTopicSensorStatus, roamer::transport::kStatusReader,
         [&](const roamer::msg::SensorStatus& m, const roamer::transport::SampleMeta& meta) {
@@ -98,12 +109,13 @@ int main(int argc, char** argv) {
       if (seconds > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds) break;
     }
     sr->Close();
+    smr->Close();
     ss->Close();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "roamer_state_logger: %s\n", e.what());
     return 1;
   }
-  for (FILE* f : {tum, vel, arr, st}) std::fclose(f);
+  for (FILE* f : {tum, vel, arr, st, sm}) std::fclose(f);
   std::fprintf(stderr, "roamer_state_logger: %zu states\n", n_states);
   return 0;
 }

@@ -5,7 +5,8 @@
 //                  [--dropout START END] [--radar-log FILE] [--config-dir config]
 //                  [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]
 //
-// Writes DIR/trajectory.tum (T_world_imu at IMU rate), DIR/velocity.csv (world and body
+// Writes DIR/trajectory.tum (T_world_imu at IMU rate), DIR/smoothed.tum (the newest node after
+// each solve), DIR/velocity.csv (world and body
 // velocities, biases, mode) and DIR/run.json (counters, solve-time percentiles, real-time factor).
 // --replay-inputs feeds an input log recorded by the smoother service (node.record_inputs) instead
 // of the dataset: the same inputs in the same order give the same estimate as the service.
@@ -23,6 +24,7 @@
 #include "roamer/config/vehicle_yaml.h"
 #include "roamer/estimation/estimate_writer.h"
 #include "roamer/estimation/smoother.h"
+#include "roamer/formats/tum.h"
 
 using namespace roamer;
 
@@ -115,7 +117,11 @@ int main(int argc, char** argv) {
       ++states;
     });
     std::vector<double> solve_ms;
-    smoother.SetSmoothedCallback([&](const estimation::SmoothedOutput& o) { solve_ms.push_back(o.solve_time_s * 1e3); });
+    std::vector<formats::TumPose> smoothed;
+    smoother.SetSmoothedCallback([&](const estimation::SmoothedOutput& o) {
+      solve_ms.push_back(o.solve_time_s * 1e3);
+      smoothed.push_back({o.state.stamp_ns, o.state.T_world_imu});
+    });
     formats::InputLogWriter rec;
     if (!record.empty()) {
       if (auto s = rec.Open(record); !s) throw std::runtime_error(s.reason);
@@ -153,6 +159,7 @@ int main(int argc, char** argv) {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     writer.Close();
     rec.Close();
+    if (auto st = formats::WriteTumFile(out_dir + "/smoothed.tum", smoothed); !st) throw std::runtime_error(st.reason);
     const double data_s = (last_ns - first_ns) * 1e-9;
     const auto& c = smoother.counters();
     std::ofstream js(out_dir + "/run.json");

@@ -31,6 +31,9 @@ Status CandumpReplayParams::Validate() const {
   if (!std::isfinite(rate_factor) || rate_factor < 0.0) {
     return Status::Error("rate_factor must be >= 0 (0 = as fast as possible)");
   }
+  if (!std::isfinite(start_at_unix_s) || start_at_unix_s < 0.0) {
+    return Status::Error("start_at_unix_s must be >= 0 (0 = when the replay starts)");
+  }
   if (!std::isfinite(start_offset_s) || start_offset_s < 0.0) {
     return Status::Error("start_offset_s must be >= 0");
   }
@@ -111,6 +114,11 @@ ReadResult CandumpReplaySource::Read(std::vector<TimedFrame>* out, int timeout_m
       started_ = true;
       start_log_ns_ = pending_.stamp_ns;
       start_mono_ns_ = MonotonicNs();
+      if (p_.start_at_unix_s > 0.0) {
+        // Anchor: log time first + offset is due at start_at_unix_s (host realtime clock).
+        start_log_ns_ = first_log_ns_ + static_cast<int64_t>(p_.start_offset_s * 1e9);
+        start_mono_ns_ += static_cast<int64_t>(p_.start_at_unix_s * 1e9) - RealtimeNs();
+      }
       if (p_.restamp_to_now) restamp_shift_ns_ = RealtimeNs() - start_log_ns_;
     }
     if (p_.rate_factor > 0.0) {

@@ -102,6 +102,7 @@ ImuCanReaderParams LoadImuCanReader(const ParamReader& r) {
   cd.GetOr("rate_factor", &p.candump.rate_factor);
   cd.GetOr("start_offset_s", &p.candump.start_offset_s);
   cd.GetOr("duration_s", &p.candump.duration_s);
+  cd.GetOr("start_at_unix_s", &p.candump.start_at_unix_s);
   cd.GetOr("restamp_to_now", &p.candump.restamp_to_now);
   cd.GetOr("stop_at_end", &p.stop_at_end);
   cd.GetOr("wait_for_subscribers_s", &p.wait_for_subscribers_s);

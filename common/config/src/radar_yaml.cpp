@@ -70,6 +70,10 @@ radar::RadarSourceParams LoadRadarSource(const ParamReader& s, const std::string
   if (!radar::ParseBeamSourceKind(kind, &p.kind))
     s.Fail("kind", "expected simulation, beam_file or tcp, got '" + kind + "'");
   s.GetOr("rate_factor", &p.rate_factor);
+  s.GetOr("start_offset_s", &p.start_offset_s);
+  s.GetOr("start_at_unix_s", &p.start_at_unix_s);
+  if (!(p.start_offset_s >= 0.0)) s.Fail("start_offset_s", "must be >= 0");
+  if (!(p.start_at_unix_s >= 0.0)) s.Fail("start_at_unix_s", "must be >= 0");
   s.GetOr("dataset_dir", &p.dataset_dir);
   s.GetOr("beam_file", &p.beam_file);
   int64_t start = static_cast<int64_t>(p.start_beam), max = static_cast<int64_t>(p.max_beams);

@@ -23,6 +23,9 @@ struct CandumpReplayParams {
   std::string path;                 ///< candump log file
   double rate_factor = 1.0;         ///< replay speed (1 real time, 2 twice as fast, 0 unpaced) [1]
   double start_offset_s = 0.0;      ///< skip the log's first seconds [s]
+  /// Host (realtime) time at which the log time first_stamp + start_offset_s is due; 0 = when
+  /// the replay starts. Several replays given the same anchor stay in step (demo, fault tests).
+  double start_at_unix_s = 0.0;
   double duration_s = 0.0;          ///< replay only this much log time after the start (0: all) [s]
   bool restamp_to_now = false;      ///< shift stamps so the first replayed frame is "now"
   size_t max_reported_errors = 50;  ///< parse errors reported one by one (all are counted)

@@ -24,6 +24,10 @@ struct RadarSourceParams {
   std::string dataset_dir;        ///< simulation: dataset folder (OpenDataset)
   std::string beam_file;          ///< beam_file: path of the .rbeam file
   uint64_t start_beam = 0;        ///< simulation/beam_file: first beam index
+  double start_offset_s = 0.0;    ///< simulation: skip the beams of the drive's first seconds [s]
+  /// simulation/beam_file: host (realtime) time at which the first replayed beam is due;
+  /// 0 = when the replay starts. Replays given one anchor stay in step (demo, fault tests).
+  double start_at_unix_s = 0.0;
   uint64_t max_beams = 0;         ///< simulation/beam_file: stop after this many (0 = all)
   bool stop_at_end = true;        ///< finite sources: stop the service when done
   bool restamp_to_now = false;    ///< replace stamps by host time at emission (live demo)
