@@ -25,9 +25,9 @@ LidarOdometryMeasurement FromMsg(const msg::LidarOdometry& m) {
   out.stamp_prev_ns = m.stamp_prev_ns();
   out.chain_id = m.chain_id();
   const auto& q = m.q_prev_curr_xyzw();
-  out.T_prev_curr = Pose3::FromQuat(Quat(q[3], q[0], q[1], q[2]),
-                                    Vec3(m.p_prev_curr_m()[0], m.p_prev_curr_m()[1],
-                                         m.p_prev_curr_m()[2]));
+  out.T_prev_curr =
+      Pose3::FromQuat(Quat(q[3], q[0], q[1], q[2]),
+                      Vec3(m.p_prev_curr_m()[0], m.p_prev_curr_m()[1], m.p_prev_curr_m()[2]));
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 6; ++c) out.covariance(r, c) = m.covariance()[6 * r + c];
   out.quality = m.quality();

@@ -35,14 +35,14 @@ LidarBridgeNode::LidarBridgeNode(service::Context& ctx) : ctx_(ctx) {
       transport::kTopicLidarOdometry, transport::kLidarWriter);
   start_ns_ = transport::HostNowNs();
   waiting_for_readers_ = params_.wait_for_subscribers_s > 0.0;
-  service::LogInfo("source: " + source_->Describe() + "; covariance " +
-                   lidar::ToString(params_.chain.covariance_mode) +
-                   (params_.chain.withhold_enabled
-                        ? "; withholding factors " + std::to_string(params_.chain.withhold_start_s) +
-                              "-" + std::to_string(params_.chain.withhold_end_s) +
-                              " s after the first pose"
-                        : "") +
-                   "; first chain id " + std::to_string(params_.chain.first_chain_id));
+  service::LogInfo(
+      "source: " + source_->Describe() + "; covariance " +
+      lidar::ToString(params_.chain.covariance_mode) +
+      (params_.chain.withhold_enabled
+           ? "; withholding factors " + std::to_string(params_.chain.withhold_start_s) + "-" +
+                 std::to_string(params_.chain.withhold_end_s) + " s after the first pose"
+           : "") +
+      "; first chain id " + std::to_string(params_.chain.first_chain_id));
 }
 
 void LidarBridgeNode::Handle(const lidar::LidarPoseSample& pose) {

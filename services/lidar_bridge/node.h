@@ -32,9 +32,9 @@ class LidarBridgeNode : public service::Node {
   uint32_t out_seq_ = 0;
   uint64_t write_failed_ = 0;
   int64_t start_ns_ = 0;
-  int64_t last_input_ns_ = 0;   // host time of the last pose from the source
-  int64_t ended_ns_ = 0;        // host time the file source ended (0 = not yet)
-  int64_t matched_ns_ = 0;      // host time a reader first matched (0 = not yet)
+  int64_t last_input_ns_ = 0;  // host time of the last pose from the source
+  int64_t ended_ns_ = 0;       // host time the file source ended (0 = not yet)
+  int64_t matched_ns_ = 0;     // host time a reader first matched (0 = not yet)
   bool waiting_for_readers_ = false;
   std::string last_logged_error_;
 };

@@ -71,8 +71,7 @@ TEST(EvalPairs, ConsecutivePairsByPathAsEvoHandComputed) {
 TEST(EvalPairs, PathLengthNotDisplacement) {
   // Back and forth along x: 6 m out, 6 m back. Displacement 0, path 12 m ≥ 10 at index 4.
   std::vector<Vec3> pos;
-  for (double x : {0.0, 3.0, 6.0, 3.0, 0.0, 3.0, 6.0, 3.0, 0.0})
-    pos.push_back(Vec3(x, 0, 0));
+  for (double x : {0.0, 3.0, 6.0, 3.0, 0.0, 3.0, 6.0, 3.0, 0.0}) pos.push_back(Vec3(x, 0, 0));
   const auto pairs = FilterPairsByPath(pos, 10.0);
   ASSERT_EQ(pairs.size(), 1u);
   EXPECT_EQ(pairs[0], (std::pair<size_t, size_t>{4, 8}));
@@ -249,9 +248,9 @@ TEST(EvalCsv, ColumnsByNameExtraColumnsAndBadRows) {
   const std::string path = Write("est_vel.csv",
                                  "t_s,extra,v_vert_mps,v_fwd_mps,v_lat_mps\n"
                                  "0.00,9,0.3,10.0,0.1\n"
-                                 "0.01,9,0.3,abc,0.1\n"     // not a number
-                                 "0.02,9,0.3,10.2\n"        // too few fields
-                                 "0.03,9,0.3,nan,0.1\n"     // NaN
+                                 "0.01,9,0.3,abc,0.1\n"  // not a number
+                                 "0.02,9,0.3,10.2\n"     // too few fields
+                                 "0.03,9,0.3,nan,0.1\n"  // NaN
                                  "0.04,9,0.3,10.4,0.1\n");
   CsvReadReport rep;
   auto r = ReadEstimateVelocityCsv(path, &rep);

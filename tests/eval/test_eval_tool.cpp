@@ -59,9 +59,9 @@ TEST(RoamerEvalTool, KnownErrorsInJsonAndTable) {
   const std::string json = Dir() + "/metrics.json";
   std::string out;
   ASSERT_EQ(RunTool("--truth " + Dir() + "/truth.tum --truth-vel " + Dir() +
-                    "/truth_velocity.csv --est " + Dir() + "/est.tum --est-vel " + Dir() +
-                    "/velocity.csv --json " + json,
-                &out),
+                        "/truth_velocity.csv --est " + Dir() + "/est.tum --est-vel " + Dir() +
+                        "/velocity.csv --json " + json,
+                    &out),
             0)
       << out;
   EXPECT_NE(out.find("APE translation"), std::string::npos) << out;
@@ -81,8 +81,8 @@ TEST(RoamerEvalTool, KnownErrorsInJsonAndTable) {
   EXPECT_EQ(JsonNumber(j, "rpe10_pairs"), 124.0) << j;
 
   // A window: 20 s .. 30 s after the first truth pose.
-  ASSERT_EQ(RunTool("--truth " + Dir() + "/truth.tum --est " + Dir() + "/est.tum --t0 20 --t1 30 --json " +
-                    json),
+  ASSERT_EQ(RunTool("--truth " + Dir() + "/truth.tum --est " + Dir() +
+                    "/est.tum --t0 20 --t1 30 --json " + json),
             0);
   std::ifstream in2(json);
   std::stringstream s2;

@@ -5,11 +5,10 @@
 // extrinsic conversion were wrong: the LiDAR is yawed 90°, so a wrong frame turns 1 m of forward
 // motion into 1 m of sideways error).
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
@@ -71,9 +70,9 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
     test::ChildProcess bridge(
         {test::BuildPath("services/lidar_bridge/roamer_lidar_bridge"), "--config",
          std::string(ROAMER_CONFIG_DIR) + "/lidar_bridge.yaml", "--vehicle",
-         kDataset + "/vehicle.yaml", "--set", "source.file.path=" + kDataset + "/lidar_odometry.tum",
-         "--set", "source.file.mode=rate", "--set", "source.file.rate_factor=25", "--set",
-         "bridge.wait_for_subscribers_s=15"},
+         kDataset + "/vehicle.yaml", "--set",
+         "source.file.path=" + kDataset + "/lidar_odometry.tum", "--set", "source.file.mode=rate",
+         "--set", "source.file.rate_factor=25", "--set", "bridge.wait_for_subscribers_s=15"},
         {{"ROAMER_DOMAIN_ID", std::to_string(domain)}},
         std::string(ROAMER_BINARY_DIR) + "/test_lidar_bridge.log");
     exit_code = bridge.Wait(60.0);  // exits 0 by itself after the last pose (exit_at_end)
@@ -117,15 +116,16 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
     rot_err.push_back(LogSO3(E.R).norm());
     step.push_back(T_true.p.norm());
   }
-  const double rms_t = std::sqrt(
-      std::inner_product(trans_err.begin(), trans_err.end(), trans_err.begin(), 0.0) /
-      trans_err.size());
+  const double rms_t =
+      std::sqrt(std::inner_product(trans_err.begin(), trans_err.end(), trans_err.begin(), 0.0) /
+                trans_err.size());
   const double p50 = Percentile(trans_err, 0.5), p99 = Percentile(trans_err, 0.99);
   const double rot_p50 = Percentile(rot_err, 0.5), rot_p99 = Percentile(rot_err, 0.99);
-  std::printf("factors %zu, mean step %.3f m; translation error median %.4f m, p99 %.4f m, "
-              "rms %.4f m; rotation error median %.2e rad, p99 %.2e rad\n",
-              got.size(), std::accumulate(step.begin(), step.end(), 0.0) / step.size(), p50, p99,
-              rms_t, rot_p50, rot_p99);
+  std::printf(
+      "factors %zu, mean step %.3f m; translation error median %.4f m, p99 %.4f m, "
+      "rms %.4f m; rotation error median %.2e rad, p99 %.2e rad\n",
+      got.size(), std::accumulate(step.begin(), step.end(), 0.0) / step.size(), p50, p99, rms_t,
+      rot_p50, rot_p99);
   // The simulated odometry (scenario defaults): per-pose jitter σ 8 mm per axis (so ≈ 11 mm per
   // axis on an increment, ≈ 20 mm in 3D), 0.3 % step noise, ≤ 1 % scale error on ~1 m steps,
   // 0.4 mrad rotation jitter; rare persistent outlier jumps (σ 0.5 m) hit single increments.
@@ -144,7 +144,6 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
   EXPECT_LT((got[0].covariance - expect).norm(), 1e-12 * expect.norm()) << got[0].covariance;
   EXPECT_GT(std::abs(expect(3, 1)), 0.0);  // lever arm 0.9 m up: pitch couples into x translation
 }
-
 
 // GIVEN the bridge listening for UDP datagrams on loopback WHEN a fake odometry sends a straight
 // drive, one corrupt datagram, and restarts (sequence back to 0) THEN factors arrive in the IMU

@@ -64,7 +64,8 @@ TEST(LidarExtrinsics, VehicleFileExtrinsicsMapLidarForwardToImuLeft) {
   // GIVEN the real vehicle file: LiDAR yawed +90° (its x is the IMU's y), lever arm (0.4, 0, 0.9)
   const VehicleParams v = config::LoadVehicleFile(std::string(ROAMER_CONFIG_DIR) + "/vehicle.yaml");
   // WHEN the LiDAR translates 2 m along its x without turning
-  const Pose3 T_i = LidarOdometryChain::ToImuFrame(v.T_imu_lidar, {Mat3::Identity(), Vec3(2, 0, 0)});
+  const Pose3 T_i =
+      LidarOdometryChain::ToImuFrame(v.T_imu_lidar, {Mat3::Identity(), Vec3(2, 0, 0)});
   // THEN the IMU translates 2 m along its y; a pure translation is unaffected by the lever arm
   ExpectPoseNear(T_i, Pose3{Mat3::Identity(), Vec3(0.0, 2.0, 0.0)}, 1e-9);
 }

@@ -48,8 +48,8 @@ TEST(LidarDatagram, LayoutIsLittleEndianAsDocumented) {
   EXPECT_EQ(std::string(d.begin(), d.begin() + 4), "RLDO");
   EXPECT_EQ(d[4], 1);  // version
   EXPECT_EQ(d[5], 0);
-  EXPECT_EQ(d[6], 0);  // flags
-  EXPECT_EQ(d[8], 42); // sequence
+  EXPECT_EQ(d[6], 0);   // flags
+  EXPECT_EQ(d[8], 42);  // sequence
   int64_t stamp;
   std::memcpy(&stamp, d.data() + 12, 8);
   EXPECT_EQ(stamp, 1'700'000'000'123'456'789);

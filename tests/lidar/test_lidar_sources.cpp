@@ -1,11 +1,10 @@
 // Pose sources: TUM file replay (timing with an injected clock, malformed lines) and UDP on
 // 127.0.0.1 with an ephemeral port (malformed datagrams). No DDS.
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
@@ -127,14 +126,14 @@ TEST(TumFileSource, MalformedLinesAreRejectedAndCounted) {
   LidarFileSourceParams p;
   p.path = WriteFile("bad.tum",
                      "1.0 0 0 0 0 0 0 1\n"
-                     "1.1 1 0 0 0 0 0\n"            // 7 fields
-                     "1.2 abc 0 0 0 0 0 1\n"        // not a number
-                     "1.3 3 0 0 0 0 0 1 9\n"        // 9 fields
-                     "1.4 nan 0 0 0 0 0 1\n"        // NaN
-                     "1.5 5 0 0 0 0 0 1.2\n"        // non-unit quaternion
-                     "-1.6 6 0 0 0 0 0 1\n"         // negative time
+                     "1.1 1 0 0 0 0 0\n"      // 7 fields
+                     "1.2 abc 0 0 0 0 0 1\n"  // not a number
+                     "1.3 3 0 0 0 0 0 1 9\n"  // 9 fields
+                     "1.4 nan 0 0 0 0 0 1\n"  // NaN
+                     "1.5 5 0 0 0 0 0 1.2\n"  // non-unit quaternion
+                     "-1.6 6 0 0 0 0 0 1\n"   // negative time
                      "1.7 7 0 0 0 0 0 1\n"
-                     "1.8 8 0 0 0 0 0");            // truncated last line, no newline
+                     "1.8 8 0 0 0 0 0");  // truncated last line, no newline
   p.mode = ReplayMode::kAsFastAsPossible;
   auto src = TumFileSource::Open(p, clock.Make());
   ASSERT_TRUE(src);
@@ -178,9 +177,9 @@ class UdpSender {
   }
   ~UdpSender() { ::close(fd_); }
   void Send(const std::vector<uint8_t>& d) {
-    ASSERT_EQ(::sendto(fd_, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&addr_),
-                       sizeof addr_),
-              static_cast<ssize_t>(d.size()));
+    ASSERT_EQ(
+        ::sendto(fd_, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&addr_), sizeof addr_),
+        static_cast<ssize_t>(d.size()));
   }
 
  private:
@@ -209,8 +208,8 @@ TEST(UdpPoseSource, GoodAndMalformedDatagramsOnLoopback) {
   std::vector<uint8_t> bad_crc = EncodeLidarDatagram(Pose(1, 1.0));
   bad_crc[30] ^= 0x40;
   tx.Send(bad_crc);
-  tx.Send({1, 2, 3});                                          // runt
-  tx.Send(std::vector<uint8_t>(1400, 0xAB));                   // oversized
+  tx.Send({1, 2, 3});                         // runt
+  tx.Send(std::vector<uint8_t>(1400, 0xAB));  // oversized
   std::vector<uint8_t> truncated = EncodeLidarDatagram(Pose(2, 2.0));
   truncated.resize(60);
   tx.Send(truncated);

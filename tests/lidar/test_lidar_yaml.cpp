@@ -84,7 +84,8 @@ TEST(LidarYaml, FixtureRoundTrip) {
   // Effective values are logged for every key, defaults included.
   bool saw_default = false;
   for (const auto& [k, v] : r.Effective())
-    if (k == "chain.out_of_order_tol_s" && v.find("default") != std::string::npos) saw_default = true;
+    if (k == "chain.out_of_order_tol_s" && v.find("default") != std::string::npos)
+      saw_default = true;
   EXPECT_TRUE(saw_default);
 }
 

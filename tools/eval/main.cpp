@@ -18,7 +18,8 @@
 namespace {
 
 void Usage() {
-  std::fprintf(stderr,
+  std::fprintf(
+      stderr,
       "usage: roamer_eval --truth truth.tum --est trajectory.tum\n"
       "                   [--truth-vel truth_velocity.csv --est-vel velocity.csv]\n"
       "                   [--t0 S] [--t1 S] [--abs-time] [--json out.json]\n"
@@ -63,23 +64,38 @@ int main(int argc, char** argv) {
       }
       return v;
     };
-    if (a == "--truth") truth_path = value("--truth");
-    else if (a == "--truth-vel") truth_vel_path = value("--truth-vel");
-    else if (a == "--est") est_path = value("--est");
-    else if (a == "--est-vel") est_vel_path = value("--est-vel");
-    else if (a == "--json") json_path = value("--json");
-    else if (a == "--t0") opt.t0_s = number("--t0");
-    else if (a == "--t1") opt.t1_s = number("--t1");
-    else if (a == "--abs-time") opt.absolute_time = true;
-    else if (a == "--delta") opt.rpe_delta_m = number("--delta");
-    else if (a == "--max-dt") opt.association.max_dt_s = number("--max-dt");
-    else if (a == "--interpolate") opt.association.method = eval::AssociationMethod::kInterpolate;
-    else if (a == "--pairs-from-truth") opt.pairs_from = eval::PairsFrom::kTruth;
+    if (a == "--truth")
+      truth_path = value("--truth");
+    else if (a == "--truth-vel")
+      truth_vel_path = value("--truth-vel");
+    else if (a == "--est")
+      est_path = value("--est");
+    else if (a == "--est-vel")
+      est_vel_path = value("--est-vel");
+    else if (a == "--json")
+      json_path = value("--json");
+    else if (a == "--t0")
+      opt.t0_s = number("--t0");
+    else if (a == "--t1")
+      opt.t1_s = number("--t1");
+    else if (a == "--abs-time")
+      opt.absolute_time = true;
+    else if (a == "--delta")
+      opt.rpe_delta_m = number("--delta");
+    else if (a == "--max-dt")
+      opt.association.max_dt_s = number("--max-dt");
+    else if (a == "--interpolate")
+      opt.association.method = eval::AssociationMethod::kInterpolate;
+    else if (a == "--pairs-from-truth")
+      opt.pairs_from = eval::PairsFrom::kTruth;
     else if (a == "--align") {
       const std::string m = value("--align");
-      if (m == "none") opt.alignment = eval::Alignment::kNone;
-      else if (m == "se3") opt.alignment = eval::Alignment::kSe3;
-      else if (m == "yaw") opt.alignment = eval::Alignment::kYaw;
+      if (m == "none")
+        opt.alignment = eval::Alignment::kNone;
+      else if (m == "se3")
+        opt.alignment = eval::Alignment::kSe3;
+      else if (m == "yaw")
+        opt.alignment = eval::Alignment::kYaw;
       else {
         std::fprintf(stderr, "roamer_eval: --align: expected none, se3 or yaw, got '%s'\n",
                      m.c_str());
@@ -122,7 +138,8 @@ int main(int argc, char** argv) {
   };
   auto read_vel = [](const std::string& path, bool truth, std::vector<eval::VelocitySample>* out) {
     eval::CsvReadReport rep;
-    auto r = truth ? eval::ReadTruthVelocityCsv(path, &rep) : eval::ReadEstimateVelocityCsv(path, &rep);
+    auto r =
+        truth ? eval::ReadTruthVelocityCsv(path, &rep) : eval::ReadEstimateVelocityCsv(path, &rep);
     if (!r) {
       std::fprintf(stderr, "roamer_eval: %s\n", r.reason.c_str());
       return false;
@@ -133,8 +150,8 @@ int main(int argc, char** argv) {
     return true;
   };
   if (!read_tum(truth_path, &in.truth) || !read_tum(est_path, &in.est)) return 2;
-  if (!truth_vel_path.empty() &&
-      (!read_vel(truth_vel_path, true, &in.truth_vel) || !read_vel(est_vel_path, false, &in.est_vel)))
+  if (!truth_vel_path.empty() && (!read_vel(truth_vel_path, true, &in.truth_vel) ||
+                                  !read_vel(est_vel_path, false, &in.est_vel)))
     return 2;
 
   const auto report = eval::Evaluate(in, opt);

@@ -61,7 +61,8 @@ Result<EvalReport> Evaluate(const EvalInputs& in, const EvalOptions& o) {
                          " m marks: no pairs");
 
   if (!in.truth_vel.empty() && !in.est_vel.empty()) {
-    const AssociatedVelocities av_all = AssociateVelocities(in.truth_vel, in.est_vel, o.association);
+    const AssociatedVelocities av_all =
+        AssociateVelocities(in.truth_vel, in.est_vel, o.association);
     r.vel_unmatched = av_all.est_unmatched;
     AssociatedVelocities av;
     for (size_t k = 0; k < av_all.est.size(); ++k) {
@@ -95,9 +96,12 @@ std::string Num(double v) {
 
 const char* Name(Alignment a) {
   switch (a) {
-    case Alignment::kNone: return "none";
-    case Alignment::kSe3: return "se3";
-    case Alignment::kYaw: return "yaw";
+    case Alignment::kNone:
+      return "none";
+    case Alignment::kSe3:
+      return "se3";
+    case Alignment::kYaw:
+      return "yaw";
   }
   return "?";
 }
@@ -137,8 +141,8 @@ std::string ToJson(const EvalReport& r, const EvalOptions& o) {
       {"duration_s", Num(r.duration_s)},
       {"rpe_delta_m", Num(o.rpe_delta_m)},
       {"rpe_pairs_from", o.pairs_from == PairsFrom::kEstimate ? "\"estimate\"" : "\"truth\""},
-      {"association", o.association.method == AssociationMethod::kNearest ? "\"nearest\""
-                                                                          : "\"interpolate\""},
+      {"association",
+       o.association.method == AssociationMethod::kNearest ? "\"nearest\"" : "\"interpolate\""},
       {"association_max_dt_s", Num(o.association.max_dt_s)},
       {"alignment", std::string("\"") + Name(o.alignment) + "\""},
   };
@@ -162,8 +166,8 @@ std::string FormatTable(const EvalReport& r, const EvalOptions& o) {
                 "poses: %zu matched (%zu estimate poses without truth), %.1f s, %.1f m of path\n",
                 r.poses_matched, r.poses_unmatched, r.duration_s, r.path_length_m);
   s << line;
-  std::snprintf(line, sizeof line, "%-26s %10s %10s %10s %10s %8s\n", "metric", "rmse", "mean", "std",
-                "max", "n");
+  std::snprintf(line, sizeof line, "%-26s %10s %10s %10s %10s %8s\n", "metric", "rmse", "mean",
+                "std", "max", "n");
   s << line;
   char name[64];
   std::snprintf(name, sizeof name, "RPE %.0f m full [-]", o.rpe_delta_m);

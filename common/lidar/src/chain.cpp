@@ -10,36 +10,54 @@ namespace roamer::lidar {
 
 const char* ToString(PoseRejectReason r) {
   switch (r) {
-    case PoseRejectReason::kNone: return "none";
-    case PoseRejectReason::kNonFinite: return "non_finite";
-    case PoseRejectReason::kNonUnitQuaternion: return "non_unit_quaternion";
-    case PoseRejectReason::kDuplicate: return "duplicate";
-    case PoseRejectReason::kOutOfOrder: return "out_of_order";
-    case PoseRejectReason::kLowQuality: return "low_quality";
-    case PoseRejectReason::kCount: break;
+    case PoseRejectReason::kNone:
+      return "none";
+    case PoseRejectReason::kNonFinite:
+      return "non_finite";
+    case PoseRejectReason::kNonUnitQuaternion:
+      return "non_unit_quaternion";
+    case PoseRejectReason::kDuplicate:
+      return "duplicate";
+    case PoseRejectReason::kOutOfOrder:
+      return "out_of_order";
+    case PoseRejectReason::kLowQuality:
+      return "low_quality";
+    case PoseRejectReason::kCount:
+      break;
   }
   return "unknown";
 }
 
 const char* ToString(ChainStartReason r) {
   switch (r) {
-    case ChainStartReason::kFirstPose: return "first_pose";
-    case ChainStartReason::kOriginJump: return "origin_jump";
-    case ChainStartReason::kStampBack: return "stamp_back";
-    case ChainStartReason::kSequenceRestart: return "sequence_restart";
-    case ChainStartReason::kGap: return "gap";
-    case ChainStartReason::kUpstreamFlag: return "upstream_flag";
-    case ChainStartReason::kAfterWithhold: return "after_withhold";
-    case ChainStartReason::kCount: break;
+    case ChainStartReason::kFirstPose:
+      return "first_pose";
+    case ChainStartReason::kOriginJump:
+      return "origin_jump";
+    case ChainStartReason::kStampBack:
+      return "stamp_back";
+    case ChainStartReason::kSequenceRestart:
+      return "sequence_restart";
+    case ChainStartReason::kGap:
+      return "gap";
+    case ChainStartReason::kUpstreamFlag:
+      return "upstream_flag";
+    case ChainStartReason::kAfterWithhold:
+      return "after_withhold";
+    case ChainStartReason::kCount:
+      break;
   }
   return "unknown";
 }
 
 const char* ToString(CovarianceMode m) {
   switch (m) {
-    case CovarianceMode::kConstant: return "constant";
-    case CovarianceMode::kScaledByDt: return "scaled_by_dt";
-    case CovarianceMode::kFromSource: return "from_source";
+    case CovarianceMode::kConstant:
+      return "constant";
+    case CovarianceMode::kScaledByDt:
+      return "scaled_by_dt";
+    case CovarianceMode::kFromSource:
+      return "from_source";
   }
   return "unknown";
 }
@@ -176,8 +194,9 @@ ChainStep LidarOdometryChain::Push(const LidarPoseSample& in) {
 
   // 2. Chain starts that need no predecessor.
   if (!has_prev_) {
-    StartChain(s, ever_started_ ? pending_reason_.value_or(ChainStartReason::kGap)
-                                : ChainStartReason::kFirstPose,
+    StartChain(s,
+               ever_started_ ? pending_reason_.value_or(ChainStartReason::kGap)
+                             : ChainStartReason::kFirstPose,
                &step);
     return step;
   }

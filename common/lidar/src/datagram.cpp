@@ -8,16 +8,26 @@ namespace roamer::lidar {
 
 const char* ToString(DatagramError e) {
   switch (e) {
-    case DatagramError::kNone: return "none";
-    case DatagramError::kWrongSize: return "wrong_size";
-    case DatagramError::kBadMagic: return "bad_magic";
-    case DatagramError::kBadVersion: return "bad_version";
-    case DatagramError::kUnknownFlags: return "unknown_flags";
-    case DatagramError::kBadCrc: return "bad_crc";
-    case DatagramError::kNonFinite: return "non_finite";
-    case DatagramError::kBadCovariance: return "bad_covariance";
-    case DatagramError::kBadQuality: return "bad_quality";
-    case DatagramError::kCount: break;
+    case DatagramError::kNone:
+      return "none";
+    case DatagramError::kWrongSize:
+      return "wrong_size";
+    case DatagramError::kBadMagic:
+      return "bad_magic";
+    case DatagramError::kBadVersion:
+      return "bad_version";
+    case DatagramError::kUnknownFlags:
+      return "unknown_flags";
+    case DatagramError::kBadCrc:
+      return "bad_crc";
+    case DatagramError::kNonFinite:
+      return "non_finite";
+    case DatagramError::kBadCovariance:
+      return "bad_covariance";
+    case DatagramError::kBadQuality:
+      return "bad_quality";
+    case DatagramError::kCount:
+      break;
   }
   return "unknown";
 }

@@ -20,17 +20,22 @@ bool IsIpv4(const std::string& s) {
 
 const char* ToString(ReplayMode m) {
   switch (m) {
-    case ReplayMode::kRealTime: return "realtime";
-    case ReplayMode::kRate: return "rate";
-    case ReplayMode::kAsFastAsPossible: return "as_fast_as_possible";
+    case ReplayMode::kRealTime:
+      return "realtime";
+    case ReplayMode::kRate:
+      return "rate";
+    case ReplayMode::kAsFastAsPossible:
+      return "as_fast_as_possible";
   }
   return "unknown";
 }
 
 const char* ToString(LidarSourceType t) {
   switch (t) {
-    case LidarSourceType::kTumFile: return "tum_file";
-    case LidarSourceType::kUdp: return "udp";
+    case LidarSourceType::kTumFile:
+      return "tum_file";
+    case LidarSourceType::kUdp:
+      return "udp";
   }
   return "unknown";
 }
@@ -54,7 +59,8 @@ Status LidarUdpSourceParams::Validate() const {
   if (!IsIpv4(bind_address))
     return Status::Error("udp.bind_address: not an IPv4 address: '" + bind_address + "'");
   if (port < 0 || port > 65535) return Status::Error("udp.port: must be in [0, 65535]");
-  if (receive_buffer_bytes < 4096) return Status::Error("udp.receive_buffer_bytes: must be >= 4096");
+  if (receive_buffer_bytes < 4096)
+    return Status::Error("udp.receive_buffer_bytes: must be >= 4096");
   return Status::Ok();
 }
 

@@ -92,8 +92,8 @@ PollStatus TumFileSource::Next(LidarPoseSample* out, int timeout_ms) {
   if (params_.mode != ReplayMode::kAsFastAsPossible) {
     if (!anchor_stamp_ns_) {
       anchor_stamp_ns_ = pending_->stamp_ns;
-      anchor_wall_ns_ = params_.start_at_unix_s > 0.0 ? SecondsToNs(params_.start_at_unix_s)
-                                                      : clock_.now_ns();
+      anchor_wall_ns_ =
+          params_.start_at_unix_s > 0.0 ? SecondsToNs(params_.start_at_unix_s) : clock_.now_ns();
     }
     const int64_t wait_ns = DueNs(pending_->stamp_ns) - clock_.now_ns();
     const int64_t timeout_ns = static_cast<int64_t>(std::max(timeout_ms, 0)) * 1'000'000;

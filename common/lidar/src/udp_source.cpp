@@ -32,8 +32,8 @@ Result<std::unique_ptr<UdpPoseSource>> UdpPoseSource::Open(const LidarUdpSourceP
   if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
     const std::string why = std::strerror(errno);
     ::close(fd);
-    return R::Error("udp: bind " + params.bind_address + ":" + std::to_string(params.port) +
-                    ": " + why);
+    return R::Error("udp: bind " + params.bind_address + ":" + std::to_string(params.port) + ": " +
+                    why);
   }
   socklen_t len = sizeof addr;
   ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);

@@ -14,7 +14,7 @@ struct LidarBridgeParams {
   lidar::LidarSourceParams source;  ///< where poses come from
   lidar::LidarChainParams chain;    ///< chain, covariance, withholding; T_imu_lidar from vehicle
   double wait_for_subscribers_s = 0.0;  ///< before replaying, wait this long for a reader [s]
-  bool exit_at_end = true;          ///< file source: the service stops after the last pose
+  bool exit_at_end = true;              ///< file source: the service stops after the last pose
   Status Validate() const;
 };
 
@@ -25,6 +25,7 @@ LidarBridgeParams LoadLidarBridge(const ParamReader& r, const VehicleParams& veh
                                   const std::string& base_dir);
 /// Loads and Finish()es a whole bridge file (its `service:` keys included) with the vehicle file
 /// `vehicle_path` (default: vehicle.yaml beside it, as the service skeleton does).
-LidarBridgeParams LoadLidarBridgeFile(const std::string& path, const std::string& vehicle_path = "");
+LidarBridgeParams LoadLidarBridgeFile(const std::string& path,
+                                      const std::string& vehicle_path = "");
 
 }  // namespace roamer::config

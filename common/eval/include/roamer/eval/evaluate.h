@@ -12,37 +12,37 @@
 namespace roamer::eval {
 
 struct EvalOptions {
-  AssociationParams association;             ///< pose and velocity association
-  double rpe_delta_m = 10.0;                 ///< RPE delta along the path [m]
+  AssociationParams association;                ///< pose and velocity association
+  double rpe_delta_m = 10.0;                    ///< RPE delta along the path [m]
   PairsFrom pairs_from = PairsFrom::kEstimate;  ///< whose path defines the RPE pairs (evo: est)
-  Alignment alignment = Alignment::kNone;    ///< APE alignment (RPE is invariant to it)
-  std::optional<double> t0_s;                ///< window start [s]; see absolute_time
-  std::optional<double> t1_s;                ///< window end [s]
-  bool absolute_time = false;                ///< t0/t1 are TUM stamps; else seconds after the
-                                             ///< first truth pose
+  Alignment alignment = Alignment::kNone;       ///< APE alignment (RPE is invariant to it)
+  std::optional<double> t0_s;                   ///< window start [s]; see absolute_time
+  std::optional<double> t1_s;                   ///< window end [s]
+  bool absolute_time = false;                   ///< t0/t1 are TUM stamps; else seconds after the
+                                                ///< first truth pose
   Status Validate() const;
 };
 
 struct EvalInputs {
-  std::vector<TumPose> truth;               ///< T_world_imu, truth
-  std::vector<VelocitySample> truth_vel;    ///< body frame, truth (may be empty: no velocity)
-  std::vector<TumPose> est;                 ///< T_world_imu, estimate
-  std::vector<VelocitySample> est_vel;      ///< body frame, estimate (may be empty)
+  std::vector<TumPose> truth;             ///< T_world_imu, truth
+  std::vector<VelocitySample> truth_vel;  ///< body frame, truth (may be empty: no velocity)
+  std::vector<TumPose> est;               ///< T_world_imu, estimate
+  std::vector<VelocitySample> est_vel;    ///< body frame, estimate (may be empty)
 };
 
 struct EvalReport {
-  size_t truth_poses = 0, est_poses = 0;    ///< inputs
-  size_t poses_matched = 0;                 ///< associated and inside the window
-  size_t poses_unmatched = 0;               ///< estimate poses without truth
+  size_t truth_poses = 0, est_poses = 0;  ///< inputs
+  size_t poses_matched = 0;               ///< associated and inside the window
+  size_t poses_unmatched = 0;             ///< estimate poses without truth
   size_t vel_matched = 0, vel_unmatched = 0;
   int64_t window_start_ns = 0, window_end_ns = 0;  ///< effective window (stamps)
-  double path_length_m = 0.0;               ///< truth path length inside the window [m]
-  double duration_s = 0.0;                  ///< of the matched poses [s]
+  double path_length_m = 0.0;                      ///< truth path length inside the window [m]
+  double duration_s = 0.0;                         ///< of the matched poses [s]
   ApeResult ape;
   RpeResult rpe;
   bool has_velocity = false;
   VelocityErrors vel;
-  std::vector<std::string> warnings;        ///< e.g. "RPE: no 10 m pairs"
+  std::vector<std::string> warnings;  ///< e.g. "RPE: no 10 m pairs"
 };
 
 /// Errors only when nothing can be evaluated (no associated pose in the window).

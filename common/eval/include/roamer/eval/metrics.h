@@ -47,8 +47,8 @@ enum class AssociationMethod : uint8_t {
 
 struct AssociationParams {
   AssociationMethod method = AssociationMethod::kNearest;
-  double max_dt_s = 0.005;   ///< kNearest: largest accepted |t_est − t_truth| [s]
-  double max_gap_s = 0.05;   ///< kInterpolate: largest gap between bracketing truth samples [s]
+  double max_dt_s = 0.005;  ///< kNearest: largest accepted |t_est − t_truth| [s]
+  double max_gap_s = 0.05;  ///< kInterpolate: largest gap between bracketing truth samples [s]
 };
 
 /// Pairs with equal length: truth[k] belongs to est[k] (stamps of the estimate).

@@ -46,27 +46,27 @@ enum class CovarianceMode : uint8_t {
 const char* ToString(CovarianceMode m);
 
 struct LidarChainParams {
-  Pose3 T_imu_lidar;                 ///< T_{I L}: LiDAR frame in the IMU frame (vehicle.yaml)
+  Pose3 T_imu_lidar;  ///< T_{I L}: LiDAR frame in the IMU frame (vehicle.yaml)
   CovarianceMode covariance_mode = CovarianceMode::kConstant;
-  double rot_sigma_rad = 0.002;      ///< per-axis std of the increment's rotation, LiDAR frame,
-                                     ///< for one nominal period [rad]
-  double trans_sigma_m = 0.02;       ///< per-axis std of the increment's translation, LiDAR
-                                     ///< frame, for one nominal period [m]
-  double nominal_period_s = 0.1;     ///< scan period the sigmas refer to [s]
-  double quat_unit_tol = 1e-3;       ///< accepted |‖q‖ − 1|; the pose is re-normalised [-]
-  double out_of_order_tol_s = 1.0;   ///< a stamp back by ≤ this is a late pose (rejected); by
-                                     ///< more, an upstream reset (new chain) [s]
-  double max_gap_s = 1.0;            ///< a longer gap between poses starts a new chain [s]
-  double max_speed_mps = 50.0;       ///< origin jump: translation > max_speed·dt + margin [m/s]
-  double max_rate_radps = 5.0;       ///< origin jump: rotation > max_rate·dt + margin [rad/s]
-  double jump_margin_m = 0.5;        ///< slack added to the translation bound [m]
-  double jump_margin_rad = 0.2;      ///< slack added to the rotation bound [rad]
-  float min_quality = 0.0f;          ///< poses with quality below are rejected [-]
-  bool withhold_enabled = false;     ///< dropout emulation on/off
-  double withhold_start_s = 50.0;    ///< window start after the first pose's stamp [s]
-  double withhold_end_s = 80.0;      ///< window end after the first pose's stamp [s]
-  uint32_t first_chain_id = 0;       ///< chain id of the first chain (the service derives it from
-                                     ///< the start time so ids differ across bridge restarts)
+  double rot_sigma_rad = 0.002;     ///< per-axis std of the increment's rotation, LiDAR frame,
+                                    ///< for one nominal period [rad]
+  double trans_sigma_m = 0.02;      ///< per-axis std of the increment's translation, LiDAR
+                                    ///< frame, for one nominal period [m]
+  double nominal_period_s = 0.1;    ///< scan period the sigmas refer to [s]
+  double quat_unit_tol = 1e-3;      ///< accepted |‖q‖ − 1|; the pose is re-normalised [-]
+  double out_of_order_tol_s = 1.0;  ///< a stamp back by ≤ this is a late pose (rejected); by
+                                    ///< more, an upstream reset (new chain) [s]
+  double max_gap_s = 1.0;           ///< a longer gap between poses starts a new chain [s]
+  double max_speed_mps = 50.0;      ///< origin jump: translation > max_speed·dt + margin [m/s]
+  double max_rate_radps = 5.0;      ///< origin jump: rotation > max_rate·dt + margin [rad/s]
+  double jump_margin_m = 0.5;       ///< slack added to the translation bound [m]
+  double jump_margin_rad = 0.2;     ///< slack added to the rotation bound [rad]
+  float min_quality = 0.0f;         ///< poses with quality below are rejected [-]
+  bool withhold_enabled = false;    ///< dropout emulation on/off
+  double withhold_start_s = 50.0;   ///< window start after the first pose's stamp [s]
+  double withhold_end_s = 80.0;     ///< window end after the first pose's stamp [s]
+  uint32_t first_chain_id = 0;      ///< chain id of the first chain (the service derives it from
+                                    ///< the start time so ids differ across bridge restarts)
   Status Validate() const;
 };
 
@@ -86,10 +86,10 @@ struct ChainCounters {
 
 /// The result of one Push(): at most one factor.
 struct ChainStep {
-  std::optional<LidarOdometryMeasurement> factor;      ///< relative motion, IMU frame
-  PoseRejectReason rejected = PoseRejectReason::kNone; ///< kNone if the pose was used
-  std::optional<ChainStartReason> chain_started;       ///< this pose began a new chain
-  bool withheld = false;                               ///< a factor existed but was withheld
+  std::optional<LidarOdometryMeasurement> factor;       ///< relative motion, IMU frame
+  PoseRejectReason rejected = PoseRejectReason::kNone;  ///< kNone if the pose was used
+  std::optional<ChainStartReason> chain_started;        ///< this pose began a new chain
+  bool withheld = false;                                ///< a factor existed but was withheld
 };
 
 class LidarOdometryChain {

@@ -34,14 +34,14 @@ constexpr size_t kDatagramSizeWithCov = 372;
 /// Why a datagram was not decoded (counted by the source).
 enum class DatagramError : uint8_t {
   kNone = 0,
-  kWrongSize = 1,       ///< size is neither 84 nor 372, or does not match the flags
+  kWrongSize = 1,  ///< size is neither 84 nor 372, or does not match the flags
   kBadMagic = 2,
   kBadVersion = 3,
-  kUnknownFlags = 4,    ///< reserved flag bits set
+  kUnknownFlags = 4,  ///< reserved flag bits set
   kBadCrc = 5,
-  kNonFinite = 6,       ///< NaN/Inf in position, quaternion, quality or covariance
-  kBadCovariance = 7,   ///< not symmetric or a negative variance
-  kBadQuality = 8,      ///< quality outside [0, 1]
+  kNonFinite = 6,      ///< NaN/Inf in position, quaternion, quality or covariance
+  kBadCovariance = 7,  ///< not symmetric or a negative variance
+  kBadQuality = 8,     ///< quality outside [0, 1]
   kCount = 9,
 };
 const char* ToString(DatagramError e);

@@ -12,9 +12,9 @@ namespace roamer::lidar {
 /// datagram. The odometry frame O is the upstream process's own origin (it jumps when the
 /// upstream process restarts); the body frame is the LiDAR frame L.
 struct LidarPoseSample {
-  int64_t stamp_ns = 0;       ///< scan sample time on the host clock [ns]
-  uint32_t seq = 0;           ///< upstream sequence number (valid only if has_seq)
-  bool has_seq = false;       ///< the source carries a sequence number (UDP yes, TUM file no)
+  int64_t stamp_ns = 0;  ///< scan sample time on the host clock [ns]
+  uint32_t seq = 0;      ///< upstream sequence number (valid only if has_seq)
+  bool has_seq = false;  ///< the source carries a sequence number (UDP yes, TUM file no)
   Vec3 p_odom_lidar_m = Vec3::Zero();  ///< position of L in the odometry frame O [m]
   /// Rotation L → O as received (not normalised, so the chain can reject non-unit ones).
   Quat q_odom_lidar = Quat::Identity();
@@ -22,8 +22,8 @@ struct LidarPoseSample {
   /// T_{L_prev L_curr}, tangent order [rot (rad); trans (m)], LiDAR frame [rad², m²].
   Mat6 covariance_lidar = Mat6::Zero();
   bool has_covariance = false;  ///< covariance_lidar is meaningful
-  float quality = 1.0f;       ///< 0 (useless) … 1 (nominal), as reported upstream
-  bool reset_flag = false;    ///< upstream announced a restart (its origin is new)
+  float quality = 1.0f;         ///< 0 (useless) … 1 (nominal), as reported upstream
+  bool reset_flag = false;      ///< upstream announced a restart (its origin is new)
 };
 
 /// Why a pose was rejected (dropped and counted; the chain state is unchanged).

@@ -18,10 +18,10 @@ enum class PollStatus : uint8_t {
 };
 
 struct SourceStats {
-  uint64_t inputs = 0;    ///< data lines / datagrams seen (comments and blank lines excluded)
-  uint64_t poses = 0;     ///< of which decoded into a pose
+  uint64_t inputs = 0;  ///< data lines / datagrams seen (comments and blank lines excluded)
+  uint64_t poses = 0;   ///< of which decoded into a pose
   std::map<std::string, uint64_t> rejected;  ///< malformed inputs by reason
-  std::string last_error; ///< the most recent rejection or I/O error, for logs
+  std::string last_error;                    ///< the most recent rejection or I/O error, for logs
   uint64_t rejected_total() const {
     uint64_t n = 0;
     for (const auto& [k, v] : rejected) n += v;

@@ -16,10 +16,10 @@ enum class ReplayMode : uint8_t {
 const char* ToString(ReplayMode m);
 
 struct LidarFileSourceParams {
-  std::string path;                   ///< TUM file: "t x y z qx qy qz qw", absolute T_{O L}
+  std::string path;  ///< TUM file: "t x y z qx qy qz qw", absolute T_{O L}
   ReplayMode mode = ReplayMode::kRealTime;
-  double rate_factor = 1.0;           ///< kRate: 2 = twice as fast as recorded [-]
-  double start_offset_s = 0.0;        ///< skip poses earlier than first stamp + offset [s]
+  double rate_factor = 1.0;     ///< kRate: 2 = twice as fast as recorded [-]
+  double start_offset_s = 0.0;  ///< skip poses earlier than first stamp + offset [s]
   /// The file holds scan *sample* times; a real odometry publishes each pose some time later.
   /// In the timed modes pose i is released at (t_i − t_first + output_latency_s) / rate after
   /// the start (the stamps are not changed) [s].
@@ -27,7 +27,7 @@ struct LidarFileSourceParams {
   /// Host time [s since the Unix epoch] at which the first replayed sample time is due, so that
   /// several replaying processes share one time line; 0 = when the first pose is read.
   double start_at_unix_s = 0.0;
-  double quat_unit_tol = 1e-3;        ///< lines with |‖q‖ − 1| above are rejected [-]
+  double quat_unit_tol = 1e-3;  ///< lines with |‖q‖ − 1| above are rejected [-]
   Status Validate() const;
 };
 

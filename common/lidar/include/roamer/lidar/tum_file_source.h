@@ -42,8 +42,8 @@ class TumFileSource : public PoseSource {
   SourceStats stats_;
   size_t line_no_ = 0;
   std::optional<formats::TumPose> pending_;
-  std::optional<int64_t> first_stamp_ns_;  // first valid pose in the file
-  std::optional<int64_t> anchor_stamp_ns_; // first replayed pose (after start_offset_s)
+  std::optional<int64_t> first_stamp_ns_;   // first valid pose in the file
+  std::optional<int64_t> anchor_stamp_ns_;  // first replayed pose (after start_offset_s)
   int64_t anchor_wall_ns_ = 0;
   uint32_t seq_ = 0;
   bool ended_ = false;
