@@ -5,12 +5,28 @@
     - a writer offers deadline <= what any reader of its topic requests;
     - a writer's liveliness lease_duration <= what any reader requests;
     - reliability: a RELIABLE writer serves both RELIABLE and BEST_EFFORT readers.
-  Transports: Fast DDS defaults (shared memory + UDPv4); same-host traffic uses shared memory.
+  Transport: UDPv4 only (loopback on one computer). Fast DDS 2.9's shared-memory transport is
+  disabled on purpose: when a process is SIGKILLed while it holds a segment's interprocess mutex,
+  the other processes' readers throw boost::interprocess_exception ("owner died without
+  unlocking") and terminate — seen in the fault-injection suite when the smoother was killed.
+  Killing a service must never take its peers down, so every participant uses UDP.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>roamer_udpv4</transport_id>
+        <type>UDPv4</type>
+        <sendBufferSize>1048576</sendBufferSize>
+        <receiveBufferSize>1048576</receiveBufferSize>
+      </transport_descriptor>
+    </transport_descriptors>
     <participant profile_name="roamer_participant">
       <rtps>
+        <userTransports>
+          <transport_id>roamer_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
             <!-- A killed process disappears from discovery after 3 s; liveliness QoS below

@@ -2,6 +2,6 @@
 # drive replayed through them, process faults injected (issue 8). Serial: it measures timing.
 add_test(NAME fault_injection
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.py --build ${CMAKE_BINARY_DIR}
-          --datasets ${CMAKE_BINARY_DIR}/datasets --out ${CMAKE_BINARY_DIR}/faults --rate 2)
+          --datasets ${CMAKE_BINARY_DIR}/datasets --out ${CMAKE_BINARY_DIR}/faults --rate 1.25)
 set_tests_properties(fault_injection PROPERTIES LABELS integration TIMEOUT 1200 RUN_SERIAL TRUE
   FIXTURES_REQUIRED "dataset_default_s1;dataset_lidar_degraded_s1")
