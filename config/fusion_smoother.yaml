@@ -16,7 +16,7 @@ smoother:
   max_iterations: 4           # Ceres LM iterations per solve (fixed cap: deterministic)
   linear_solver: sparse_normal_cholesky  # | dense_schur | dense_qr (bench_smoother: 3.8 vs 4.5 vs 26 ms)
   compute_covariance: true    # pose/velocity covariance of the newest node after each solve
-  lidar_huber_scale: 1.0      # Huber scale on the whitened LiDAR residual [sigma]
+  lidar_huber_scale: 3.55     # Huber threshold on the whitened 6-d LiDAR residual norm [sigma]: sqrt(chi2_6(0.95)); 1.0 made LI diverge
   radar_huber_scale: 1.0      # Huber scale on the whitened radar residual [sigma]
   radar_sigma_mps: 0.1        # radar speed noise [m/s]
   lidar_cov_scale: 1.0        # multiplies the covariance the LiDAR odometry reports

@@ -170,10 +170,12 @@ TEST(FixedLagSmoother, LidarDropoutLRIKeepsVelocityLIDegrades) {
   Print("LRI before dropout", lri_before);
   Print("LRI in dropout", lri_in);
   Print("LI in dropout", li_in);
-  // Measured: LRI 0.0211 before, 0.0259 in the dropout (fwd 0.0040); LI 0.2468 (fwd 0.208).
+  // Measured (LiDAR Huber 3.55σ): LRI 0.0248 before, 0.0391 in the dropout (fwd 0.0050); LI
+  // 0.1158 (fwd 0.0639). With the former 1σ Huber LI entered the dropout worse (0.2468, fwd
+  // 0.208), hence the smaller LI/LRI body ratio now (3.0x); forward stays > 12x.
   EXPECT_LT(lri_in.v_fwd_rmse, 0.02);
   EXPECT_LT(lri_in.v_body_rmse, 2.0 * lri_before.v_body_rmse + 0.01);
-  EXPECT_GT(li_in.v_body_rmse, 4.0 * lri_in.v_body_rmse);
+  EXPECT_GT(li_in.v_body_rmse, 2.0 * lri_in.v_body_rmse);
   EXPECT_GT(li_in.v_fwd_rmse, 10.0 * lri_in.v_fwd_rmse);
   // The mode reported during the dropout says RI / IMU only.
   bool saw_ri = false, saw_imu = false;
@@ -359,6 +361,55 @@ TEST(FixedLagSmoother, DegradedLidarIsWithheld) {
   // IMU and the Huber loss LRI shrugs off a frozen LiDAR on this drive, so no ratio is asserted.
   EXPECT_LT(told.v_body_rmse, 0.05);
   EXPECT_GT(c_blind.lidar_used, c_told.lidar_used + 50);
+}
+
+// Regression (default_s1 LI divergence after the LiDAR outlier at 77.75 s): GIVEN an LI drive
+// whose LiDAR odometry has one pose jump (a single relative pose off by 0.5 m and 3°, as the
+// simulator's outliers), WHEN fused with the default parameters, THEN the velocity after the
+// outlier stays close to the same drive without it. With the old Huber scale of 1σ on the
+// whitened 6-d residual norm (whose expected value for an inlier is ≈ √6 = 2.45σ) every inlier
+// was down-weighted ~1/|r|; the outlier's pull raised all residuals, which lowered their weights
+// further, and the estimate ran away from the LiDAR (default_s1: 6.55 vs 3.60 m/s).
+TEST(FixedLagSmoother, LidarPoseOutlierDoesNotMakeLIDiverge) {
+  const double duration_s = 40.0, outlier_s = 15.0;
+  auto run = [&](bool outlier, double huber_scale) {
+    Fixture f;
+    SyntheticData d = Generate(AnalyticDrive(f.spec), f.vehicle, f.noise, duration_s, 26);
+    int jumps = 0;
+    if (outlier) {
+      for (auto& m : d.lidar) {
+        if (TimeOf(m.stamp_ns) >= outlier_s) {
+          Vec6 xi;
+          xi << 0.03, -0.02, 0.04, 0.35, -0.25, 0.2;  // [rot rad; trans m]
+          m.T_prev_curr = m.T_prev_curr * ExpSE3(xi);
+          ++jumps;
+          break;
+        }
+      }
+    }
+    EXPECT_EQ(jumps, outlier ? 1 : 0);
+    SmootherParams p = ParamsFor(FusionMode::kLI);
+    if (huber_scale > 0.0) p.lidar_huber_scale = huber_scale;
+    FixedLagSmoother s(p, f.vehicle);
+    RunResult r = RunStream(s, MakeStream(d, 0.08, 0.02));
+    EXPECT_FALSE(r.states.empty());
+    if (r.states.empty()) return ErrorStats{};
+    const Alignment a = AlignAt(r.states.front(), TruthAt(d, r.states.front().stamp_ns));
+    return Score(r.states, d, a, outlier_s, duration_s);
+  };
+  const ErrorStats clean = run(false, -1.0);
+  const ErrorStats with_outlier = run(true, -1.0);
+  const ErrorStats old_scale = run(true, 1.0);  // the former default, for the record
+  Print("LI, no outlier", clean);
+  Print("LI, one LiDAR pose outlier", with_outlier);
+  Print("LI, one outlier, Huber 1 sigma (old default)", old_scale);
+  // Measured (seed 26, scored from the outlier on): default 3.55σ: v_body RMSE 0.0436, max
+  // 0.0583, final position error 0.93 m (no outlier: 0.0437 / 0.0570 / 0.92 m); old 1σ: 0.0574,
+  // max 0.108, 1.70 m. The bounds sit between the two, so the old scale fails them.
+  EXPECT_LT(with_outlier.v_body_rmse, 0.052);
+  EXPECT_LT(with_outlier.v_body_max, 0.08);
+  EXPECT_LT(with_outlier.pos_final, 1.3);
+  EXPECT_LT(with_outlier.v_body_rmse, 1.2 * clean.v_body_rmse + 0.005);
 }
 
 }  // namespace
