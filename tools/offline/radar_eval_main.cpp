@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     if (!src) throw std::runtime_error(src.reason);
     const double bin = (*src)->vehicle().radar_waveform.doppler_res_mps;
     size_t moving = 0, accepted_moving = 0, accepted = 0, outliers = 0;
-    double se = 0.0;
+    double se = 0.0, se_in = 0.0;
     for (const auto& r : radar) {
       const Vec3 v_R = (*src)->TruthRadarVelocity(r.seq);
       if (v_R.norm() > 2.0) {
@@ -49,16 +49,19 @@ int main(int argc, char** argv) {
       const double e = r.radial_speed_mps - truth;
       se += e * e;
       if (std::abs(e) > 3.0 * bin) ++outliers;
+      else se_in += e * e;
     }
     const double rms = accepted ? std::sqrt(se / accepted) : NAN;
+    const double rms_in = accepted > outliers ? std::sqrt(se_in / (accepted - outliers)) : NAN;
     const double share = moving ? static_cast<double>(accepted_moving) / moving : NAN;
     const double outlier_rate = accepted ? static_cast<double>(outliers) / accepted : NAN;
-    std::printf("radar: %zu beams, %zu accepted; moving > 2 m/s: %zu beams, %.1f%% accepted; accepted RMS error %.3f m/s; "
-                "outliers (> 3 bins) %.2f%%\n", radar.size(), accepted, moving, 100 * share, rms, 100 * outlier_rate);
+    std::printf("radar: %zu beams, %zu accepted; moving > 2 m/s: %zu beams, %.1f%% accepted; accepted RMS error %.3f m/s "
+                "(%.3f m/s without the outliers); outliers (> 3 bins) %.2f%%\n", radar.size(), accepted, moving, 100 * share, rms,
+                rms_in, 100 * outlier_rate);
     if (!json.empty()) {
       std::ofstream o(json);
       o << "{\"beams\": " << radar.size() << ", \"accepted\": " << accepted << ", \"moving_beams\": " << moving
-        << ", \"accepted_share_moving\": " << share << ", \"accepted_rms_error_mps\": " << rms
+        << ", \"accepted_share_moving\": " << share << ", \"accepted_rms_error_mps\": " << rms << ", \"accepted_rms_error_inliers_mps\": " << rms_in
         << ", \"outlier_rate\": " << outlier_rate << "}\n";
     }
   } catch (const std::exception& e) {
