@@ -113,8 +113,8 @@ def run_case(case, build, out, rate, domain):
     run_dir = os.path.join(out, case.name)
     sset = orchestra.ServiceSet(build, SRC, case.dataset, run_dir, domain, rate=rate,
                                 smoother_sets=[x.replace("RUN_DIR", run_dir) for x in case.smoother_sets])
-    duration = float(open(os.path.join(case.dataset, "manifest.yaml")).read().split("duration_s:")[1].split()[0])
-    t0_data = float(open(os.path.join(case.dataset, "manifest.yaml")).read().split("t0_ns:")[1].split()[0]) * 1e-9
+    duration = float(orchestra.manifest_value(case.dataset, "duration_s"))
+    t0_data = float(orchestra.manifest_value(case.dataset, "t0_ns")) * 1e-9
     sset.start_all()
     fault_times = {}
     pending = sorted(case.actions, key=lambda a: a[0])

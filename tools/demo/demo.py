@@ -176,12 +176,7 @@ def fault_figures(run_dir, sset, t_kill, t_restart):
             "lidar_recovered_s": recovered, "rate_factor": sset.rate, "states": len(arrivals)}
 
 
-def manifest_value(ds, key):
-    with open(os.path.join(ds, "manifest.yaml")) as f:
-        for line in f:
-            if line.strip().startswith(key + ":"):
-                return line.split(":", 1)[1].strip()
-    raise KeyError(key)
+manifest_value = orchestra.manifest_value
 
 
 def table(title, rows, cols):
@@ -244,10 +239,10 @@ def main():
     names = [n for n, _ in OFFLINE_RUNS] + ([] if a.skip_dds else ["DDS-Dropout-LRI"])
     for name in names:
         runs[name] = evaluate(a.build, out, name, logs)
-        with open(os.path.join(out, name, "run.json")) if os.path.exists(os.path.join(out, name, "run.json")) else open(os.devnull) as f:
-            txt = f.read()
-            if txt:
-                runs[name]["offline"] = json.loads(txt)
+        run_json = os.path.join(out, name, "run.json")  # offline runs only
+        if os.path.exists(run_json):
+            with open(run_json) as f:
+                runs[name]["offline"] = json.load(f)
     radar = radar_figures(a.build, ds, radar_log, logs)
     metrics = {"scenario": os.path.relpath(a.scenario, SRC), "seed": a.seed, "runs": runs, "radar": radar,
                "faults": faults}

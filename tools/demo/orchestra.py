@@ -39,6 +39,15 @@ for _s in (signal.SIGINT, signal.SIGTERM):
     signal.signal(_s, _on_signal)
 
 
+def manifest_value(dataset, key):
+    """A scalar of a dataset's manifest.yaml (first line 'key: value' at any indent)."""
+    with open(os.path.join(dataset, "manifest.yaml")) as f:
+        for line in f:
+            if line.strip().startswith(key + ":"):
+                return line.split(":", 1)[1].strip()
+    raise KeyError("%s: no '%s' in manifest.yaml" % (dataset, key))
+
+
 class Proc:
     def __init__(self, name, argv, env, log_path):
         self.name, self.argv, self.log_path = name, argv, log_path
@@ -147,13 +156,9 @@ class ServiceSet:
 
     def lidar_latency_s(self):
         try:
-            with open(os.path.join(self.dataset, "manifest.yaml")) as f:
-                for line in f:
-                    if line.strip().startswith("lidar_latency_mean_s:"):
-                        return float(line.split(":", 1)[1])
-        except OSError:
-            pass
-        return 0.0
+            return float(manifest_value(self.dataset, "latency_mean_s"))
+        except (OSError, KeyError):
+            return 0.0
 
     def log_path(self, name):
         return os.path.join(self.run_dir, name + ".log")

@@ -270,7 +270,8 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
       notifier.MaybePingWatchdog(transport::HostNowNs());
       if (now >= next_health) {
         node->UpdateHealth(transport::HostNowNs());
-        PublishHealth(*health_writer, info.name, ctx.health_.Take(), ctx.health_.Take().state, uptime_s, health_seq++);
+        const HealthReport::Snapshot snap = ctx.health_.Take();
+        PublishHealth(*health_writer, info.name, snap, snap.state, uptime_s, health_seq++);
         next_health = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                 std::chrono::duration<double>(health_period_s));
       }
