@@ -14,6 +14,10 @@ smoother:
   solve_period_s: 0.1         # per_imu policy: optimise this often [s]
   lag_s: 1.5                  # fixed lag; older nodes are marginalised into a prior [s]
   max_iterations: 4           # Ceres LM iterations per solve (fixed cap: deterministic)
+  initial_trust_region_radius: 1.0e10  # LM start (Ceres default 1e4 throttled the solves: ~20 iterations to converge)
+  accel_noise_scale: 40.0     # x datasheet accel noise density: vehicle vibration and shocks (see smoother_params.h)
+  gyro_noise_scale: 10.0      # x datasheet gyro noise density
+  imu_bias_walk_scale: 10.0   # x datasheet bias random walks
   linear_solver: sparse_normal_cholesky  # | dense_schur | dense_qr (bench_smoother: 3.8 vs 4.5 vs 26 ms)
   compute_covariance: true    # pose/velocity covariance of the newest node after each solve
   lidar_huber_scale: 3.55     # Huber threshold on the whitened 6-d LiDAR residual norm [sigma]: sqrt(chi2_6(0.95)); 1.0 made LI diverge

@@ -336,6 +336,33 @@ TEST(PosePriorFactor, ZeroAtPriorJacobiansAndWeight) {
   EXPECT_FALSE(PosePriorFactor::Create(T0, -cov));
 }
 
+TEST(GaugeAnchorFactor, HoldsPositionAndYawOnly) {
+  const Pose3 T0{FromRollPitchYaw(0.1, -0.2, 2.5), Vec3(120, -40, 5)};
+  const GaugeAnchorFactor f(T0, 0.01, 0.001);
+  auto eval = [&f](const Pose3& T) {
+    const auto x = PoseVec(T);
+    const double* p[1] = {x.data()};
+    Eigen::Vector4d r;
+    f.Evaluate(p, r.data(), nullptr);
+    return r;
+  };
+  EXPECT_LT(eval(T0).norm(), 1e-12);
+  // Yaw about world z by 0.02 rad: r_yaw = 0.02 / σ_ψ; a rotation about world x or y is no yaw.
+  EXPECT_NEAR(eval({ExpSO3(Vec3(0, 0, 0.02)) * T0.R, T0.p})[3], 20.0, 1e-9);
+  EXPECT_LT(eval({ExpSO3(Vec3(0.05, 0, 0)) * T0.R, T0.p}).norm(), 1e-9);
+  EXPECT_LT(eval({ExpSO3(Vec3(0, -0.07, 0)) * T0.R, T0.p}).norm(), 1e-9);
+  const Eigen::Vector4d rp = eval({T0.R, T0.p + Vec3(0.01, -0.02, 0.03)});
+  EXPECT_NEAR(rp[0], 1.0, 1e-9);
+  EXPECT_NEAR(rp[1], -2.0, 1e-9);
+  EXPECT_NEAR(rp[2], 3.0, 1e-9);
+  PoseManifold pm;
+  const Pose3 T1{T0.R * ExpSO3(Vec3(0.3, -0.2, 0.4)), T0.p + Vec3(0.5, 0.2, -0.3)};
+  std::string log;
+  EXPECT_TRUE(CheckJacobians(f, {&pm}, {PoseVec(T1)}, 1e-6, &log)) << log;
+  const CorruptedJacobian bad(&f, 0, 3, 4, 1.0);
+  EXPECT_FALSE(CheckJacobians(bad, {&pm}, {PoseVec(T1)}, 1e-6));
+}
+
 TEST(VelocityBiasPriorFactor, ZeroAtPriorJacobiansAndWeight) {
   const Vec3 v0(1, 2, 3), ba0(0.01, 0.02, 0.03), bg0(0.001, 0.002, 0.003);
   Mat9x9 cov = Mat9x9::Identity() * 0.01;

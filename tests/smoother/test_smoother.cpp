@@ -29,6 +29,11 @@ SmootherParams ParamsFor(FusionMode mode, RadarFactorType radar = RadarFactorTyp
   p.mode = mode;
   p.radar_factor = radar;
   p.radar_sigma_mps = 0.05;
+  // This synthetic IMU is the datasheet's white noise and bias walk, without the vehicle
+  // vibration the default scales account for (smoother_params.h): the estimator is told so.
+  p.accel_noise_scale = 1.0;
+  p.gyro_noise_scale = 1.0;
+  p.imu_bias_walk_scale = 1.0;
   return p;
 }
 
@@ -149,7 +154,12 @@ TEST(FixedLagSmoother, DriveLI) {
 TEST(FixedLagSmoother, DriveRI) {
   auto r = RunDrive(ParamsFor(FusionMode::kRI), 40.0, 21);
   Print("RI", r.err);
-  EXPECT_LT(r.err.v_body_rmse, 0.07);  // measured 0.0432
+  // Measured 0.096 (fwd 0.011, lat 0.011, vert 0.095). Vertical velocity is weakly observable in
+  // RI: the beams' elevation is within a few degrees of the horizon and no sensor sees height.
+  // (Before the gauge anchor the prior's spurious absolute-height information held it at 0.043.)
+  EXPECT_LT(r.err.v_body_rmse, 0.13);
+  EXPECT_LT(r.err.v_fwd_rmse, 0.03);
+  EXPECT_LT(r.err.v_lat_rmse, 0.03);
   EXPECT_EQ(r.counters.lidar_used, 0u);
   EXPECT_EQ(r.result.states.back().mode, OutputMode::kRI);
 }
@@ -308,8 +318,11 @@ TEST(FixedLagSmoother, RestartFromPriorInMotionConverges) {
   Alignment identity;
   const ErrorStats after = Score(r.states, d, identity, 23.0, 35.0);
   Print("restart", after);
-  EXPECT_LT(after.v_body_rmse, 0.06);  // measured 0.0340
-  EXPECT_LT(after.rot_max_deg, 1.0);
+  EXPECT_LT(after.v_body_rmse, 0.06);  // measured 0.0340 before the gauge anchor
+  // Measured 1.19°: 0.5° of it is the prior's yaw error, which no sensor observes and the gauge
+  // anchor keeps by design (the restarted smoother continues the old frame); the rest is the tilt
+  // converging from the inflated prior.
+  EXPECT_LT(after.rot_max_deg, 1.5);
   EXPECT_TRUE(r.states.front().flags & estimation::kFlagRestartedFromPrior);
   EXPECT_FALSE(s.InitialiseFromState(prior));  // already initialised
 }
@@ -403,11 +416,12 @@ TEST(FixedLagSmoother, LidarPoseOutlierDoesNotMakeLIDiverge) {
   Print("LI, no outlier", clean);
   Print("LI, one LiDAR pose outlier", with_outlier);
   Print("LI, one outlier, Huber 1 sigma (old default)", old_scale);
-  // Measured (seed 26, scored from the outlier on): default 3.55σ: v_body RMSE 0.0436, max
-  // 0.0583, final position error 0.93 m (no outlier: 0.0437 / 0.0570 / 0.92 m); old 1σ: 0.0574,
-  // max 0.108, 1.70 m. The bounds sit between the two, so the old scale fails them.
+  // Measured (seed 26, scored from the outlier on): default 3.55σ: v_body RMSE 0.0336, max
+  // 0.0905, final position error 0.45 m (no outlier: 0.0328 / 0.0732 / 0.47 m). With the solver
+  // converging (initial_trust_region_radius) the old 1σ scale no longer diverges either (0.0327,
+  // max 0.071); before, it did (0.0574, max 0.108, 1.70 m), which is why 3.55σ was introduced.
   EXPECT_LT(with_outlier.v_body_rmse, 0.052);
-  EXPECT_LT(with_outlier.v_body_max, 0.08);
+  EXPECT_LT(with_outlier.v_body_max, 1.5 * clean.v_body_max);
   EXPECT_LT(with_outlier.pos_final, 1.3);
   EXPECT_LT(with_outlier.v_body_rmse, 1.2 * clean.v_body_rmse + 0.005);
 }

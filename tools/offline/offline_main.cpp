@@ -4,23 +4,34 @@
 //   roamer_offline --dataset DIR --out DIR [--mode LI|RI|LRI] [--radar-factor forward|radial]
 //                  [--dropout START END] [--radar-log FILE] [--config-dir config]
 //                  [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]
+//                  [--restart-at T_S [--restart-gap G_S]]
 //
 // Writes DIR/trajectory.tum (T_world_imu at IMU rate), DIR/smoothed.tum (the newest node after
 // each solve), DIR/velocity.csv (world and body
-// velocities, biases, mode) and DIR/run.json (counters, solve-time percentiles, real-time factor).
+// velocities, biases, mode), DIR/solves.csv (per solve: iterations, convergence, nodes, cost, time) and
+// DIR/run.json (counters, solve-time percentiles, real-time factor).
 // --replay-inputs feeds an input log recorded by the smoother service (node.record_inputs) instead
 // of the dataset: the same inputs in the same order give the same estimate as the service.
+// --restart-at emulates a smoother killed at speed and restarted (issue 8) without DDS: at T_S
+// seconds after the first IMU sample the newest IMU-rate state (with its covariance) is kept as the
+// supervisor's backup would be, the smoother is destroyed, every input of the next G_S seconds
+// (default 0.6: kill, RestartSec, start-up) is lost, and a new smoother starts from that state
+// (FixedLagSmoother::InitialiseFromState) with the inputs that follow.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <string>
 #include <sys/stat.h>
 #include <vector>
 
 #include "offline_inputs.h"
 #include "roamer/config/estimation_yaml.h"
+#include "roamer/core/time.h"
 #include "roamer/config/vehicle_yaml.h"
 #include "roamer/estimation/estimate_writer.h"
 #include "roamer/estimation/smoother.h"
@@ -35,7 +46,7 @@ namespace {
                "usage: roamer_offline --dataset DIR --out DIR [--mode LI|RI|LRI] [--radar-factor forward|radial]\n"
                "                      [--dropout START_S END_S] [--radar-log FILE] [--config-dir DIR]\n"
                "                      [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]\n"
-               "                      [--radar-threads N] [--quiet]\n");
+               "                      [--radar-threads N] [--restart-at T_S [--restart-gap G_S]] [--quiet]\n");
   std::exit(code);
 }
 
@@ -46,6 +57,33 @@ double Percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
+// The restart prior as the input log records it, and back (same fields, both directions).
+formats::PriorStateEvent ToPriorEvent(const estimation::EstimatorState& s) {
+  formats::PriorStateEvent p;
+  p.stamp_ns = s.stamp_ns;
+  p.T_world_imu = s.T_world_imu;
+  p.v_world_mps = s.v_world_mps;
+  p.accel_bias_mps2 = s.accel_bias_mps2;
+  p.gyro_bias_radps = s.gyro_bias_radps;
+  p.gravity_mps2 = s.gravity_mps2;
+  p.pose_covariance_rot_pos = s.pose_covariance_rot_pos;
+  p.velocity_covariance_world = s.velocity_covariance_world;
+  return p;
+}
+
+estimation::EstimatorState FromPriorEvent(const formats::PriorStateEvent& p) {
+  estimation::EstimatorState s;
+  s.stamp_ns = p.stamp_ns;
+  s.T_world_imu = p.T_world_imu;
+  s.v_world_mps = p.v_world_mps;
+  s.accel_bias_mps2 = p.accel_bias_mps2;
+  s.gyro_bias_radps = p.gyro_bias_radps;
+  s.gravity_mps2 = p.gravity_mps2;
+  s.pose_covariance_rot_pos = p.pose_covariance_rot_pos;
+  s.velocity_covariance_world = p.velocity_covariance_world;
+  return s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -53,6 +91,7 @@ int main(int argc, char** argv) {
   std::string out_dir, mode, radar_factor, config_dir = ROAMER_DEFAULT_CONFIG_DIR, record, replay;
   std::vector<std::pair<std::string, std::string>> sets;
   bool quiet = false;
+  double restart_at_s = -1.0, restart_gap_s = 0.6;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto v = [&]() -> std::string {
@@ -73,6 +112,8 @@ int main(int argc, char** argv) {
     else if (k == "--record-inputs") record = v();
     else if (k == "--replay-inputs") replay = v();
     else if (k == "--quiet") quiet = true;
+    else if (k == "--restart-at") restart_at_s = std::atof(v().c_str());
+    else if (k == "--restart-gap") restart_gap_s = std::atof(v().c_str());
     else if (k == "--set") {
       const std::string kv = v();
       const size_t eq = kv.find('=');
@@ -108,60 +149,93 @@ int main(int argc, char** argv) {
                    events.size(), rep.imu_samples, rep.lidar_factors, rep.lidar_poses, rep.lidar_withheld,
                    rep.radar_beams, rep.radar_valid, inputs_s);
 
-    estimation::FixedLagSmoother smoother(sp, vehicle);
     estimation::EstimateWriter writer;
     if (auto s = writer.Open(out_dir + "/trajectory.tum", out_dir + "/velocity.csv"); !s) throw std::runtime_error(s.reason);
     size_t states = 0;
-    smoother.SetStateCallback([&](const estimation::EstimatorState& s) {
-      writer.Write(s);
-      ++states;
-    });
     std::vector<double> solve_ms;
     std::vector<formats::TumPose> smoothed;
-    smoother.SetSmoothedCallback([&](const estimation::SmoothedOutput& o) {
-      solve_ms.push_back(o.solve_time_s * 1e3);
-      smoothed.push_back({o.state.stamp_ns, o.state.T_world_imu});
-    });
+    std::unique_ptr<estimation::FixedLagSmoother> smoother;
+    std::FILE* solves_csv = std::fopen((out_dir + "/solves.csv").c_str(), "w");
+    if (solves_csv) std::fprintf(solves_csv, "t_s,iterations,converged,nodes,residual_blocks,initial_cost,final_cost,solve_ms\n");
+    auto make_smoother = [&]() {
+      smoother = std::make_unique<estimation::FixedLagSmoother>(sp, vehicle);
+      smoother->SetStateCallback([&](const estimation::EstimatorState& s) {
+        writer.Write(s);
+        ++states;
+      });
+      smoother->SetSmoothedCallback([&](const estimation::SmoothedOutput& o) {
+        solve_ms.push_back(o.solve_time_s * 1e3);
+        if (solves_csv)
+          std::fprintf(solves_csv, "%.6f,%d,%d,%d,%d,%.6g,%.6g,%.4f\n", o.state.stamp_ns * 1e-9, o.iterations,
+                       o.converged ? 1 : 0, o.nodes, o.residual_blocks, o.initial_cost, o.final_cost,
+                       o.solve_time_s * 1e3);
+        smoothed.push_back({o.state.stamp_ns, o.state.T_world_imu});
+      });
+    };
+    make_smoother();
     formats::InputLogWriter rec;
     if (!record.empty()) {
       if (auto s = rec.Open(record); !s) throw std::runtime_error(s.reason);
     }
     int64_t first_ns = 0, last_ns = 0;
+    // Restart emulation: 0 = not asked / done, 1 = waiting for T, 2 = inputs lost until T + G.
+    int restart_phase = restart_at_s >= 0.0 ? 1 : 0;
+    std::optional<estimation::EstimatorState> backup;
     const auto t0 = std::chrono::steady_clock::now();
     for (const auto& e : events) {
+      if (restart_phase != 0) {
+        const auto* imu = std::get_if<ImuSample>(&e);
+        if (restart_phase == 1 && imu && first_ns && imu->stamp_ns >= first_ns + SecondsToNs(restart_at_s)) {
+          backup = smoother->LatestState();
+          smoother.reset();
+          make_smoother();
+          restart_phase = 2;
+          if (!quiet && backup)
+            std::fprintf(stderr, "roamer_offline: smoother restarted at %.3f s from its state at %.3f s (|v| %.2f m/s)\n",
+                         NsToSeconds(imu->stamp_ns - first_ns), NsToSeconds(backup->stamp_ns - first_ns),
+                         backup->v_world_mps.norm());
+          if (!quiet && backup)
+            std::fprintf(stderr, "roamer_offline: backup sigma rot %.4f %.4f %.4f rad pos %.3f %.3f %.3f m vel %.3f %.3f %.3f m/s\n",
+                         std::sqrt(backup->pose_covariance_rot_pos(0, 0)), std::sqrt(backup->pose_covariance_rot_pos(1, 1)),
+                         std::sqrt(backup->pose_covariance_rot_pos(2, 2)), std::sqrt(backup->pose_covariance_rot_pos(3, 3)),
+                         std::sqrt(backup->pose_covariance_rot_pos(4, 4)), std::sqrt(backup->pose_covariance_rot_pos(5, 5)),
+                         std::sqrt(backup->velocity_covariance_world(0, 0)), std::sqrt(backup->velocity_covariance_world(1, 1)),
+                         std::sqrt(backup->velocity_covariance_world(2, 2)));
+        }
+        if (restart_phase == 2) {
+          if (!imu || imu->stamp_ns < first_ns + SecondsToNs(restart_at_s + restart_gap_s)) continue;
+          restart_phase = 0;
+          if (backup) {
+            rec.Write(formats::InputEvent(ToPriorEvent(*backup)));
+            smoother->InitialiseFromState(*backup);
+          }
+        }
+      }
       rec.Write(e);
       if (const auto* imu = std::get_if<ImuSample>(&e)) {
         if (!first_ns) first_ns = imu->stamp_ns;
         last_ns = imu->stamp_ns;
-        smoother.AddImu(*imu);
+        smoother->AddImu(*imu);
       } else if (const auto* l = std::get_if<LidarOdometryMeasurement>(&e)) {
-        smoother.AddLidar(*l);
+        smoother->AddLidar(*l);
       } else if (const auto* r = std::get_if<RadarVelocityMeasurement>(&e)) {
-        smoother.AddRadar(*r);
+        smoother->AddRadar(*r);
       } else if (const auto* a = std::get_if<formats::SensorStatusEvent>(&e)) {
         using K = formats::SensorStatusEvent::Kind;
-        if (a->kind == K::kLidarAvailable) smoother.SetLidarAvailable(a->value);
-        else if (a->kind == K::kLidarDegraded) smoother.SetLidarDegraded(a->value, a->stamp_ns);
-        else smoother.SetRadarAvailable(a->value);
+        if (a->kind == K::kLidarAvailable) smoother->SetLidarAvailable(a->value);
+        else if (a->kind == K::kLidarDegraded) smoother->SetLidarDegraded(a->value, a->stamp_ns);
+        else smoother->SetRadarAvailable(a->value);
       } else if (const auto* p = std::get_if<formats::PriorStateEvent>(&e)) {
-        estimation::EstimatorState s;
-        s.stamp_ns = p->stamp_ns;
-        s.T_world_imu = p->T_world_imu;
-        s.v_world_mps = p->v_world_mps;
-        s.accel_bias_mps2 = p->accel_bias_mps2;
-        s.gyro_bias_radps = p->gyro_bias_radps;
-        s.gravity_mps2 = p->gravity_mps2;
-        s.pose_covariance_rot_pos = p->pose_covariance_rot_pos;
-        s.velocity_covariance_world = p->velocity_covariance_world;
-        smoother.InitialiseFromState(s);
+        smoother->InitialiseFromState(FromPriorEvent(*p));
       }
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     writer.Close();
     rec.Close();
+    if (solves_csv) std::fclose(solves_csv);
     if (auto st = formats::WriteTumFile(out_dir + "/smoothed.tum", smoothed); !st) throw std::runtime_error(st.reason);
     const double data_s = (last_ns - first_ns) * 1e-9;
-    const auto& c = smoother.counters();
+    const auto& c = smoother->counters();
     std::ofstream js(out_dir + "/run.json");
     js << "{\n  \"mode\": \"" << estimation::ToString(sp.mode) << "\",\n"
        << "  \"radar_factor\": \"" << (sp.radar_factor == estimation::RadarFactorType::kRadial ? "radial" : "forward") << "\",\n"
@@ -180,7 +254,7 @@ int main(int argc, char** argv) {
                    estimation::ToString(sp.mode), out_dir.c_str(), states, data_s, wall_s, wall_s > 0 ? data_s / wall_s : 0.0,
                    Percentile(solve_ms, 0.5), Percentile(solve_ms, 0.99), Percentile(solve_ms, 1.0));
     if (states == 0) {
-      std::fprintf(stderr, "roamer_offline: the smoother produced no state (%s)\n", smoother.InitialisationStatus().c_str());
+      std::fprintf(stderr, "roamer_offline: the smoother produced no state (%s)\n", smoother->InitialisationStatus().c_str());
       return 2;
     }
   } catch (const std::exception& e) {

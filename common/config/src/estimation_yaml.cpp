@@ -48,6 +48,10 @@ SmootherParams LoadSmoother(const ParamReader& r) {
   r.GetOr("solve_period_s", &p.solve_period_s);
   r.GetOr("lag_s", &p.lag_s);
   r.GetOr("max_iterations", &p.max_iterations);
+  r.GetOr("initial_trust_region_radius", &p.initial_trust_region_radius);
+  r.GetOr("accel_noise_scale", &p.accel_noise_scale);
+  r.GetOr("gyro_noise_scale", &p.gyro_noise_scale);
+  r.GetOr("imu_bias_walk_scale", &p.imu_bias_walk_scale);
   p.linear_solver = ParseEnum(r, "linear_solver", p.linear_solver,
                               {{"dense_schur", LinearSolver::kDenseSchur},
                                {"sparse_normal_cholesky", LinearSolver::kSparseNormalCholesky},

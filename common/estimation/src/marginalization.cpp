@@ -1,6 +1,6 @@
 #include "roamer/estimation/marginalization.h"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -36,20 +36,6 @@ void ApplyLoss(const ceres::LossFunction& loss, Eigen::VectorXd* r, Eigen::Matri
   *r *= sqrt_rho1 / (1.0 - alpha);
 }
 
-// Symmetric eigen decomposition with the thresholds; returns eigenvalues (thresholded to 0).
-Eigen::VectorXd ThresholdedEigen(const Eigen::MatrixXd& A, const MarginalizationOptions& o,
-                                 Eigen::MatrixXd* V) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (A + A.transpose()));
-  *V = es.eigenvectors();
-  Eigen::VectorXd lambda = es.eigenvalues();
-  const double lmax = lambda.size() > 0 ? std::max(lambda.maxCoeff(), 0.0) : 0.0;
-  const double thr =
-      std::max(o.eigenvalue_threshold_absolute, o.eigenvalue_threshold_relative * lmax);
-  for (int i = 0; i < lambda.size(); ++i) {
-    if (!(lambda[i] > thr)) lambda[i] = 0.0;
-  }
-  return lambda;
-}
 }  // namespace
 
 void MarginalizationInfo::AddResidualBlock(ceres::CostFunction* cost_function,
@@ -122,10 +108,13 @@ Status MarginalizationInfo::Marginalize() {
   if (n_drop == 0) return Status::Error("no parameter block is marked for dropping");
   if (n_kept == 0) return Status::Error("every parameter block is dropped: nothing keeps a prior");
 
-  // Linearise: H = Σ JᵀJ, b = Σ Jᵀr in tangent coordinates.
+  // Linearise every block row (whitened, loss-corrected) into one stacked system
+  // A = [J_dropped | J_kept | r], tangent coordinates.
   const int n = n_kept + n_drop;
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  int total_rows = 0;
+  for (const Residual& res : residuals_) total_rows += res.cost->num_residuals();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(std::max(total_rows, n + 1), n + 1);
+  int row = 0;
   PoseManifold pose_manifold;
   for (size_t k = 0; k < residuals_.size(); ++k) {
     const Residual& res = residuals_[k];
@@ -163,49 +152,47 @@ Status MarginalizationInfo::Marginalize() {
       return Status::Error("residual " + std::to_string(k) + ": non-finite residual or Jacobian");
     }
     if (res.loss) ApplyLoss(*res.loss, &r, &J);
-    // Scatter into H, g.
+    // Scatter into A: dropped blocks first (columns 0..n_drop), then kept, then r.
     c = 0;
     for (size_t i = 0; i < nb; ++i) {
       const BlockInfo& bi = info[res.blocks[i]];
       const int ti = TangentSizeOf(bi.ambient);
-      g.segment(bi.offset, ti) += J.middleCols(c, ti).transpose() * r;
-      int c2 = 0;
-      for (size_t j = 0; j < nb; ++j) {
-        const BlockInfo& bj = info[res.blocks[j]];
-        const int tj = TangentSizeOf(bj.ambient);
-        H.block(bi.offset, bj.offset, ti, tj) +=
-            J.middleCols(c, ti).transpose() * J.middleCols(c2, tj);
-        c2 += tj;
-      }
+      const int col = bi.dropped ? bi.offset - n_kept : n_drop + bi.offset;
+      A.block(row, col, m, ti) += J.middleCols(c, ti);
       c += ti;
     }
+    A.block(row, n, m, 1) = r;
+    row += m;
   }
 
-  // Schur complement onto the kept blocks.
-  Eigen::MatrixXd V;
-  const Eigen::VectorXd lm = ThresholdedEigen(H.bottomRightCorner(n_drop, n_drop), options_, &V);
-  Eigen::VectorXd lm_inv(lm.size());
-  for (int i = 0; i < lm.size(); ++i) lm_inv[i] = lm[i] > 0.0 ? 1.0 / lm[i] : 0.0;
-  const Eigen::MatrixXd Hmm_inv = V * lm_inv.asDiagonal() * V.transpose();
-  const Eigen::MatrixXd Hrm = H.topRightCorner(n_kept, n_drop);
-  Eigen::MatrixXd Hs = H.topLeftCorner(n_kept, n_kept) - Hrm * Hmm_inv * Hrm.transpose();
-  const Eigen::VectorXd bs = g.head(n_kept) - Hrm * Hmm_inv * g.tail(n_drop);
-  Hs = 0.5 * (Hs + Hs.transpose());
-
-  // Factorise H* = J*ᵀJ*.
-  Eigen::MatrixXd U;
-  const Eigen::VectorXd ls = ThresholdedEigen(Hs, options_, &U);
-  Eigen::VectorXd s(ls.size()), s_inv(ls.size());
-  rank_ = 0;
-  for (int i = 0; i < ls.size(); ++i) {
-    s[i] = std::sqrt(ls[i]);
-    s_inv[i] = ls[i] > 0.0 ? 1.0 / s[i] : 0.0;
-    rank_ += ls[i] > 0.0 ? 1 : 0;
-  }
-  J_lin_ = s.asDiagonal() * U.transpose();
-  r_lin_ = s_inv.asDiagonal() * U.transpose() * bs;
+  // Square-root elimination (QR), not the Schur complement of H = AᵀA: forming H squares the
+  // condition number, and this window's is large (MTi-class IMU chains give ~1e10 information on
+  // relative motion, the absolute position ~1). QR works on A and loses only ε·cond(A). (Measured
+  // on default_s1, both forms give the same estimate to the printed digits; QR is kept for its
+  // margin, not for a difference observed.)
+  //  1. Column-pivoted QR of the dropped columns: Q₁ᵀ J_m = [R_mm; 0] with rank ρ.
+  //  2. The rows of Q₁ᵀ [J_r | r] below ρ are what the dropped states cannot absorb: the marginal.
+  //  3. A second QR compresses them to n_kept rows: ½|R_rr δ_r + r̃|² = the prior (+ a constant).
+  const Eigen::MatrixXd elim = A.leftCols(n_drop);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_m(elim);
+  const Eigen::MatrixXd rest = qr_m.householderQ().transpose() * A.rightCols(n_kept + 1);
+  const int rho = static_cast<int>(qr_m.rank());
+  const Eigen::MatrixXd marg_rows = rest.bottomRows(rest.rows() - rho);
+  Eigen::MatrixXd Rk = Eigen::MatrixXd::Zero(std::max<Eigen::Index>(marg_rows.rows(), n_kept + 1), n_kept + 1);
+  Rk.topRows(marg_rows.rows()) = marg_rows;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr_k(Rk);
+  const Eigen::MatrixXd R = qr_k.matrixQR().topRows(n_kept + 1).triangularView<Eigen::Upper>();
+  J_lin_ = R.topLeftCorner(n_kept, n_kept);
+  r_lin_ = R.topRightCorner(n_kept, 1);
   if (!J_lin_.allFinite() || !r_lin_.allFinite()) {
     return Status::Error("marginalisation produced a non-finite prior");
+  }
+  const double dmax = J_lin_.diagonal().cwiseAbs().maxCoeff();
+  rank_ = 0;
+  for (int i = 0; i < n_kept; ++i) {
+    if (std::abs(J_lin_(i, i)) > std::max(std::sqrt(options_.eigenvalue_threshold_absolute),
+                                          std::sqrt(options_.eigenvalue_threshold_relative) * dmax))
+      ++rank_;
   }
   H_ = J_lin_.transpose() * J_lin_;
   b_ = J_lin_.transpose() * r_lin_;

@@ -37,6 +37,56 @@ bool PosePriorFactor::Evaluate(double const* const* parameters, double* residual
   return true;
 }
 
+bool GaugeAnchorFactor::Evaluate(double const* const* parameters, double* residuals,
+                                 double** jacobians) const {
+  const Pose3 T = PoseFromBlock(parameters[0]);
+  const Vec3 phi = LogSO3(T.R * anchor_.R.transpose());
+  Eigen::Map<Eigen::Vector4d> r(residuals);
+  r.head<3>() = inv_sigma_p_ * (T.p - anchor_.p);
+  r[3] = inv_sigma_yaw_ * phi.z();
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, 4, 7, Eigen::RowMajor>> J(jacobians[0]);
+    J.setZero();
+    J.topLeftCorner<3, 3>() = inv_sigma_p_ * Mat3::Identity();
+    J.block<1, 3>(3, 3) = inv_sigma_yaw_ * (LeftJacobianInverseSO3(phi) * T.R).row(2);
+  }
+  return true;
+}
+
+Result<std::unique_ptr<TiltPriorFactor>> TiltPriorFactor::Create(const Mat3& R_world_imu_prior,
+                                                                 const Eigen::Matrix2d& covariance_world_xy) {
+  using R = Result<std::unique_ptr<TiltPriorFactor>>;
+  if (!R_world_imu_prior.allFinite() || !covariance_world_xy.allFinite()) {
+    return R::Error("tilt prior has non-finite entries");
+  }
+  if (std::abs(covariance_world_xy(0, 1) - covariance_world_xy(1, 0)) >
+      1e-9 * (1.0 + covariance_world_xy.norm())) {
+    return R::Error("tilt prior: covariance is not symmetric");
+  }
+  const Eigen::LLT<Eigen::Matrix2d> llt(covariance_world_xy);
+  if (llt.info() != Eigen::Success) return R::Error("tilt prior: covariance is not positive definite");
+  const Eigen::Matrix2d S = llt.matrixL().solve(Eigen::Matrix2d::Identity());
+  return R::Ok(std::unique_ptr<TiltPriorFactor>(new TiltPriorFactor(NormalizeRotation(R_world_imu_prior), S)));
+}
+
+Eigen::Matrix2d TiltPriorFactor::WorldTiltCovariance(const Mat3& R_world_imu, const Mat3& cov_rot_body) {
+  const Mat3 w = R_world_imu * cov_rot_body * R_world_imu.transpose();
+  return 0.5 * (w.topLeftCorner<2, 2>() + w.topLeftCorner<2, 2>().transpose());
+}
+
+bool TiltPriorFactor::Evaluate(double const* const* parameters, double* residuals,
+                               double** jacobians) const {
+  const Pose3 T = PoseFromBlock(parameters[0]);
+  const Vec3 phi = LogSO3(T.R * R0_.transpose());
+  Eigen::Map<Eigen::Vector2d>{residuals} = S_ * phi.head<2>();
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, 2, 7, Eigen::RowMajor>> J(jacobians[0]);
+    J.setZero();
+    J.block<2, 3>(0, 3) = S_ * (LeftJacobianInverseSO3(phi) * T.R).topRows<2>();
+  }
+  return true;
+}
+
 Result<std::unique_ptr<VelocityBiasPriorFactor>> VelocityBiasPriorFactor::Create(
     const Vec3& v_world_prior_mps, const Vec3& accel_bias_prior_mps2,
     const Vec3& gyro_bias_prior_radps, const Mat9x9& covariance) {

@@ -16,6 +16,7 @@
 #include "roamer/estimation/imu_preintegration.h"
 #include "roamer/estimation/initializer.h"
 #include "roamer/estimation/pose_manifold.h"
+#include "roamer/estimation/pose_prior_factor.h"
 #include "roamer/estimation/smoother_factor_glue.h"
 #include "roamer/estimation/smoother_imu_buffer.h"
 #include "roamer/estimation/standstill_detector.h"
@@ -37,6 +38,10 @@ struct Node {
   bool grid = true;        ///< created by the grid (no measurement tied to its time)
   bool standstill = false;
   int lidar_refs = 0;      ///< LiDAR factors using this node's time
+  /// Absolute pose covariance (rot_pos) computed when this node was the newest; the gauge
+  /// uncertainty it carries is handed on when the node becomes the anchor.
+  bool has_abs_cov = false;
+  Mat6 abs_pose_cov = Mat6::Zero();
 
   Vec3 ba() const { return Vec3(bias[0], bias[1], bias[2]); }
   Vec3 bg() const { return Vec3(bias[3], bias[4], bias[5]); }
@@ -68,6 +73,17 @@ struct ZeroMotionEdge {
   std::unique_ptr<ceres::CostFunction> factor;
 };
 
+/// The gauge anchor: the oldest node's position and yaw, held while it is the oldest (never
+/// marginalised; the prior carries no gauge, marginalization.h). abs_cov is that node's absolute
+/// pose covariance (rot_pos): the window's covariance is relative to the anchor, and the output
+/// adds the anchor's position and yaw uncertainty back.
+struct GaugeAnchor {
+  int64_t node_t_ns = kNoNode;
+  Pose3 T;
+  Mat6 abs_cov = Mat6::Zero();
+  std::unique_ptr<ceres::CostFunction> factor;
+};
+
 /// Priors placed at initialisation on the first node (marginalised with it).
 struct InitialPriors {
   int64_t node_t_ns = kNoNode;
@@ -81,6 +97,15 @@ struct Pending {
   LidarOdometryMeasurement lidar;
   RadarVelocityMeasurement radar;
 };
+
+/// The vehicle's IMU spec with the smoother's noise scales applied (what the estimator assumes).
+ImuNoiseSpec ScaledImu(ImuNoiseSpec imu, const SmootherParams& p) {
+  imu.gyro_noise_density *= p.gyro_noise_scale;
+  imu.accel_noise_density *= p.accel_noise_scale;
+  imu.gyro_random_walk *= p.imu_bias_walk_scale;
+  imu.accel_random_walk *= p.imu_bias_walk_scale;
+  return imu;
+}
 
 EstimatorState NodeState(const Node& n, double gravity) {
   EstimatorState s;
@@ -101,11 +126,12 @@ struct FixedLagSmoother::Impl {
         vehicle(v),
         initializer(p.init),
         standstill(p.standstill, p.UsesRadar()),
-        propagator(v.imu) {
-    noise.gyro_noise_density = v.imu.gyro_noise_density;
-    noise.accel_noise_density = v.imu.accel_noise_density;
-    noise.gyro_random_walk = v.imu.gyro_random_walk;
-    noise.accel_random_walk = v.imu.accel_random_walk;
+        propagator(ScaledImu(v.imu, p)) {
+    vehicle.imu = ScaledImu(v.imu, p);
+    noise.gyro_noise_density = vehicle.imu.gyro_noise_density;
+    noise.accel_noise_density = vehicle.imu.accel_noise_density;
+    noise.gyro_random_walk = vehicle.imu.gyro_random_walk;
+    noise.accel_random_walk = vehicle.imu.accel_random_walk;
     imu_period_ns = SecondsToNs(1.0 / v.imu.rate_hz);
     huber_lidar = std::make_unique<ceres::HuberLoss>(p.lidar_huber_scale);
     huber_radar = std::make_unique<ceres::HuberLoss>(p.radar_huber_scale);
@@ -146,6 +172,7 @@ struct FixedLagSmoother::Impl {
   std::vector<std::unique_ptr<RadarEntry>> radar;
   std::vector<std::unique_ptr<LidarEntry>> lidar;
   InitialPriors priors;
+  GaugeAnchor anchor;
   std::unique_ptr<MarginalizationPrior> marg;
   std::multimap<int64_t, Pending> pending;
   int64_t next_grid_ns = kNoNode;
@@ -514,6 +541,35 @@ struct FixedLagSmoother::Impl {
     }
   }
 
+  // ------------------------------------------------------------------ gauge
+  /// Moves the anchor to the oldest node when that changed (after a marginalisation), at the
+  /// node's current position and yaw, taking over its absolute covariance.
+  void UpdateAnchor() {
+    Node* oldest = nodes.begin()->second.get();
+    if (anchor.node_t_ns == oldest->t_ns && anchor.factor) return;
+    anchor.node_t_ns = oldest->t_ns;
+    anchor.T = PoseFromBlock(oldest->pose);
+    if (oldest->has_abs_cov) anchor.abs_cov = oldest->abs_pose_cov;  // else: keep the previous one
+    anchor.factor = MakeGaugeAnchorFactor(anchor.T);
+  }
+
+  /// Adds the anchor's position and yaw uncertainty to a covariance relative to the anchor:
+  /// δψ = e_zᵀ R_a δθ_a moves node n by δθ_n = R_nᵀ e_z δψ, δp_n = δp_a + δψ e_z × (p_n − p_a),
+  /// δv_n = δψ e_z × v_n.
+  void AddAnchorUncertainty(const Node& n, Mat6* rot_pos, Mat3* vel) const {
+    const Vec3 ez(0, 0, 1);
+    const Pose3 T = PoseFromBlock(n.pose);
+    Eigen::Matrix<double, 1, 3> yaw_row = ez.transpose() * anchor.T.R;  // δψ from δθ_a (body)
+    Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ_a; δp_a] → [δθ_n; δp_n]
+    M.topLeftCorner<3, 3>() = (T.R.transpose() * ez) * yaw_row;
+    M.bottomLeftCorner<3, 3>() = ez.cross(T.p - anchor.T.p) * yaw_row;
+    M.bottomRightCorner<3, 3>().setIdentity();
+    *rot_pos += M * anchor.abs_cov * M.transpose();
+    const double var_yaw = yaw_row * anchor.abs_cov.topLeftCorner<3, 3>() * yaw_row.transpose();
+    const Vec3 dv = ez.cross(n.v());
+    *vel += var_yaw * dv * dv.transpose();
+  }
+
   // ------------------------------------------------------------------ solve
   void Solve() {
     const auto t_start = std::chrono::steady_clock::now();
@@ -528,7 +584,9 @@ struct FixedLagSmoother::Impl {
       problem.AddParameterBlock(n->vel, 3);
       problem.AddParameterBlock(n->bias, 6);
     }
-    int blocks = 0;
+    UpdateAnchor();
+    problem.AddResidualBlock(anchor.factor.get(), nullptr, nodes.begin()->second->pose);
+    int blocks = 1;
     for (auto& term : CollectTerms()) {
       problem.AddResidualBlock(term.cost, term.loss, term.blocks);
       ++blocks;
@@ -550,6 +608,7 @@ struct FixedLagSmoother::Impl {
       case LinearSolver::kDenseQr: so.linear_solver_type = ceres::DENSE_QR; break;
     }
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    so.initial_trust_region_radius = params.initial_trust_region_radius;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     ++counters.solves;
@@ -581,6 +640,9 @@ struct FixedLagSmoother::Impl {
       out.state = s;
       out.solve_time_s = solve_s;
       out.iterations = static_cast<int>(summary.iterations.size());
+      out.converged = summary.termination_type == ceres::CONVERGENCE;
+      out.initial_cost = summary.initial_cost;
+      out.final_cost = summary.final_cost;
       out.nodes = static_cast<int>(nodes.size());
       out.residual_blocks = blocks;
       smoothed_cb(out);
@@ -637,8 +699,12 @@ struct FixedLagSmoother::Impl {
     rot_pos.bottomRightCorner<3, 3>() = cov.block<3, 3>(0, 0);
     rot_pos.topRightCorner<3, 3>() = cov.block<3, 3>(3, 0);
     rot_pos.bottomLeftCorner<3, 3>() = cov.block<3, 3>(0, 3);
+    Mat3 vel_cov = cov.block<3, 3>(6, 6);
+    AddAnchorUncertainty(*n, &rot_pos, &vel_cov);
     newest_pose_cov = rot_pos;
-    newest_vel_cov = cov.block<3, 3>(6, 6);
+    newest_vel_cov = vel_cov;
+    n->abs_pose_cov = rot_pos;
+    n->has_abs_cov = true;
   }
 
   // ------------------------------------------------------------------ initialisation
@@ -656,7 +722,10 @@ struct FixedLagSmoother::Impl {
     }
     node->standstill = standstill_start && standstill.IsStill(t);
     priors.node_t_ns = t;
-    priors.pose = MakePosePriorFactor(T, pose_cov_p_theta);
+    // Tilt only: position and yaw are the gauge, held by the anchor (a prior on them would be
+    // marginalised into the window's prior and fight the anchor).
+    priors.pose = MakeTiltPriorFactor(
+        T.R, TiltPriorFactor::WorldTiltCovariance(T.R, pose_cov_p_theta.bottomRightCorner<3, 3>()));
     Eigen::Matrix<double, 9, 9> vb_cov = Eigen::Matrix<double, 9, 9>::Zero();
     vb_cov.topLeftCorner<3, 3>() = vel_cov;
     vb_cov.bottomRightCorner<6, 6>() = bias_cov;
@@ -671,7 +740,11 @@ struct FixedLagSmoother::Impl {
     newest_pose_cov.topLeftCorner<3, 3>() = pose_cov_p_theta.bottomRightCorner<3, 3>();
     newest_pose_cov.bottomRightCorner<3, 3>() = pose_cov_p_theta.topLeftCorner<3, 3>();
     newest_vel_cov = vel_cov;
-    EstimatorState s = NodeState(*nodes.begin()->second, gravity);
+    Node* first = nodes.begin()->second.get();
+    first->abs_pose_cov = newest_pose_cov;
+    first->has_abs_cov = true;
+    anchor = GaugeAnchor{};
+    EstimatorState s = NodeState(*first, gravity);
     s.pose_covariance_rot_pos = newest_pose_cov;
     s.velocity_covariance_world = newest_vel_cov;
     s.mode = CurrentMode();

@@ -43,6 +43,19 @@ std::unique_ptr<ceres::CostFunction> MakePosePriorFactor(const Pose3& T_world_im
   return std::move(*r);
 }
 
+std::unique_ptr<ceres::CostFunction> MakeTiltPriorFactor(const Mat3& R0, const Eigen::Matrix2d& cov_world_xy) {
+  auto r = TiltPriorFactor::Create(R0, cov_world_xy);
+  if (!r) return nullptr;
+  return std::move(*r);
+}
+
+std::unique_ptr<ceres::CostFunction> MakeGaugeAnchorFactor(const Pose3& T_anchor) {
+  // A gauge choice: nothing else constrains these directions, so the solution sits on the anchor
+  // whatever σ; σ only sets the conditioning (comparable to the other factors' information).
+  constexpr double kSigmaPositionM = 1e-3, kSigmaYawRad = 1e-4;
+  return std::make_unique<GaugeAnchorFactor>(T_anchor, kSigmaPositionM, kSigmaYawRad);
+}
+
 std::unique_ptr<ceres::CostFunction> MakeVelocityBiasPriorFactor(const Vec3& v_world, const Vec3& ba,
                                                                  const Vec3& bg,
                                                                  const Eigen::Matrix<double, 9, 9>& cov) {

@@ -71,6 +71,12 @@ Status SmootherParams::Validate() const {
   }
   if (!Pos(solve_period_s)) return Bad("solve_period_s", "must be > 0");
   if (!Pos(lag_s) || lag_s < 2.0 * node_period_s) return Bad("lag_s", "must be >= 2 node periods");
+  if (!(initial_trust_region_radius >= 1.0 && initial_trust_region_radius <= 1e16))
+    return Bad("initial_trust_region_radius", "must be in [1, 1e16]");
+  if (!(accel_noise_scale > 0.0 && accel_noise_scale <= 1000.0)) return Bad("accel_noise_scale", "must be in (0, 1000]");
+  if (!(gyro_noise_scale > 0.0 && gyro_noise_scale <= 1000.0)) return Bad("gyro_noise_scale", "must be in (0, 1000]");
+  if (!(imu_bias_walk_scale > 0.0 && imu_bias_walk_scale <= 1000.0))
+    return Bad("imu_bias_walk_scale", "must be in (0, 1000]");
   if (max_iterations < 1 || max_iterations > 100) return Bad("max_iterations", "must be in [1, 100]");
   if (!Pos(lidar_huber_scale)) return Bad("lidar_huber_scale", "must be > 0");
   if (!Pos(radar_huber_scale)) return Bad("radar_huber_scale", "must be > 0");

@@ -6,11 +6,15 @@
 // Given the residual blocks r_k(x) that touch a dropped block, linearised at the current x̄:
 //   r_k(x̄ ⊞ δ) ≈ r_k + J_k δ      (J_k in tangent coordinates; robust loss applied as Ceres'
 //                                    Corrector does: J ← √ρ'(I − α r rᵀ/|r|²) J, r ← √ρ'/(1−α) r)
-//   H = Σ J_kᵀ J_k,  b = Σ J_kᵀ r_k,  ordered [kept (r); dropped (m)]
-//   H* = H_rr − H_rm H_mm⁺ H_mr,  b* = b_r − H_rm H_mm⁺ b_m        (H_mm⁺: eigen pseudo-inverse)
-// The prior ½|J* δ_r + r*|² reproduces ½ δᵀH*δ + b*ᵀδ up to a constant: with H* = V Λ Vᵀ,
-//   J* = Λ^½ Vᵀ,  r* = Λ^-½ Vᵀ b*   (eigenvalues ≤ threshold are set to 0, as VINS does; the
-//   thresholds are MarginalizationOptions).
+// stacked into A = [J_m | J_r | r] (dropped m, kept r). In exact arithmetic the prior is the Schur
+// complement H* = H_rr − H_rm H_mm⁻¹ H_mr, b* = b_r − H_rm H_mm⁻¹ b_m of H = Σ J_kᵀJ_k, b = Σ J_kᵀr_k.
+// It is computed in square-root form instead (as square-root information filters and GTSAM's
+// elimination do): a column-pivoted QR of J_m (rank ρ), Qᵀ applied to [J_r | r], the rows below ρ
+// compressed by a second QR to [J* | r*] with J* upper triangular, so that ½|J* δ_r + r*|²
+// = ½ δᵀH*δ + b*ᵀδ + const. Forming H squares the condition number; the smoother's windows have
+// relative-motion information ~1e10 and absolute-position information ~1 (marginalization.cpp).
+// No eigenvalue is thresholded; rank()
+// counts the diagonal entries of J* above the MarginalizationOptions thresholds (square-rooted).
 // MarginalizationFactor evaluates r = J* (x ⊟ x̄) + r*, with ⊟ the manifold Minus (pose:
 // [p − p̄; Log(q̄⁻¹q)]); its Jacobian is J* · ∂(x ⊟ x̄)/∂δ = J* · blockdiag(I, J_r⁻¹(Log(q̄⁻¹q)))
 // for a pose, stored with the pose_manifold.h [tangent; 0] convention.
@@ -37,9 +41,10 @@
 namespace roamer::estimation {
 
 struct MarginalizationOptions {
-  /// Eigenvalues of H_mm and H* at or below max(absolute, relative · λ_max) are treated as 0.
+  /// rank(): information (a squared diagonal entry of J*) at or below max(absolute, relative · max)
+  /// counts as none. Used for reporting only; the prior keeps every direction.
   double eigenvalue_threshold_absolute = 1e-8;   ///< VINS-Fusion's eps [information units]
-  double eigenvalue_threshold_relative = 1e-14;  ///< against the largest eigenvalue (round-off)
+  double eigenvalue_threshold_relative = 1e-14;  ///< against the largest (round-off)
 };
 
 class MarginalizationInfo {

@@ -6,9 +6,18 @@
 // Graph. State per node: pose T_world_imu (double[7], PoseManifold), velocity v_world (double[3]),
 // bias [b_a; b_g] (double[6]). Factors: IMU preintegration between consecutive nodes; LiDAR
 // relative pose between the nodes at the scan times (Huber); radar forward-velocity or
-// radial-speed per beam (Huber); zero velocity + zero relative motion at standstill; priors at
-// initialisation; the marginalisation prior (Schur complement, VINS-Fusion style) of everything
-// that left the window.
+// radial-speed per beam (Huber); zero velocity + zero relative motion at standstill; a tilt prior
+// (roll, pitch) and a velocity/bias prior at initialisation; the marginalisation prior (Schur
+// complement in square-root form, marginalization.h) of everything that left the window.
+//
+// Gauge. Position and yaw about gravity are unobservable (no GNSS, no map): every factor above is
+// invariant to them. They are held by a GaugeAnchorFactor on the window's oldest node, at that
+// node's values when it became the oldest, and never marginalised; no prior carries information on
+// them (the initial/restart pose prior is tilt-only). Without the anchor the only hold on the gauge
+// was the prior's weak, re-linearised information on it, and a converged solve slid the whole
+// window along it: measured on default_s1, 3-7 m and 0.03-0.05 rad of yaw in one solve at cost
+// changes < 0.2, 1 m jumps at the output and RPE10 0.99 m. The output covariance adds the anchor's
+// absolute position/yaw uncertainty (carried from node to node) back to the window's relative one.
 //
 // Node policy (SmootherParams::node_policy):
 //  * kGrid (default): a node every node_period_s (0.1 s) on a fixed grid, plus a node at the exact
@@ -89,6 +98,9 @@ struct SmoothedOutput {
   EstimatorState state;        ///< newest node after the solve (flags has kFlagSmoothed)
   double solve_time_s = 0.0;   ///< wall time of problem build + solve + covariance [s]
   int iterations = 0;
+  bool converged = false;      ///< Ceres reached a tolerance (not the iteration cap)
+  double initial_cost = 0.0;   ///< Ceres cost before / after the solve
+  double final_cost = 0.0;
   int nodes = 0;               ///< nodes in the window
   int residual_blocks = 0;
 };

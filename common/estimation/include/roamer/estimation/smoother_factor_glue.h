@@ -39,6 +39,11 @@ std::unique_ptr<ceres::CostFunction> MakeVelocityBiasPriorFactor(const Vec3& v_w
                                                                  const Vec3& bg,
                                                                  const Eigen::Matrix<double, 9, 9>& cov);
 
+/// Roll and pitch of a pose block near R0 (world-frame tilt covariance), no gauge information.
+std::unique_ptr<ceres::CostFunction> MakeTiltPriorFactor(const Mat3& R0, const Eigen::Matrix2d& cov_world_xy);
+/// Position and yaw of a pose block held at T_anchor (gauge fixing, see pose_prior_factor.h).
+std::unique_ptr<ceres::CostFunction> MakeGaugeAnchorFactor(const Pose3& T_anchor);
+
 /// The marginalisation prior of the window: collects the terms touching the states that leave,
 /// forms the Schur-complement prior (MarginalizationInfo) and keeps only the resulting
 /// MarginalizationFactor and its blocks. Terms are borrowed: the smoother keeps owning its cost

@@ -55,8 +55,27 @@ struct SmootherParams {
 
   // Solver (deterministic: a fixed iteration cap, never a wall-clock limit).
   int max_iterations = 4;
+  /// Levenberg-Marquardt initial trust-region radius (Ceres' default is 1e4). The window is warm
+  /// started near its optimum but badly conditioned (tight IMU chains, weakly constrained common
+  /// modes), and LM's damping diag(JᵀJ)/radius at 1e4 throttles exactly those directions: measured
+  /// on default_s1, a solve needed ~20 iterations to converge, so the 4-iteration cap left most of
+  /// each correction undone (LI v_fwd RMSE 0.23 m/s; a restarted smoother's biases ran away).
+  /// Starting near Gauss-Newton converges in 1-3 iterations (with the gauge anchor, smoother.h).
+  double initial_trust_region_radius = 1e10;
   LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;  ///< measured fastest (bench_smoother)
   bool compute_covariance = true;       ///< covariance of the newest node after each solve
+
+  // IMU noise used by the preintegration: the datasheet values of vehicle.yaml times these. The
+  // datasheet describes the sensor on a bench; on the vehicle, engine vibration and terrain shocks
+  // ring the structure at 18-60 Hz, and over a 0.1 s node interval that integrates to far more than
+  // the white noise: a 3 m/s² shock ringing at 30 Hz leaves ~0.016 m/s of velocity, ~80× the
+  // datasheet σ_v = 5.9e-4·√0.1; with ~3 shocks/s at 10 m/s the RMS excess is ~45× (accel), ~12×
+  // (gyro, 0.03 rad/s per m/s²). With the datasheet values the IMU factors were 10-80σ
+  // inconsistent and pulled the window; measured on default_s1 LRI: v_fwd RMSE 0.047 → 0.019 m/s,
+  // RPE10 0.120 → 0.040 (scales 30/10/10), flat between 30 and 50.
+  double accel_noise_scale = 40.0;      ///< multiplies the accelerometer noise density
+  double gyro_noise_scale = 10.0;       ///< multiplies the gyroscope noise density
+  double imu_bias_walk_scale = 10.0;    ///< multiplies gyro and accel bias random walks
 
   // Robust losses (paper, "Implementation Details": Huber on LiDAR and radar).
   /// Huber threshold on the whitened 6-d LiDAR residual NORM [σ]. An inlier's norm is χ with 6
