@@ -1,5 +1,7 @@
 #include "beam_source.h"
 
+#include "roamer/core/time.h"
+
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -52,6 +54,7 @@ double Pacer::MsUntilDue(int64_t stamp_ns) {
     first_stamp_ns_ = stamp_ns;
     first_wall_ = now;
     if (start_at_unix_s_ > 0.0) {
+      if (anchor_stamp_ns_ != 0) first_stamp_ns_ = anchor_stamp_ns_;
       // The first beam is due at the anchor (realtime clock), mapped onto the steady clock.
       const double until_s = start_at_unix_s_ - std::chrono::duration<double>(
                                                     std::chrono::system_clock::now().time_since_epoch()).count();
@@ -139,7 +142,6 @@ Result<std::unique_ptr<SimBeamSource>> SimBeamSource::Open(const radar::RadarSou
   std::unique_ptr<SimBeamSource> s(new SimBeamSource());
   Impl& m = *s->impl_;
   m.p = p;
-  m.pacer = Pacer(p.rate_factor, p.start_at_unix_s);
   auto ds = dataset::OpenDataset(p.dataset_dir);
   if (!ds) return R::Error(ds.reason);
   sim::ScenarioParams scenario;
@@ -165,6 +167,8 @@ Result<std::unique_ptr<SimBeamSource>> SimBeamSource::Open(const radar::RadarSou
   const uint64_t offset_beam =
       static_cast<uint64_t>(std::ceil(p.start_offset_s / m.vehicle.radar_sweep.beam_period_s - 1e-9));
   m.next = std::min(std::max(p.start_beam, offset_beam), m.count);
+  // start_at_unix_s is when drive time start_offset_s is due (as for the IMU and LiDAR replays).
+  m.pacer = Pacer(p.rate_factor, p.start_at_unix_s, m.drive->t0_ns() + SecondsToNs(p.start_offset_s));
   m.end = p.max_beams ? std::min(m.count, m.next + p.max_beams) : m.count;
   m.name = ds->scenario_name();
   return R::Ok(std::move(s));

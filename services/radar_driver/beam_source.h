@@ -38,14 +38,18 @@ class BeamSource {
 /// Paces beams against their stamps (shared by the finite sources).
 class Pacer {
  public:
-  explicit Pacer(double rate_factor, double start_at_unix_s = 0.0)
-      : rate_factor_(rate_factor), start_at_unix_s_(start_at_unix_s) {}
+  /// anchor_stamp_ns: the beam stamp that is due at start_at_unix_s (0: the first beam asked
+  /// about). A replay resumed mid-drive must anchor the drive time it resumes at, not the first
+  /// beam it happens to emit, or it runs ahead of the other replays by its whole offset.
+  explicit Pacer(double rate_factor, double start_at_unix_s = 0.0, int64_t anchor_stamp_ns = 0)
+      : rate_factor_(rate_factor), start_at_unix_s_(start_at_unix_s), anchor_stamp_ns_(anchor_stamp_ns) {}
   /// Milliseconds until a beam with this stamp is due (≤ 0: now).
   double MsUntilDue(int64_t stamp_ns);
 
  private:
   double rate_factor_;
   double start_at_unix_s_ = 0.0;
+  int64_t anchor_stamp_ns_ = 0;
   bool started_ = false;
   int64_t first_stamp_ns_ = 0;
   std::chrono::steady_clock::time_point first_wall_;

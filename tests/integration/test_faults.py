@@ -285,14 +285,9 @@ def main():
             chk(failures, r, "radar_dropout_detect_s", lambda v: v is not None and v <= 0.5)
             chk(failures, r, "state_max_gap_s", lambda v: v is not None and v <= STATE_NEVER_STOPS_S)
             chk(failures, r, "smoother_recovery_s", lambda v: v is not None and v <= SMOOTHER_RECOVERY_GOAL_S)
-            # KNOWN DEFECT (issue 8 stays open): after a restart in motion the smoother recovers
-            # (fused states within smoother_recovery_s, asserted above) and tracks for ~8 s, then its
-            # velocity error grows during the hard braking at 68-74 s (measured 1.27 m/s RMSE over
-            # 62-90 s on an idle machine, against 0.04 without the restart). Recorded and printed
-            # against its 0.5 m/s bound, not asserted, until it is fixed.
-            v = r.get("vel_fwd_rmse_after_restart_mps")
-            print("mixed: velocity RMSE after the smoother restart %s m/s (bound 0.5: %s)" % (
-                "%.3f" % v if v is not None else "n/a", "met" if v is not None and v <= 0.5 else "NOT met - known defect"))
+            # Restart in motion: the smoother comes back from the supervisor's state backup and
+            # tracks (this was a known defect until the gauge anchor, smoother.h: 1.27 m/s then).
+            chk(failures, r, "vel_fwd_rmse_after_restart_mps", lambda v: v is not None and v <= 0.5)
         if r["name"] == "degraded":
             chk(failures, r, "lidar_degraded_flagged", lambda v: v is True)
     for r in results:

@@ -140,3 +140,31 @@ TEST(FileBeamSource, ReplaysTheRangeInOrderThenEnds) {
 
 }  // namespace
 }  // namespace roamer::radar_driver
+
+namespace roamer::radar_driver {
+namespace {
+
+double UnixNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// A replay resumed mid-drive (a restarted radar driver) anchors the drive time it resumes at: with
+// start_at = now + 10 s, anchor 100 s and rate 2, the beam at 120 s is due 10 + 20/2 = 20 s from
+// now. (The due time is computed, not waited for: no timing flakiness beyond the call itself.)
+TEST(Pacer, AnchorsTheResumedDriveTime) {
+  const int64_t s = 1'000'000'000;
+  Pacer anchored(2.0, UnixNow() + 10.0, 100 * s);
+  EXPECT_NEAR(anchored.MsUntilDue(120 * s), 20000.0, 200.0);
+  EXPECT_NEAR(anchored.MsUntilDue(100 * s), 10000.0, 200.0);
+  // Without an anchor the first beam asked about is due at start_at: the bug a restarted driver
+  // had (it ran ahead by its whole offset when given the drive's start time).
+  Pacer first(2.0, UnixNow() + 10.0);
+  EXPECT_NEAR(first.MsUntilDue(120 * s), 10000.0, 200.0);
+  EXPECT_NEAR(first.MsUntilDue(130 * s), 15000.0, 200.0);
+  // Unpaced replays are always due.
+  Pacer unpaced(0.0, UnixNow() + 10.0, 100 * s);
+  EXPECT_LE(unpaced.MsUntilDue(120 * s), 0.0);
+}
+
+}  // namespace
+}  // namespace roamer::radar_driver

@@ -139,7 +139,7 @@ class ServiceSet:
                  "candump.stop_at_end=true"]
         elif name == "radar_driver":
             s = ["source.kind=simulation", "source.dataset_dir=" + ds, "source.rate_factor=%g" % r,
-                 "source.start_at_unix_s=%.6f" % h0, "source.start_offset_s=%g" % offset_s]
+                 "source.start_at_unix_s=%.6f" % self.host_time_of(offset_s), "source.start_offset_s=%g" % offset_s]
         elif name == "lidar_bridge":
             s = ["source.type=tum_file", "source.file.path=" + os.path.join(ds, "lidar_odometry.tum"),
                  "source.file.mode=rate", "source.file.rate_factor=%g" % r,

@@ -25,8 +25,9 @@ struct RadarSourceParams {
   std::string beam_file;          ///< beam_file: path of the .rbeam file
   uint64_t start_beam = 0;        ///< simulation/beam_file: first beam index
   double start_offset_s = 0.0;    ///< simulation: skip the beams of the drive's first seconds [s]
-  /// simulation/beam_file: host (realtime) time at which the first replayed beam is due;
-  /// 0 = when the replay starts. Replays given one anchor stay in step (demo, fault tests).
+  /// Host (realtime) time at which, for simulation, drive time start_offset_s is due (as the IMU
+  /// and LiDAR replays anchor their offset), for beam_file the first replayed beam; 0 = when the
+  /// replay starts. Replays given one anchor stay in step (demo, fault tests).
   double start_at_unix_s = 0.0;
   uint64_t max_beams = 0;         ///< simulation/beam_file: stop after this many (0 = all)
   bool stop_at_end = true;        ///< finite sources: stop the service when done
