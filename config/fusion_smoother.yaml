@@ -43,6 +43,17 @@ smoother:
     max_gyro_mean_radps: 0.05
     min_gravity_mps2: 9.0
     max_gravity_mps2: 10.6
+    in_motion:                # no prior and moving (RI/LRI): velocity and tilt from radar speeds + IMU
+      enabled: true
+      window_s: 0.6           # beams and IMU used [s] (one sweep is ~0.3 s)
+      min_beams: 20           # valid beams in the window
+      min_azimuth_span_rad: 0.35  # azimuth spread of those beams [rad]
+      min_speed_mps: 1.5      # slower: wait for a standstill instead [m/s]
+      max_residual_rms_mps: 0.25  # radial-speed fit residual RMS allowed (movers, bad beams) [m/s]
+      gravity_mps2: 9.80665   # not measurable in motion [m/s^2]
+      tilt_sigma_rad: 0.03    # roll/pitch prior sigma [rad]
+      velocity_sigma_mps: 0.15    # velocity prior sigma floor per axis [m/s]
+      gyro_bias_sigma_radps: 0.005  # gyro bias prior sigma around 0 [rad/s]
   standstill:                 # zero-velocity updates at rest (IMU quiet AND radar ~0)
     enabled: true
     window_s: 0.3

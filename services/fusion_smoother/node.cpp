@@ -191,6 +191,15 @@ void FusionSmootherNode::Feed(const InputEvent& e) {
   if (const auto* imu = std::get_if<ImuSample>(&e)) {
     smoother_->AddImu(*imu);
     newest_imu_ns_ = std::max(newest_imu_ns_, imu->stamp_ns);
+    if (!init_logged_ && smoother_->initialised()) {
+      init_logged_ = true;
+      const auto st = smoother_->LatestState();
+      const uint32_t flags = st ? st->flags : 0u;
+      if (flags & estimation::kFlagInMotionInit)
+        service::LogInfo("initialised in motion from radar speeds (no state backup): a new world frame");
+      else if (!(flags & estimation::kFlagRestartedFromPrior))
+        service::LogInfo("initialised from a standstill");
+    }
     if (!prior_decided_ && pending_prior_) {
       prior_decided_ = true;
       const double age_s = (newest_imu_ns_ - pending_prior_->stamp_ns) * 1e-9;

@@ -60,6 +60,7 @@ class FusionSmootherNode : public service::Node {
   uint8_t lidar_state_ = 255, radar_state_ = 255;
   std::optional<formats::PriorStateEvent> pending_prior_;
   bool prior_decided_ = false;
+  bool init_logged_ = false;
   int64_t newest_imu_ns_ = 0;
   uint32_t state_seq_ = 0, smoothed_seq_ = 0;
   uint64_t dropped_bad_lidar_msg_ = 0, dropped_bad_prior_ = 0, write_failures_ = 0;

@@ -292,6 +292,41 @@ TEST(FixedLagSmoother, BadInputIsCountedNotFatal) {
   EXPECT_LT((st.v_world_mps.norm() - TruthAt(d, st.stamp_ns).v_world.norm()), 0.2);
 }
 
+// Restart in motion without any prior (no state backup): the radar + IMU initialise it while
+// driving; LI cannot (no radar) and says it waits for a standstill.
+TEST(FixedLagSmoother, InMotionInitialisationFromRadarWithoutPrior) {
+  Fixture f;
+  auto d = Generate(AnalyticDrive(f.spec), f.vehicle, f.noise, 30.0, 31);
+  FixedLagSmoother s(ParamsFor(FusionMode::kLRI), f.vehicle);
+  RunOptions opt;
+  opt.start_s = 15.0;
+  auto r = RunStream(s, MakeStream(d, 0.08, 0.02), opt);
+  ASSERT_TRUE(s.initialised()) << s.InitialisationStatus();
+  ASSERT_FALSE(r.states.empty());
+  const double t_first = TimeOf(r.states.front().stamp_ns);
+  EXPECT_LT(t_first, 16.5);  // window 0.6 s after the start (plus the first sweep)
+  EXPECT_TRUE(r.states.front().flags & estimation::kFlagInMotionInit);
+  EXPECT_FALSE(r.states.front().flags & estimation::kFlagRestartedFromPrior);
+  EXPECT_EQ(s.counters().standstill_nodes, 0u);
+  // A new frame: yaw and position are its own; velocity in the body frame and tilt are comparable.
+  const Alignment a = AlignAt(r.states.front(), TruthAt(d, r.states.front().stamp_ns));
+  const ErrorStats first = Score(r.states, d, a, t_first, t_first + 1.0);
+  const ErrorStats after = Score(r.states, d, a, t_first + 2.0, 30.0);
+  Print("in-motion init, first second", first);
+  Print("in-motion init, after", after);
+  EXPECT_LT(first.v_body_rmse, 0.25);
+  EXPECT_LT(after.v_body_rmse, 0.06);
+
+  FixedLagSmoother li(ParamsFor(FusionMode::kLI), f.vehicle);
+  RunOptions opt_li;
+  opt_li.start_s = 15.0;
+  opt_li.stop_s = 20.0;
+  RunStream(li, MakeStream(d, 0.08, 0.02), opt_li);
+  EXPECT_FALSE(li.initialised());
+  EXPECT_NE(li.InitialisationStatus().find("waiting for a standstill"), std::string::npos);
+  EXPECT_EQ(li.InitialisationStatus().find("in-motion"), std::string::npos);
+}
+
 // Restart in motion: a new smoother given the truth state at 20 s (inflated covariance, as the
 // supervisor's last State would be) converges without any standstill.
 TEST(FixedLagSmoother, RestartFromPriorInMotionConverges) {

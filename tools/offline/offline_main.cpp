@@ -4,7 +4,7 @@
 //   roamer_offline --dataset DIR --out DIR [--mode LI|RI|LRI] [--radar-factor forward|radial]
 //                  [--dropout START END] [--radar-log FILE] [--config-dir config]
 //                  [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]
-//                  [--restart-at T_S [--restart-gap G_S]]
+//                  [--restart-at T_S [--restart-gap G_S] [--restart-no-prior]]
 //
 // Writes DIR/trajectory.tum (T_world_imu at IMU rate), DIR/smoothed.tum (the newest node after
 // each solve), DIR/velocity.csv (world and body
@@ -16,7 +16,8 @@
 // seconds after the first IMU sample the newest IMU-rate state (with its covariance) is kept as the
 // supervisor's backup would be, the smoother is destroyed, every input of the next G_S seconds
 // (default 0.6: kill, RestartSec, start-up) is lost, and a new smoother starts from that state
-// (FixedLagSmoother::InitialiseFromState) with the inputs that follow.
+// (FixedLagSmoother::InitialiseFromState) with the inputs that follow; --restart-no-prior starts it
+// without that state (no backup: it initialises in motion from radar, or waits for a standstill).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -46,7 +47,8 @@ namespace {
                "usage: roamer_offline --dataset DIR --out DIR [--mode LI|RI|LRI] [--radar-factor forward|radial]\n"
                "                      [--dropout START_S END_S] [--radar-log FILE] [--config-dir DIR]\n"
                "                      [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]\n"
-               "                      [--radar-threads N] [--restart-at T_S [--restart-gap G_S]] [--quiet]\n");
+               "                      [--radar-threads N] [--restart-at T_S [--restart-gap G_S] [--restart-no-prior]]\n"
+               "                      [--quiet]\n");
   std::exit(code);
 }
 
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> sets;
   bool quiet = false;
   double restart_at_s = -1.0, restart_gap_s = 0.6;
+  bool restart_no_prior = false;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto v = [&]() -> std::string {
@@ -114,6 +117,7 @@ int main(int argc, char** argv) {
     else if (k == "--quiet") quiet = true;
     else if (k == "--restart-at") restart_at_s = std::atof(v().c_str());
     else if (k == "--restart-gap") restart_gap_s = std::atof(v().c_str());
+    else if (k == "--restart-no-prior") restart_no_prior = true;
     else if (k == "--set") {
       const std::string kv = v();
       const size_t eq = kv.find('=');
@@ -205,6 +209,7 @@ int main(int argc, char** argv) {
         if (restart_phase == 2) {
           if (!imu || imu->stamp_ns < first_ns + SecondsToNs(restart_at_s + restart_gap_s)) continue;
           restart_phase = 0;
+          if (restart_no_prior) backup.reset();
           if (backup) {
             rec.Write(formats::InputEvent(ToPriorEvent(*backup)));
             smoother->InitialiseFromState(*backup);

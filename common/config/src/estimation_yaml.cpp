@@ -77,6 +77,16 @@ SmootherParams LoadSmoother(const ParamReader& r) {
   r.GetOr("init.max_gyro_mean_radps", &p.init.max_gyro_mean_radps);
   r.GetOr("init.min_gravity_mps2", &p.init.min_gravity_mps2);
   r.GetOr("init.max_gravity_mps2", &p.init.max_gravity_mps2);
+  r.GetOr("init.in_motion.enabled", &p.init.in_motion.enabled);
+  r.GetOr("init.in_motion.window_s", &p.init.in_motion.window_s);
+  r.GetOr("init.in_motion.min_beams", &p.init.in_motion.min_beams);
+  r.GetOr("init.in_motion.min_azimuth_span_rad", &p.init.in_motion.min_azimuth_span_rad);
+  r.GetOr("init.in_motion.min_speed_mps", &p.init.in_motion.min_speed_mps);
+  r.GetOr("init.in_motion.max_residual_rms_mps", &p.init.in_motion.max_residual_rms_mps);
+  r.GetOr("init.in_motion.gravity_mps2", &p.init.in_motion.gravity_mps2);
+  r.GetOr("init.in_motion.tilt_sigma_rad", &p.init.in_motion.tilt_sigma_rad);
+  r.GetOr("init.in_motion.velocity_sigma_mps", &p.init.in_motion.velocity_sigma_mps);
+  r.GetOr("init.in_motion.gyro_bias_sigma_radps", &p.init.in_motion.gyro_bias_sigma_radps);
   r.GetOr("standstill.enabled", &p.standstill.enabled);
   r.GetOr("standstill.window_s", &p.standstill.window_s);
   r.GetOr("standstill.max_accel_std_mps2", &p.standstill.max_accel_std_mps2);

@@ -125,6 +125,7 @@ struct FixedLagSmoother::Impl {
       : params(p),
         vehicle(v),
         initializer(p.init),
+        in_motion(p.init, v.T_imu_radar),
         standstill(p.standstill, p.UsesRadar()),
         propagator(ScaledImu(v.imu, p)) {
     vehicle.imu = ScaledImu(v.imu, p);
@@ -156,6 +157,9 @@ struct FixedLagSmoother::Impl {
   std::vector<std::pair<int64_t, int64_t>> degraded_intervals;  ///< [since, until]
   SmootherCounters counters;
   StaticInitializer initializer;
+  InMotionInitializer in_motion;
+  bool in_motion_init = false;       ///< initialised in motion from radar (flag on the output)
+  bool new_beam_for_init = false;    ///< a valid beam reached the in-motion initializer
   StandstillDetector standstill;
   StatePropagator propagator;
   StateCallback state_cb;
@@ -201,6 +205,7 @@ struct FixedLagSmoother::Impl {
     if (params.UsesLidar() && lidar_degraded) f |= kFlagLidarDegraded;
     if (params.UsesRadar() && !radar_available) f |= kFlagRadarDropout;
     if (restarted) f |= kFlagRestartedFromPrior;
+    if (in_motion_init) f |= kFlagInMotionInit;
     return f;
   }
 
@@ -359,6 +364,10 @@ struct FixedLagSmoother::Impl {
       Pending p = std::move(pending.begin()->second);
       pending.erase(pending.begin());
       if (!initialised) {
+        if (!p.is_lidar && p.radar.valid && InMotionEnabled()) {
+          in_motion.AddRadar(p.radar);
+          new_beam_for_init = true;
+        }
         ++counters.before_init_dropped;
         continue;
       }
@@ -766,6 +775,26 @@ struct FixedLagSmoother::Impl {
     StartAt(e.stamp_ns, T, Vec3::Zero(), Vec3::Zero(), e.gyro_bias_radps, pc, vc, bc, true);
   }
 
+  bool InMotionEnabled() const { return params.UsesRadar() && params.init.in_motion.enabled; }
+
+  void InitialiseInMotion(const InMotionEstimate& e) {
+    const InMotionInitParams& P = params.init.in_motion;
+    gravity = P.gravity_mps2;
+    Pose3 T;
+    T.R = e.R_world_imu;
+    Mat6 pc = Mat6::Zero();  // tangent [δp; δθ]: a new frame, position and yaw 0 by definition
+    pc.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(params.prior_position_sigma_m, 2));
+    pc(3, 3) = pc(4, 4) = std::pow(P.tilt_sigma_rad, 2);
+    pc(5, 5) = std::pow(params.prior_yaw_sigma_rad, 2);
+    const Mat3 vc_imu = e.v_cov_imu + Mat3::Identity() * std::pow(P.velocity_sigma_mps, 2);
+    const Mat3 vc = e.R_world_imu * vc_imu * e.R_world_imu.transpose();
+    Eigen::Matrix<double, 6, 6> bc = Eigen::Matrix<double, 6, 6>::Zero();
+    bc.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(params.prior_accel_bias_sigma_mps2, 2));
+    bc.bottomRightCorner<3, 3>().diagonal().setConstant(std::pow(P.gyro_bias_sigma_radps, 2));
+    in_motion_init = true;
+    StartAt(e.stamp_ns, T, e.R_world_imu * e.v_imu_mps, Vec3::Zero(), Vec3::Zero(), pc, vc, bc, false);
+  }
+
   bool InitialiseFromPrior(const EstimatorState& prior) {
     // The node goes on the first buffered IMU sample at or after the prior's stamp.
     int64_t t = prior.stamp_ns;
@@ -822,6 +851,13 @@ struct FixedLagSmoother::Impl {
         if (InitialiseFromPrior(*pending_prior)) pending_prior.reset();
       } else if (auto e = initializer.AddImu(s)) {
         InitialiseStatic(*e);
+      } else if (InMotionEnabled()) {
+        in_motion.AddImu(s);
+        ProcessPending(s.stamp_ns);  // hands the beams up to this sample to the initializer
+        if (new_beam_for_init) {
+          new_beam_for_init = false;
+          if (auto m = in_motion.TryEstimate()) InitialiseInMotion(*m);
+        }
       }
       if (!initialised) {
         imu.TrimBefore(s.stamp_ns - SecondsToNs(params.init.duration_s + 1.0));
@@ -952,7 +988,9 @@ std::string FixedLagSmoother::InitialisationStatus() const {
   const auto& I = *impl_;
   if (I.initialised) return "";
   if (I.pending_prior) return "restart prior given: waiting for IMU at its stamp";
-  return std::string("no prior state: waiting for a standstill (") + I.initializer.LastReason() + ")";
+  std::string s = std::string("no prior state: waiting for a standstill (") + I.initializer.LastReason() + ")";
+  if (I.InMotionEnabled()) s += " or a radar in-motion initialisation (" + I.in_motion.LastReason() + ")";
+  return s;
 }
 
 std::optional<EstimatorState> FixedLagSmoother::LatestState() const { return impl_->latest_state; }

@@ -49,6 +49,20 @@ Status InitializerParams::Validate() const {
   if (!Pos(min_gravity_mps2) || !(max_gravity_mps2 > min_gravity_mps2)) {
     return Bad("min_gravity_mps2", "need 0 < min_gravity_mps2 < max_gravity_mps2");
   }
+  if (auto s = in_motion.Validate(); !s) return Status::Error("in_motion." + s.reason);
+  return Status::Ok();
+}
+
+Status InMotionInitParams::Validate() const {
+  if (!Pos(window_s) || window_s > 5.0) return Bad("window_s", "must be in (0, 5]");
+  if (min_beams < 6) return Bad("min_beams", "must be >= 6 (6 unknowns)");
+  if (!(min_azimuth_span_rad >= 0.0)) return Bad("min_azimuth_span_rad", "must be >= 0");
+  if (!Pos(min_speed_mps)) return Bad("min_speed_mps", "must be > 0");
+  if (!Pos(max_residual_rms_mps)) return Bad("max_residual_rms_mps", "must be > 0");
+  if (!(gravity_mps2 > 9.0 && gravity_mps2 < 10.6)) return Bad("gravity_mps2", "must be in (9, 10.6)");
+  if (!Pos(tilt_sigma_rad)) return Bad("tilt_sigma_rad", "must be > 0");
+  if (!Pos(velocity_sigma_mps)) return Bad("velocity_sigma_mps", "must be > 0");
+  if (!Pos(gyro_bias_sigma_radps)) return Bad("gyro_bias_sigma_radps", "must be > 0");
   return Status::Ok();
 }
 

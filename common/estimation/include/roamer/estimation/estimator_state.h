@@ -38,6 +38,7 @@ enum StateFlags : uint32_t {
   kFlagLidarDegraded = 4,
   kFlagRadarDropout = 8,
   kFlagRestartedFromPrior = 16,
+  kFlagInMotionInit = 64,        ///< initialised in motion from radar speeds, no prior (new frame)
   kFlagSmoothed = 32,
 };
 

@@ -9,6 +9,22 @@
 
 namespace roamer::estimation {
 
+/// In-motion initialisation from radar without any prior state (issue 8: a smoother restarted with
+/// no state backup while the vehicle moves). See InMotionInitializer.
+struct InMotionInitParams {
+  bool enabled = true;                  ///< only in modes that fuse radar
+  double window_s = 0.6;                ///< beams and IMU samples used [s] (a sweep is ~0.3 s)
+  int min_beams = 20;                   ///< valid beams in the window
+  double min_azimuth_span_rad = 0.35;   ///< azimuth spread of those beams (lateral observability) [rad]
+  double min_speed_mps = 1.5;           ///< slower: wait (a standstill initialises statically) [m/s]
+  double max_residual_rms_mps = 0.25;   ///< radial-speed fit residual RMS allowed [m/s]
+  double gravity_mps2 = 9.80665;        ///< gravity magnitude used (not measurable while moving) [m/s²]
+  double tilt_sigma_rad = 0.03;         ///< prior σ of roll/pitch [rad]
+  double velocity_sigma_mps = 0.15;     ///< floor of the velocity prior σ per axis [m/s]
+  double gyro_bias_sigma_radps = 0.005; ///< gyro bias unknown: prior σ around 0 [rad/s]
+  Status Validate() const;
+};
+
 /// Static initialisation from a rest segment (paper, "Initialization").
 struct InitializerParams {
   double duration_s = 1.0;              ///< rest segment length used for the estimate [s]
@@ -17,6 +33,7 @@ struct InitializerParams {
   double max_gyro_mean_radps = 0.05;    ///< a larger mean rate is motion, not bias [rad/s]
   double min_gravity_mps2 = 9.0;        ///< plausible range of |mean specific force| [m/s²]
   double max_gravity_mps2 = 10.6;
+  InMotionInitParams in_motion;
   Status Validate() const;
 };
 
