@@ -7,6 +7,8 @@ a simulated drive replayed through them in sync, and process faults injected:
   freeze_lidar  SIGSTOP the bridge at 20 s, SIGCONT at 30 s (a frozen, not dead, process)
   kill_radar    SIGKILL the radar driver at 35 s, restart it at 45 s
   kill_smoother SIGKILL the smoother at speed (60 s) and restart it 0.5 s later (systemd's RestartSec)
+  no_backup     SIGKILL the smoother AND the supervisor at 60 s (no state backup survives), restart
+                both: the smoother initialises in motion from radar speeds
   degraded      the lidar_degraded scenario: odometry under-reports motion while still publishing
 
 For each: time from the fault to SensorStatus dropout, the largest gap between State messages
@@ -235,6 +237,17 @@ def main():
                 "vel_fwd_rmse_radar_out_mps": velocity_rmse(run_dir, tv, t0 + 35, t0 + 45),
                 "vel_fwd_rmse_after_restart_mps": velocity_rmse(run_dir, tv, t0 + 62, t0 + 90)}
 
+    def check_no_backup(sset, arr, status, ft, run_dir, t0):
+        t_sk, t_ss = ft["kill:fusion_smoother"][0], ft["start:fusion_smoother"][0]
+        after = [x for x in arr if x[0] > t_sk + 0.05 and x[2] >= 2]
+        flagged = 0
+        rows = read_csv(os.path.join(run_dir, "dds_velocity.csv"))
+        late = [r for r in rows if float(r["t_s"]) > t0 + 61.0]
+        flagged = sum(1 for r in late if int(r["flags"]) & 64)
+        return {"smoother_recovery_s": after[0][0] - t_ss if after else None,
+                "in_motion_init_share_after": flagged / len(late) if late else None,
+                "vel_fwd_rmse_after_restart_mps": velocity_rmse(run_dir, tv, t0 + 62, t0 + 75)}
+
     def check_degraded(sset, arr, status, ft, run_dir, t0):
         deg = first_status(status, "lidar", 1, sset.h0)
         return {"lidar_degraded_flagged": deg is not None,
@@ -248,6 +261,10 @@ def main():
                                 (35.0, "kill", "radar_driver"), (45.0, "start", "radar_driver"),
                                 (60.0, "kill", "fusion_smoother"), (60.0 + 0.5 * a.rate, "start", "fusion_smoother")],
              check_mixed, end_s=80.0),
+        Case("no_backup", default, [(60.0, "kill", "supervisor"), (60.0, "kill", "fusion_smoother"),
+                                    (60.0 + 0.5 * a.rate, "start", "supervisor"),
+                                    (60.0 + 0.5 * a.rate, "start", "fusion_smoother")],
+             check_no_backup, end_s=75.0),
     ]
     if os.path.exists(degraded):
         cases.append(Case("degraded", degraded, [], check_degraded, end_s=75.0))
@@ -287,6 +304,11 @@ def main():
             chk(failures, r, "smoother_recovery_s", lambda v: v is not None and v <= SMOOTHER_RECOVERY_GOAL_S)
             # Restart in motion: the smoother comes back from the supervisor's state backup and
             # tracks (this was a known defect until the gauge anchor, smoother.h: 1.27 m/s then).
+            chk(failures, r, "vel_fwd_rmse_after_restart_mps", lambda v: v is not None and v <= 0.5)
+        if r["name"] == "no_backup":
+            # Recovery includes the 0.6 s radar window of the in-motion initialisation.
+            chk(failures, r, "smoother_recovery_s", lambda v: v is not None and v <= SMOOTHER_RECOVERY_GOAL_S)
+            chk(failures, r, "in_motion_init_share_after", lambda v: v is not None and v > 0.9)
             chk(failures, r, "vel_fwd_rmse_after_restart_mps", lambda v: v is not None and v <= 0.5)
         if r["name"] == "degraded":
             chk(failures, r, "lidar_degraded_flagged", lambda v: v is True)
