@@ -692,7 +692,8 @@ struct FixedLagSmoother::Impl {
       for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) trip.emplace_back(r, crs.cols[k], crs.values[k]);
     }
     J.setFromTriplets(trip.begin(), trip.end());
-    const Eigen::SparseMatrix<double> H = (J.transpose() * J).pruned();
+    const Eigen::SparseMatrix<double> Jc = J;  // column-major: JᵀJ as a plain sparse product
+    const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(Jc.transpose()) * Jc;
     Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(H);
     if (llt.info() != Eigen::Success) return;  // keep the previous covariance
     const int N = static_cast<int>(H.rows());
