@@ -16,10 +16,12 @@ using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowM
 
 int TangentSizeOf(int ambient) { return ambient == kPoseAmbientSize ? kPoseTangentSize : ambient; }
 
+}  // namespace
+
 // Ceres' Corrector (internal/ceres/corrector.cc): makes the robustified cost's Gauss-Newton
 // approximation exact to second order for one residual block (Triggs et al., "Bundle
 // Adjustment — A Modern Synthesis", Sec. 4.3).
-void ApplyLoss(const ceres::LossFunction& loss, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
   const double sq_norm = r->squaredNorm();
   double rho[3];
   loss.Evaluate(sq_norm, rho);
@@ -35,8 +37,6 @@ void ApplyLoss(const ceres::LossFunction& loss, Eigen::VectorXd* r, Eigen::Matri
   *J = sqrt_rho1 * (*J - alpha_sq_norm * (*r) * (r->transpose() * (*J)));
   *r *= sqrt_rho1 / (1.0 - alpha);
 }
-
-}  // namespace
 
 void MarginalizationInfo::AddResidualBlock(ceres::CostFunction* cost_function,
                                            ceres::LossFunction* loss_function,
@@ -151,7 +151,7 @@ Status MarginalizationInfo::Marginalize() {
     if (!r.allFinite() || !J.allFinite()) {
       return Status::Error("residual " + std::to_string(k) + ": non-finite residual or Jacobian");
     }
-    if (res.loss) ApplyLoss(*res.loss, &r, &J);
+    if (res.loss) ApplyLossCorrection(*res.loss, &r, &J);
     // Scatter into A: dropped blocks first (columns 0..n_drop), then kept, then r.
     c = 0;
     for (size_t i = 0; i < nb; ++i) {

@@ -2,11 +2,11 @@
 
 #include <ceres/ceres.h>
 
-#include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
+#include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <chrono>
+#include <unordered_map>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -15,6 +15,7 @@
 #include "roamer/estimation/imu_factor.h"
 #include "roamer/estimation/imu_preintegration.h"
 #include "roamer/estimation/initializer.h"
+#include "roamer/estimation/marginalization.h"
 #include "roamer/estimation/pose_manifold.h"
 #include "roamer/estimation/pose_prior_factor.h"
 #include "roamer/estimation/smoother_factor_glue.h"
@@ -625,7 +626,9 @@ struct FixedLagSmoother::Impl {
 
     Node* newest = nodes.rbegin()->second.get();
     const auto t_cov = std::chrono::steady_clock::now();
-    if (params.compute_covariance) ComputeNewestCovariance(&problem, newest);
+    if (params.compute_covariance) {
+      ComputeNewestCovariance(newest);
+    }
     const auto t_end = std::chrono::steady_clock::now();
     const double solve_s = std::chrono::duration<double>(t_end - t_start).count();
     counters.last_covariance_time_s = std::chrono::duration<double>(t_end - t_cov).count();
@@ -665,45 +668,120 @@ struct FixedLagSmoother::Impl {
   }
 
   /// Marginal covariance of the newest node's pose and velocity from the window's information
-  /// H = JᵀJ at the solution: with the blocks in time order and the newest node's
-  /// [bias, pose, velocity] last, a sparse Cholesky H = L Lᵀ without reordering (the graph is a
-  /// band: IMU chain, LiDAR between neighbours, the prior on the oldest nodes, so there is little
-  /// fill) gives the Schur complement onto the last 9 tangent coordinates as L₉₉ L₉₉ᵀ, whose
-  /// inverse is the marginal covariance. Cheaper than ceres::Covariance (measured in bench).
-  void ComputeNewestCovariance(ceres::Problem* problem, Node* n) {
-    ceres::Problem::EvaluateOptions eo;
+  /// H = JᵀJ at the solution (loss-corrected as Ceres does), by block elimination in time order:
+  /// each term's Jacobian is split into per-node 15-column blocks ([δp δθ | δv | δb], tangent),
+  /// H is kept as 15×15 blocks per connected node pair, and nodes are eliminated oldest first,
+  /// H_ab −= H_kaᵀ H_kk⁻¹ H_kb over the later neighbours a, b of node k. The graph is nearly a
+  /// chain (IMU between neighbours, LiDAR between consecutive scan nodes, the priors on the oldest),
+  /// so this costs a few 15×15 products per node, against a sparse JᵀJ and Cholesky of the whole
+  /// window before (measured: 0.58 ms of a 2.05 ms update). What is left of the newest node is its
+  /// information; the pose/velocity part of its inverse is the marginal covariance (relative to
+  /// the anchor; AddAnchorUncertainty adds the gauge back).
+  void ComputeNewestCovariance(Node* n) {
+    using Mat15 = Eigen::Matrix<double, 15, 15>;
+    std::unordered_map<const double*, std::pair<int, int>> where;  // block → (node index, column)
+    std::vector<Node*> order;
     for (auto& [t, node] : nodes) {
-      if (node.get() == n) continue;
-      eo.parameter_blocks.push_back(node->pose);
-      eo.parameter_blocks.push_back(node->vel);
-      eo.parameter_blocks.push_back(node->bias);
+      const int k = static_cast<int>(order.size());
+      where[node->pose] = {k, 0};
+      where[node->vel] = {k, 6};
+      where[node->bias] = {k, 9};
+      order.push_back(node.get());
     }
-    eo.parameter_blocks.push_back(n->bias);
-    eo.parameter_blocks.push_back(n->pose);
-    eo.parameter_blocks.push_back(n->vel);
-    eo.apply_loss_function = true;
-    eo.num_threads = 1;
-    ceres::CRSMatrix crs;
-    if (!problem->Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return;
-    Eigen::SparseMatrix<double, Eigen::RowMajor> J(crs.num_rows, crs.num_cols);
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(crs.values.size());
-    for (int r = 0; r < crs.num_rows; ++r) {
-      for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) trip.emplace_back(r, crs.cols[k], crs.values[k]);
+    const int N = static_cast<int>(order.size());
+    if (N == 0 || order.back() != n) return;
+    std::map<std::pair<int, int>, Mat15> H;  // (a ≤ b)
+    auto add_term = [&](const ceres::CostFunction* cost, const ceres::LossFunction* loss,
+                        const std::vector<double*>& blocks) -> bool {
+      const int m = cost->num_residuals();
+      const auto& sizes = cost->parameter_block_sizes();
+      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jb(blocks.size());
+      std::vector<double*> jp(blocks.size());
+      for (size_t i = 0; i < blocks.size(); ++i) {
+        Jb[i].setZero(m, sizes[i]);
+        jp[i] = Jb[i].data();
+      }
+      Eigen::VectorXd r(m);
+      std::vector<const double*> xp(blocks.begin(), blocks.end());
+      if (!cost->Evaluate(xp.data(), r.data(), jp.data())) return false;
+      // Per-node Jacobians (a node may appear through several of its blocks).
+      std::map<int, Eigen::Matrix<double, Eigen::Dynamic, 15>> Jn;
+      Eigen::MatrixXd J(m, 15 * static_cast<int>(blocks.size()));
+      std::vector<int> node_of(blocks.size());
+      for (size_t i = 0; i < blocks.size(); ++i) {
+        const auto it = where.find(blocks[i]);
+        if (it == where.end()) return false;
+        node_of[i] = it->second.first;
+      }
+      if (loss != nullptr) {
+        // Loss correction needs the whole row block: stack tangent Jacobians, correct, split.
+        Eigen::MatrixXd Jt(m, 0);
+        std::vector<int> col0(blocks.size());
+        int cols = 0;
+        for (size_t i = 0; i < blocks.size(); ++i) {
+          col0[i] = cols;
+          cols += sizes[i] == kPoseAmbientSize ? kPoseTangentSize : sizes[i];
+        }
+        Jt.resize(m, cols);
+        for (size_t i = 0; i < blocks.size(); ++i) {
+          const int tan = sizes[i] == kPoseAmbientSize ? kPoseTangentSize : sizes[i];
+          Jt.middleCols(col0[i], tan) = Jb[i].leftCols(tan);
+        }
+        ApplyLossCorrection(*loss, &r, &Jt);
+        for (size_t i = 0; i < blocks.size(); ++i) {
+          const int tan = sizes[i] == kPoseAmbientSize ? kPoseTangentSize : sizes[i];
+          Jb[i].leftCols(tan) = Jt.middleCols(col0[i], tan);
+        }
+      }
+      for (size_t i = 0; i < blocks.size(); ++i) {
+        const int tan = sizes[i] == kPoseAmbientSize ? kPoseTangentSize : sizes[i];
+        auto& Ji = Jn[node_of[i]];
+        if (Ji.rows() == 0) Ji.setZero(m, 15);
+        Ji.middleCols(where[blocks[i]].second, tan) += Jb[i].leftCols(tan);
+      }
+      for (auto ia = Jn.begin(); ia != Jn.end(); ++ia) {
+        for (auto ib = ia; ib != Jn.end(); ++ib) {
+          auto [it, fresh] = H.try_emplace({ia->first, ib->first});
+          if (fresh) it->second.setZero();
+          it->second.noalias() += ia->second.transpose() * ib->second;
+        }
+      }
+      return true;
+    };
+    for (auto& term : CollectTerms()) {
+      if (!add_term(term.cost, term.loss, term.blocks)) return;  // keep the previous covariance
     }
-    J.setFromTriplets(trip.begin(), trip.end());
-    const Eigen::SparseMatrix<double> Jc = J;  // column-major: JᵀJ as a plain sparse product
-    const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(Jc.transpose()) * Jc;
-    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(H);
-    if (llt.info() != Eigen::Success) return;  // keep the previous covariance
-    const int N = static_cast<int>(H.rows());
-    const Eigen::MatrixXd L = Eigen::MatrixXd(Eigen::SparseMatrix<double>(llt.matrixL()).bottomRightCorner(9, 9));
-    const Eigen::Matrix<double, 9, 9> Lnn = L;
-    const Eigen::Matrix<double, 9, 9> info = Lnn * Lnn.transpose();
-    const Eigen::Matrix<double, 9, 9> cov = info.inverse();
-    (void)N;
+    if (marg && !add_term(marg->factor(), nullptr, marg->blocks())) return;
+    if (anchor.factor && !add_term(anchor.factor.get(), nullptr, {order.front()->pose})) return;
+    // Eliminate the older nodes.
+    for (int k = 0; k + 1 < N; ++k) {
+      auto kk = H.find({k, k});
+      if (kk == H.end()) return;
+      const Eigen::LLT<Mat15> llt(kk->second);
+      if (llt.info() != Eigen::Success) return;
+      std::vector<std::pair<int, Mat15>> nb;  // later neighbours: (index, H_k,index)
+      for (auto it = H.lower_bound({k, k + 1}); it != H.end() && it->first.first == k; ++it)
+        nb.push_back({it->first.second, it->second});
+      std::vector<Mat15> S_inv_Hkb(nb.size());
+      for (size_t j = 0; j < nb.size(); ++j) S_inv_Hkb[j] = llt.solve(nb[j].second);
+      for (size_t i = 0; i < nb.size(); ++i) {
+        for (size_t j = i; j < nb.size(); ++j) {
+          const int a = nb[i].first, b = nb[j].first;  // a ≤ b (map order)
+          auto [it, fresh] = H.try_emplace({a, b});
+          if (fresh) it->second.setZero();
+          it->second.noalias() -= nb[i].second.transpose() * S_inv_Hkb[j];
+        }
+      }
+      H.erase(H.lower_bound({k, k}), H.lower_bound({k + 1, 0}));
+    }
+    auto nn = H.find({N - 1, N - 1});
+    if (nn == H.end()) return;
+    const Mat15 info = 0.5 * (nn->second + nn->second.transpose());
+    const Eigen::LLT<Mat15> llt(info);
+    if (llt.info() != Eigen::Success) return;
+    const Mat15 cov = llt.solve(Mat15::Identity());
     if (!cov.allFinite()) return;
-    // cov over [δp; δθ; δv] → rot_pos ordering.
+    // cov over [δp; δθ; δv; δb] → rot_pos ordering.
     Mat6 rot_pos;
     rot_pos.topLeftCorner<3, 3>() = cov.block<3, 3>(3, 3);
     rot_pos.bottomRightCorner<3, 3>() = cov.block<3, 3>(0, 0);
