@@ -52,17 +52,6 @@ def truth_velocity(path):
     return [(float(r["t_s"]), float(r["vx_body"]), float(r["vy_body"])) for r in rows]
 
 
-def truth_positions(path):
-    out = []
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") or not line.strip():
-                continue
-            v = line.split()
-            out.append((float(v[0]), float(v[1]), float(v[2]), float(v[3])))
-    return out
-
-
 def nearest(series, t, start):
     """Index of the sample of `series` (sorted by time) nearest t, searching from `start`."""
     i = start
@@ -88,20 +77,53 @@ def velocity_rmse(run_dir, truth_vel, t_from, t_to):
     return math.sqrt(se / n) if n else None
 
 
-def position_error_at(run_dir, truth_pos, t_query):
-    best = None
-    with open(os.path.join(run_dir, "dds.tum")) as f:
+def read_tum_poses(path):
+    """[(t, (x, y, z), (qx, qy, qz, qw))] of a TUM file."""
+    out = []
+    with open(path) as f:
         for line in f:
-            if line.startswith("#"):
+            if line.startswith("#") or not line.strip():
                 continue
-            v = line.split()
-            if abs(float(v[0]) - t_query) < 0.01:
-                best = (float(v[1]), float(v[2]), float(v[3]))
-                break
-    if best is None:
+            v = [float(x) for x in line.split()]
+            out.append((v[0], tuple(v[1:4]), tuple(v[4:8])))
+    return out
+
+
+def quat_to_rot(q):
+    x, y, z, w = q
+    return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+
+
+def pose_at(poses, t):
+    """The pose nearest to t (within 10 ms) of a time-sorted list, or None."""
+    if not poses:
         return None
-    j = nearest(truth_pos, t_query, 0)
-    return math.dist(best, truth_pos[j][1:])
+    lo, hi = 0, len(poses) - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if poses[mid][0] < t:
+            lo = mid
+        else:
+            hi = mid
+    j = lo if abs(poses[lo][0] - t) <= abs(poses[hi][0] - t) else hi
+    return poses[j] if abs(poses[j][0] - t) < 0.01 else None
+
+
+def drift_between(run_dir, truth_tum, t_a, t_b):
+    """Position error at t_b after aligning the estimate's pose at t_a onto the truth's (what the
+    estimate drifted over [t_a, t_b], e.g. through a LiDAR dropout), in metres."""
+    est = read_tum_poses(os.path.join(run_dir, "dds.tum"))
+    tru = read_tum_poses(truth_tum)
+    ea, eb, ta, tb = pose_at(est, t_a), pose_at(est, t_b), pose_at(tru, t_a), pose_at(tru, t_b)
+    if None in (ea, eb, ta, tb):
+        return None
+    Re, Rt = quat_to_rot(ea[2]), quat_to_rot(ta[2])
+    d_est = [eb[1][i] - ea[1][i] for i in range(3)]
+    body = [sum(Re[k][i] * d_est[k] for k in range(3)) for i in range(3)]   # Re^T d
+    pred = [ta[1][i] + sum(Rt[i][k] * body[k] for k in range(3)) for i in range(3)]
+    return math.dist(pred, tb[1])
 
 
 class Case:
@@ -179,7 +201,6 @@ def main():
     default = os.path.join(a.datasets, "default_s1")
     degraded = os.path.join(a.datasets, "lidar_degraded_s1")
     tv = truth_velocity(os.path.join(default, "truth_velocity.csv"))
-    tp = truth_positions(os.path.join(default, "truth.tum"))
 
     def same_as_offline(run_dir):
         """Replays the service's input log through the offline runner: same inputs, same order,
@@ -211,8 +232,8 @@ def main():
                 "vel_fwd_rmse_before_mps": velocity_rmse(run_dir, tv, t0 + 10, t0 + 50),
                 "vel_fwd_rmse_during_mps": velocity_rmse(run_dir, tv, t0 + 50, t0 + 80),
                 "vel_fwd_rmse_after_mps": velocity_rmse(run_dir, tv, t0 + 80, t0 + 100),
-                "pos_err_at_80s_m": position_error_at(run_dir, tp, t0 + 80),
-                "pos_err_at_50s_m": position_error_at(run_dir, tp, t0 + 50),
+                "drift_50_80s_m": drift_between(run_dir, os.path.join(default, "truth.tum"), t0 + 50, t0 + 80),
+                "drift_20_50s_m": drift_between(run_dir, os.path.join(default, "truth.tum"), t0 + 20, t0 + 50),
                 "service_offline_identical_share": same_as_offline(run_dir)}
 
     def check_mixed(sset, arr, status, ft, run_dir, t0):
