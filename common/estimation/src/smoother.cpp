@@ -706,7 +706,6 @@ struct FixedLagSmoother::Impl {
       if (!cost->Evaluate(xp.data(), r.data(), jp.data())) return false;
       // Per-node Jacobians (a node may appear through several of its blocks).
       std::map<int, Eigen::Matrix<double, Eigen::Dynamic, 15>> Jn;
-      Eigen::MatrixXd J(m, 15 * static_cast<int>(blocks.size()));
       std::vector<int> node_of(blocks.size());
       for (size_t i = 0; i < blocks.size(); ++i) {
         const auto it = where.find(blocks[i]);
