@@ -46,6 +46,7 @@ smoother:
     in_motion:                # no prior and moving (RI/LRI): velocity and tilt from radar speeds + IMU
       enabled: true
       window_s: 0.6           # beams and IMU used [s] (one sweep is ~0.3 s)
+      delay_s: 1.0            # not before this much IMU time since the first sample: a state backup wins
       min_beams: 20           # valid beams in the window
       min_azimuth_span_rad: 0.35  # azimuth spread of those beams [rad]
       min_speed_mps: 1.5      # slower: wait for a standstill instead [m/s]

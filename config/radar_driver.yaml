@@ -38,7 +38,7 @@ source:
   beam_file: ""             # beam_file: .rbeam path (relative to this file's folder)
   start_beam: 0             # first beam index
   start_offset_s: 0.0       # simulation: skip the drive's first seconds (beams before are not replayed)
-  start_at_unix_s: 0.0      # host time the first replayed beam is due (0 = at start); one anchor keeps replays in step
+  start_at_unix_s: 0.0      # host time drive time start_offset_s is due (beam_file: the first replayed beam; 0 = at start); one anchor keeps replays in step
   max_beams: 0              # 0 = all
   stop_at_end: true         # finite sources: stop the service when done
   restamp_to_now: false     # stamp beams with host time at emission instead of their own

@@ -363,6 +363,45 @@ TEST(GaugeAnchorFactor, HoldsPositionAndYawOnly) {
   EXPECT_FALSE(CheckJacobians(bad, {&pm}, {PoseVec(T1)}, 1e-6));
 }
 
+TEST(TiltPriorFactor, RollPitchOnlyJacobiansAndWeight) {
+  const Mat3 R0 = FromRollPitchYaw(0.05, -0.1, 1.2);
+  Eigen::Matrix2d cov;
+  cov << 1e-4, 2e-5, 2e-5, 4e-4;
+  auto f = TiltPriorFactor::Create(R0, cov);
+  ASSERT_TRUE(f) << f.reason;
+  auto eval = [&f](const Pose3& T) {
+    const auto x = PoseVec(T);
+    const double* p[1] = {x.data()};
+    Eigen::Vector2d r;
+    (*f)->Evaluate(p, r.data(), nullptr);
+    return r;
+  };
+  const Vec3 p0(10, -20, 3);
+  EXPECT_LT(eval({R0, p0}).norm(), 1e-12);
+  // Position and yaw about world z are the gauge: no residual.
+  EXPECT_LT(eval({R0, p0 + Vec3(5, -3, 2)}).norm(), 1e-12);
+  EXPECT_LT(eval({ExpSO3(Vec3(0, 0, 0.3)) * R0, p0}).norm(), 1e-9);
+  // A world-x tilt of 0.01 rad with σ_x = 0.01: whitened |r| = 1 for a diagonal Σ.
+  auto g = TiltPriorFactor::Create(R0, Eigen::Matrix2d(Eigen::Vector2d(1e-4, 4e-4).asDiagonal()));
+  ASSERT_TRUE(g);
+  const auto x1 = PoseVec({ExpSO3(Vec3(0.01, 0, 0)) * R0, p0});
+  const double* p1[1] = {x1.data()};
+  Eigen::Vector2d r;
+  (*g)->Evaluate(p1, r.data(), nullptr);
+  EXPECT_NEAR(r[0], 1.0, 1e-6);
+  EXPECT_NEAR(r[1], 0.0, 1e-9);
+  PoseManifold pm;
+  const Pose3 T1{R0 * ExpSO3(Vec3(0.2, -0.3, 0.25)), p0};
+  std::string log;
+  EXPECT_TRUE(CheckJacobians(**f, {&pm}, {PoseVec(T1)}, 1e-6, &log)) << log;
+  const CorruptedJacobian bad(f->get(), 0, 1, 3, 1.0);
+  EXPECT_FALSE(CheckJacobians(bad, {&pm}, {PoseVec(T1)}, 1e-6));
+  EXPECT_FALSE(TiltPriorFactor::Create(R0, -cov));
+  Eigen::Matrix2d asym = cov;
+  asym(0, 1) = 5e-5;
+  EXPECT_FALSE(TiltPriorFactor::Create(R0, asym));
+}
+
 TEST(VelocityBiasPriorFactor, ZeroAtPriorJacobiansAndWeight) {
   const Vec3 v0(1, 2, 3), ba0(0.01, 0.02, 0.03), bg0(0.001, 0.002, 0.003);
   Mat9x9 cov = Mat9x9::Identity() * 0.01;

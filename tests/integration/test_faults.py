@@ -261,7 +261,6 @@ def main():
     def check_no_backup(sset, arr, status, ft, run_dir, t0):
         t_sk, t_ss = ft["kill:fusion_smoother"][0], ft["start:fusion_smoother"][0]
         after = [x for x in arr if x[0] > t_sk + 0.05 and x[2] >= 2]
-        flagged = 0
         rows = read_csv(os.path.join(run_dir, "dds_velocity.csv"))
         late = [r for r in rows if float(r["t_s"]) > t0 + 61.0]
         flagged = sum(1 for r in late if int(r["flags"]) & 64)

@@ -130,6 +130,11 @@ int main(int argc, char** argv) {
     }
   }
   if (out_dir.empty() || (in.dataset_dir.empty() && replay.empty())) Usage(1);
+  if (restart_at_s >= 0.0 && !record.empty()) {
+    // A replay of such a log would feed the restart prior to the smoother that is still running.
+    std::fprintf(stderr, "roamer_offline: --record-inputs cannot record a --restart-at run (one log, two smoothers)\n");
+    return 1;
+  }
   in.imu_config = config_dir + "/imu_can_reader.yaml";
   in.lidar_config = config_dir + "/lidar_bridge.yaml";
   in.radar_config = config_dir + "/radar_driver.yaml";

@@ -79,6 +79,7 @@ SmootherParams LoadSmoother(const ParamReader& r) {
   r.GetOr("init.max_gravity_mps2", &p.init.max_gravity_mps2);
   r.GetOr("init.in_motion.enabled", &p.init.in_motion.enabled);
   r.GetOr("init.in_motion.window_s", &p.init.in_motion.window_s);
+  r.GetOr("init.in_motion.delay_s", &p.init.in_motion.delay_s);
   r.GetOr("init.in_motion.min_beams", &p.init.in_motion.min_beams);
   r.GetOr("init.in_motion.min_azimuth_span_rad", &p.init.in_motion.min_azimuth_span_rad);
   r.GetOr("init.in_motion.min_speed_mps", &p.init.in_motion.min_speed_mps);

@@ -90,6 +90,8 @@ void InMotionInitializer::AddRadar(const RadarVelocityMeasurement& m) {
     return;
   if (!radar_.empty() && m.stamp_ns < radar_.back().stamp_ns) return;  // time order only
   radar_.push_back(m);
+  const int64_t keep_ns = SecondsToNs(params_.in_motion.window_s + 0.2);
+  while (radar_.size() > 1 && m.stamp_ns - radar_.front().stamp_ns > keep_ns) radar_.pop_front();
 }
 
 std::optional<InMotionEstimate> InMotionInitializer::TryEstimate() {
@@ -181,9 +183,11 @@ std::optional<InMotionEstimate> InMotionInitializer::TryEstimate() {
       rhs += A.row(i).transpose() * b[i];
       ++used;
     }
-    // Weak vertical rows (the beams hardly constrain it): v₀_z ~ 0 ± 1 m/s, a₀_z ~ 0 ± 2 m/s².
-    N(2, 2) += 1.0;
-    N(5, 5) += 1.0 / 4.0;
+    // Weak vertical rows (the beams hardly constrain it): v₀_z ~ 0 ± 1 m/s, a₀_z ~ 0 ± 2 m/s²,
+    // in the units of the (unweighted) beam rows, whose σ is taken as kBeamSigma.
+    constexpr double kBeamSigma = 0.1;
+    N(2, 2) += std::pow(kBeamSigma / 1.0, 2);
+    N(5, 5) += std::pow(kBeamSigma / 2.0, 2);
     x = N.ldlt().solve(rhs);
     double se = 0.0;
     for (int i = 0; i < n; ++i) {
@@ -222,7 +226,7 @@ std::optional<InMotionEstimate> InMotionInitializer::TryEstimate() {
   e.stamp_ns = t_e;
   e.R_world_imu = FromRollPitchYaw(roll, pitch, 0.0);
   e.v_imu_mps = v0;
-  const Eigen::Matrix<double, 6, 6> cov = N.inverse() * std::max(rms * rms, 0.01);
+  const Eigen::Matrix<double, 6, 6> cov = N.inverse() * std::max(rms * rms, 0.05 * 0.05);
   e.v_cov_imu = cov.topLeftCorner<3, 3>();
   e.accel_imu_mps2 = a0;
   e.gravity_fit_mps2 = g;

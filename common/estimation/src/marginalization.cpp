@@ -187,12 +187,15 @@ Status MarginalizationInfo::Marginalize() {
   if (!J_lin_.allFinite() || !r_lin_.allFinite()) {
     return Status::Error("marginalisation produced a non-finite prior");
   }
-  const double dmax = J_lin_.diagonal().cwiseAbs().maxCoeff();
-  rank_ = 0;
-  for (int i = 0; i < n_kept; ++i) {
-    if (std::abs(J_lin_(i, i)) > std::max(std::sqrt(options_.eigenvalue_threshold_absolute),
-                                          std::sqrt(options_.eigenvalue_threshold_relative) * dmax))
-      ++rank_;
+  {
+    // Rank for reporting: a column-pivoted QR of J* with the options' thresholds (square-rooted,
+    // since J*'s singular values are the square roots of H*'s eigenvalues).
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_rank(J_lin_);
+    const double smax = qr_rank.maxPivot();
+    const double thr = std::max(std::sqrt(options_.eigenvalue_threshold_absolute),
+                                std::sqrt(options_.eigenvalue_threshold_relative) * smax);
+    qr_rank.setThreshold(smax > 0.0 ? thr / smax : 0.0);
+    rank_ = static_cast<int>(qr_rank.rank());
   }
   H_ = J_lin_.transpose() * J_lin_;
   b_ = J_lin_.transpose() * r_lin_;

@@ -161,6 +161,7 @@ struct FixedLagSmoother::Impl {
   InMotionInitializer in_motion;
   bool in_motion_init = false;       ///< initialised in motion from radar (flag on the output)
   bool new_beam_for_init = false;    ///< a valid beam reached the in-motion initializer
+  int64_t first_imu_ns = kNoNode;    ///< first valid IMU sample (in-motion delay)
   StandstillDetector standstill;
   StatePropagator propagator;
   StateCallback state_cb;
@@ -522,8 +523,10 @@ struct FixedLagSmoother::Impl {
       if (info->Marginalise()) {
         marg = std::move(info);
       } else {
-        // The factor library refused (e.g. non-finite terms): keep the previous prior, losing
-        // the old node's information; counted.
+        // The factor library refused (e.g. non-finite terms). The previous prior refers to the
+        // old node's blocks, which are freed below, so it cannot be kept: the window goes on
+        // without a prior (its information is lost; the anchor still holds the gauge); counted.
+        marg.reset();
         ++counters.marginalisation_failures;
       }
       const int64_t t = old->t_ns;
@@ -559,7 +562,14 @@ struct FixedLagSmoother::Impl {
     if (anchor.node_t_ns == oldest->t_ns && anchor.factor) return;
     anchor.node_t_ns = oldest->t_ns;
     anchor.T = PoseFromBlock(oldest->pose);
-    if (oldest->has_abs_cov) anchor.abs_cov = oldest->abs_pose_cov;  // else: keep the previous one
+    // A node that was never the newest at a solve (a LiDAR node inserted behind it, the per-IMU
+    // policy) has no covariance of its own: take the nearest younger node's, which is larger.
+    for (auto& [t, node] : nodes) {
+      if (node->has_abs_cov) {
+        anchor.abs_cov = node->abs_pose_cov;
+        break;
+      }
+    }
     anchor.factor = MakeGaugeAnchorFactor(anchor.T);
   }
 
@@ -814,7 +824,7 @@ struct FixedLagSmoother::Impl {
     priors.pose = MakeTiltPriorFactor(
         T.R, TiltPriorFactor::WorldTiltCovariance(T.R, pose_cov_p_theta.bottomRightCorner<3, 3>()));
     Eigen::Matrix<double, 9, 9> vb_cov = Eigen::Matrix<double, 9, 9>::Zero();
-    vb_cov.topLeftCorner<3, 3>() = vel_cov;
+    vb_cov.topLeftCorner<3, 3>() = WithoutYawDirection(vel_cov, v);  // prior only; output keeps vel_cov
     vb_cov.bottomRightCorner<6, 6>() = bias_cov;
     priors.velocity_bias = MakeVelocityBiasPriorFactor(v, ba, bg, vb_cov);
     nodes[t] = std::move(node);
@@ -855,6 +865,16 @@ struct FixedLagSmoother::Impl {
 
   bool InMotionEnabled() const { return params.UsesRadar() && params.init.in_motion.enabled; }
 
+  /// A world-velocity prior constrains yaw through e_z × v (turning the world by δψ moves v by
+  /// δψ e_z × v), which would put gauge information into the window's prior and fight the anchor.
+  /// Removes it: the variance along the horizontal direction perpendicular to v grows by (10 m/s)².
+  static Mat3 WithoutYawDirection(const Mat3& vel_cov_world, const Vec3& v_world) {
+    const Vec3 u = Vec3(0, 0, 1).cross(v_world);
+    if (u.norm() < 0.1) return vel_cov_world;  // (nearly) at rest: no yaw information
+    const Vec3 n = u.normalized();
+    return vel_cov_world + 100.0 * n * n.transpose();
+  }
+
   void InitialiseInMotion(const InMotionEstimate& e) {
     const InMotionInitParams& P = params.init.in_motion;
     gravity = P.gravity_mps2;
@@ -865,12 +885,13 @@ struct FixedLagSmoother::Impl {
     pc(3, 3) = pc(4, 4) = std::pow(P.tilt_sigma_rad, 2);
     pc(5, 5) = std::pow(params.prior_yaw_sigma_rad, 2);
     const Mat3 vc_imu = e.v_cov_imu + Mat3::Identity() * std::pow(P.velocity_sigma_mps, 2);
+    const Vec3 v_world = e.R_world_imu * e.v_imu_mps;
     const Mat3 vc = e.R_world_imu * vc_imu * e.R_world_imu.transpose();
     Eigen::Matrix<double, 6, 6> bc = Eigen::Matrix<double, 6, 6>::Zero();
     bc.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(params.prior_accel_bias_sigma_mps2, 2));
     bc.bottomRightCorner<3, 3>().diagonal().setConstant(std::pow(P.gyro_bias_sigma_radps, 2));
     in_motion_init = true;
-    StartAt(e.stamp_ns, T, e.R_world_imu * e.v_imu_mps, Vec3::Zero(), Vec3::Zero(), pc, vc, bc, false);
+    StartAt(e.stamp_ns, T, v_world, Vec3::Zero(), Vec3::Zero(), pc, vc, bc, false);
   }
 
   bool InitialiseFromPrior(const EstimatorState& prior) {
@@ -921,6 +942,7 @@ struct FixedLagSmoother::Impl {
     }
     if (last_imu_ns != kNoNode && s.stamp_ns - last_imu_ns > 5 * imu_period_ns) ++counters.imu_gaps;
     last_imu_ns = s.stamp_ns;
+    if (first_imu_ns == kNoNode) first_imu_ns = s.stamp_ns;
     imu.Add(s);
     standstill.AddImu(s);
 
@@ -932,7 +954,9 @@ struct FixedLagSmoother::Impl {
       } else if (InMotionEnabled()) {
         in_motion.AddImu(s);
         ProcessPending(s.stamp_ns);  // hands the beams up to this sample to the initializer
-        if (new_beam_for_init) {
+        const bool delay_over =
+            s.stamp_ns - first_imu_ns >= SecondsToNs(params.init.in_motion.delay_s);
+        if (new_beam_for_init && delay_over) {
           new_beam_for_init = false;
           if (auto m = in_motion.TryEstimate()) InitialiseInMotion(*m);
         }
@@ -1067,7 +1091,9 @@ std::string FixedLagSmoother::InitialisationStatus() const {
   if (I.initialised) return "";
   if (I.pending_prior) return "restart prior given: waiting for IMU at its stamp";
   std::string s = std::string("no prior state: waiting for a standstill (") + I.initializer.LastReason() + ")";
-  if (I.InMotionEnabled()) s += " or a radar in-motion initialisation (" + I.in_motion.LastReason() + ")";
+  if (I.InMotionEnabled())
+    s += " or a radar in-motion initialisation (" +
+         I.in_motion.LastReason() + ")";
   return s;
 }
 

@@ -55,6 +55,7 @@ Status InitializerParams::Validate() const {
 
 Status InMotionInitParams::Validate() const {
   if (!Pos(window_s) || window_s > 5.0) return Bad("window_s", "must be in (0, 5]");
+  if (!(delay_s >= 0.0 && delay_s <= 10.0)) return Bad("delay_s", "must be in [0, 10]");
   if (min_beams < 6) return Bad("min_beams", "must be >= 6 (6 unknowns)");
   if (!(min_azimuth_span_rad >= 0.0)) return Bad("min_azimuth_span_rad", "must be >= 0");
   if (!Pos(min_speed_mps)) return Bad("min_speed_mps", "must be > 0");

@@ -13,8 +13,8 @@
 // compressed by a second QR to [J* | r*] with J* upper triangular, so that ½|J* δ_r + r*|²
 // = ½ δᵀH*δ + b*ᵀδ + const. Forming H squares the condition number; the smoother's windows have
 // relative-motion information ~1e10 and absolute-position information ~1 (marginalization.cpp).
-// No eigenvalue is thresholded; rank()
-// counts the diagonal entries of J* above the MarginalizationOptions thresholds (square-rooted).
+// No eigenvalue is thresholded in the prior; rank() reports J*'s numerical rank (column-pivoted QR)
+// at the MarginalizationOptions thresholds (square-rooted: J*'s singular values are √eig(H*)).
 // MarginalizationFactor evaluates r = J* (x ⊟ x̄) + r*, with ⊟ the manifold Minus (pose:
 // [p − p̄; Log(q̄⁻¹q)]); its Jacobian is J* · ∂(x ⊟ x̄)/∂δ = J* · blockdiag(I, J_r⁻¹(Log(q̄⁻¹q)))
 // for a pose, stored with the pose_manifold.h [tangent; 0] convention.
@@ -83,7 +83,7 @@ class MarginalizationInfo {
   const std::vector<int>& kept_tangent_sizes() const { return kept_tangent_; }
   /// Values x̄ of the kept blocks when Marginalize() ran.
   const std::vector<std::vector<double>>& linearization_point() const { return x0_; }
-  int rank() const { return rank_; }  ///< number of non-zero eigenvalues of H*
+  int rank() const { return rank_; }  ///< eigenvalues of H* above the options' thresholds
 
  private:
   struct Residual {

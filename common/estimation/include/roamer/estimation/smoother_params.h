@@ -14,6 +14,10 @@ namespace roamer::estimation {
 struct InMotionInitParams {
   bool enabled = true;                  ///< only in modes that fuse radar
   double window_s = 0.6;                ///< beams and IMU samples used [s] (a sweep is ~0.3 s)
+  /// No in-motion initialisation before this much IMU time since the first sample: a restarted
+  /// service's state backup (discovered a little after the sensor topics) must win over a new
+  /// frame. In the core, not the service, so that an input-log replay gives the same estimate.
+  double delay_s = 1.0;
   int min_beams = 20;                   ///< valid beams in the window
   double min_azimuth_span_rad = 0.35;   ///< azimuth spread of those beams (lateral observability) [rad]
   double min_speed_mps = 1.5;           ///< slower: wait (a standstill initialises statically) [m/s]
