@@ -2,4 +2,4 @@
 file(GLOB ROAMER_ESTIMATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 roamer_library(roamer_estimation
   SOURCES ${ROAMER_ESTIMATION_SOURCES}
-  PUBLIC_LIBS roamer_core Ceres::ceres)
+  PUBLIC_LIBS roamer_core roamer_formats Ceres::ceres)

@@ -67,19 +67,6 @@ bool FromMsg(const msg::State& m, formats::PriorStateEvent* out) {
   return finite;
 }
 
-estimation::EstimatorState ToEstimatorState(const formats::PriorStateEvent& p) {
-  estimation::EstimatorState s;
-  s.stamp_ns = p.stamp_ns;
-  s.T_world_imu = p.T_world_imu;
-  s.v_world_mps = p.v_world_mps;
-  s.accel_bias_mps2 = p.accel_bias_mps2;
-  s.gyro_bias_radps = p.gyro_bias_radps;
-  s.gravity_mps2 = p.gravity_mps2;
-  s.pose_covariance_rot_pos = p.pose_covariance_rot_pos;
-  s.velocity_covariance_world = p.velocity_covariance_world;
-  return s;
-}
-
 void ToMsg(const estimation::EstimatorState& s, uint32_t seq, msg::State* m) {
   service::FillHeader(m->header(), s.stamp_ns, seq, "world");
   const Quat q = s.T_world_imu.q();

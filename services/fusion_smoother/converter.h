@@ -16,7 +16,6 @@ bool FromMsg(const msg::LidarOdometry& m, LidarOdometryMeasurement* out);
 RadarVelocityMeasurement FromMsg(const msg::RadarVelocity& m);
 /// State → prior for a restart in motion; false if not finite or not a unit quaternion.
 bool FromMsg(const msg::State& m, formats::PriorStateEvent* out);
-estimation::EstimatorState ToEstimatorState(const formats::PriorStateEvent& p);
 void ToMsg(const estimation::EstimatorState& s, uint32_t seq, msg::State* out);
 
 }  // namespace roamer::fusion

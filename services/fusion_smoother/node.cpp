@@ -4,6 +4,7 @@
 
 #include "converter.h"
 #include "roamer/config/estimation_yaml.h"
+#include "roamer/estimation/prior_event.h"
 #include "roamer/service/log.h"
 #include "roamer/transport/topics.h"
 
@@ -210,7 +211,7 @@ void FusionSmootherNode::Feed(const InputEvent& e) {
                          std::to_string(p_.max_prior_age_s) + " s): waiting for a standstill to initialise");
       } else {
         input_log_.Write(*pending_prior_);
-        if (smoother_->InitialiseFromState(fusion::ToEstimatorState(*pending_prior_)))
+        if (smoother_->InitialiseFromState(estimation::FromPriorEvent(*pending_prior_)))
           service::LogInfo("restarted in motion from the supervisor's state backup (age " + std::to_string(age_s) + " s)");
         else
           service::LogWarn("state backup rejected by the smoother: waiting for a standstill");

@@ -35,6 +35,7 @@
 #include "roamer/core/time.h"
 #include "roamer/config/vehicle_yaml.h"
 #include "roamer/estimation/estimate_writer.h"
+#include "roamer/estimation/prior_event.h"
 #include "roamer/estimation/smoother.h"
 #include "roamer/formats/tum.h"
 
@@ -57,33 +58,6 @@ double Percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
   return v[i];
-}
-
-// The restart prior as the input log records it, and back (same fields, both directions).
-formats::PriorStateEvent ToPriorEvent(const estimation::EstimatorState& s) {
-  formats::PriorStateEvent p;
-  p.stamp_ns = s.stamp_ns;
-  p.T_world_imu = s.T_world_imu;
-  p.v_world_mps = s.v_world_mps;
-  p.accel_bias_mps2 = s.accel_bias_mps2;
-  p.gyro_bias_radps = s.gyro_bias_radps;
-  p.gravity_mps2 = s.gravity_mps2;
-  p.pose_covariance_rot_pos = s.pose_covariance_rot_pos;
-  p.velocity_covariance_world = s.velocity_covariance_world;
-  return p;
-}
-
-estimation::EstimatorState FromPriorEvent(const formats::PriorStateEvent& p) {
-  estimation::EstimatorState s;
-  s.stamp_ns = p.stamp_ns;
-  s.T_world_imu = p.T_world_imu;
-  s.v_world_mps = p.v_world_mps;
-  s.accel_bias_mps2 = p.accel_bias_mps2;
-  s.gyro_bias_radps = p.gyro_bias_radps;
-  s.gravity_mps2 = p.gravity_mps2;
-  s.pose_covariance_rot_pos = p.pose_covariance_rot_pos;
-  s.velocity_covariance_world = p.velocity_covariance_world;
-  return s;
 }
 
 }  // namespace
@@ -216,7 +190,7 @@ int main(int argc, char** argv) {
           restart_phase = 0;
           if (restart_no_prior) backup.reset();
           if (backup) {
-            rec.Write(formats::InputEvent(ToPriorEvent(*backup)));
+            rec.Write(formats::InputEvent(estimation::ToPriorEvent(*backup)));
             smoother->InitialiseFromState(*backup);
           }
         }
@@ -236,7 +210,7 @@ int main(int argc, char** argv) {
         else if (a->kind == K::kLidarDegraded) smoother->SetLidarDegraded(a->value, a->stamp_ns);
         else smoother->SetRadarAvailable(a->value);
       } else if (const auto* p = std::get_if<formats::PriorStateEvent>(&e)) {
-        smoother->InitialiseFromState(FromPriorEvent(*p));
+        smoother->InitialiseFromState(estimation::FromPriorEvent(*p));
       }
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -607,7 +607,8 @@ struct FixedLagSmoother::Impl {
     UpdateAnchor();
     problem.AddResidualBlock(anchor.factor.get(), nullptr, nodes.begin()->second->pose);
     int blocks = 1;
-    for (auto& term : CollectTerms()) {
+    const std::vector<BlockRef> terms = CollectTerms();  // the solve's, reused by the covariance
+    for (const auto& term : terms) {
       problem.AddResidualBlock(term.cost, term.loss, term.blocks);
       ++blocks;
     }
@@ -637,7 +638,7 @@ struct FixedLagSmoother::Impl {
     Node* newest = nodes.rbegin()->second.get();
     const auto t_cov = std::chrono::steady_clock::now();
     if (params.compute_covariance) {
-      ComputeNewestCovariance(newest);
+      ComputeNewestCovariance(newest, terms);
     }
     const auto t_end = std::chrono::steady_clock::now();
     const double solve_s = std::chrono::duration<double>(t_end - t_start).count();
@@ -687,7 +688,7 @@ struct FixedLagSmoother::Impl {
   /// window before (measured: 0.58 ms of a 2.05 ms update). What is left of the newest node is its
   /// information; the pose/velocity part of its inverse is the marginal covariance (relative to
   /// the anchor; AddAnchorUncertainty adds the gauge back).
-  void ComputeNewestCovariance(Node* n) {
+  void ComputeNewestCovariance(Node* n, const std::vector<BlockRef>& terms) {
     using Mat15 = Eigen::Matrix<double, 15, 15>;
     std::unordered_map<const double*, std::pair<int, int>> where;  // block → (node index, column)
     std::vector<Node*> order;
@@ -722,31 +723,21 @@ struct FixedLagSmoother::Impl {
         if (it == where.end()) return false;
         node_of[i] = it->second.first;
       }
-      if (loss != nullptr) {
-        // Loss correction needs the whole row block: stack tangent Jacobians, correct, split.
-        Eigen::MatrixXd Jt(m, 0);
-        std::vector<int> col0(blocks.size());
-        int cols = 0;
-        for (size_t i = 0; i < blocks.size(); ++i) {
-          col0[i] = cols;
-          cols += sizes[i] == kPoseAmbientSize ? kPoseTangentSize : sizes[i];
-        }
-        Jt.resize(m, cols);
-        for (size_t i = 0; i < blocks.size(); ++i) {
-          const int tan = sizes[i] == kPoseAmbientSize ? kPoseTangentSize : sizes[i];
-          Jt.middleCols(col0[i], tan) = Jb[i].leftCols(tan);
-        }
-        ApplyLossCorrection(*loss, &r, &Jt);
-        for (size_t i = 0; i < blocks.size(); ++i) {
-          const int tan = sizes[i] == kPoseAmbientSize ? kPoseTangentSize : sizes[i];
-          Jb[i].leftCols(tan) = Jt.middleCols(col0[i], tan);
-        }
-      }
       for (size_t i = 0; i < blocks.size(); ++i) {
         const int tan = sizes[i] == kPoseAmbientSize ? kPoseTangentSize : sizes[i];
         auto& Ji = Jn[node_of[i]];
         if (Ji.rows() == 0) Ji.setZero(m, 15);
         Ji.middleCols(where[blocks[i]].second, tan) += Jb[i].leftCols(tan);
+      }
+      if (loss != nullptr) {
+        // The corrector is linear in J's columns for a given r, so it applies per node block;
+        // only J is needed here (each call gets its own copy of r).
+        for (auto& [k, Jk] : Jn) {
+          Eigen::VectorXd rk = r;
+          Eigen::MatrixXd Jd = Jk;
+          ApplyLossCorrection(*loss, &rk, &Jd);
+          Jk = Jd;
+        }
       }
       for (auto ia = Jn.begin(); ia != Jn.end(); ++ia) {
         for (auto ib = ia; ib != Jn.end(); ++ib) {
@@ -757,7 +748,7 @@ struct FixedLagSmoother::Impl {
       }
       return true;
     };
-    for (auto& term : CollectTerms()) {
+    for (const auto& term : terms) {
       if (!add_term(term.cost, term.loss, term.blocks)) return;  // keep the previous covariance
     }
     if (marg && !add_term(marg->factor(), nullptr, marg->blocks())) return;
