@@ -4,7 +4,7 @@ service:
   health_period_s: 1.0      # ServiceHealth heartbeat period on roamer/health
   log_level: info           # optional: debug | info | warn | error
 
-source: socketcan           # socketcan | candump (replay a log, e.g. --set source=candump --set candump.path=...)
+source: socketcan           # socketcan | candump (replay a log, e.g. --set source=candump --set candump.path=...) | ros2_imu
 
 # Xsens MTi 600-series CAN output, as configured on the sensor (MT Manager → CAN output settings).
 xsens:
@@ -52,3 +52,11 @@ candump:
   restamp_to_now: false     # optional: shift stamps so the replay starts "now"
   stop_at_end: true         # optional: stop the service at the end of the log
   wait_for_subscribers_s: 0.0  # optional: hold the replay until a reader matched (at most this long)
+
+# source ros2_imu: sensor_msgs/Imu from a ROS 2 driver (README "With a ROS 2 stack"); the rate
+# (xsens.output_rate_hz, checked against vehicle imu.rate_hz) and, for stamp mapped, clock: apply.
+ros2:                       # optional unless source is ros2_imu
+  topic: /imu/data          # ROS 2 name; DDS topic rt/imu/data, QoS reliable, volatile, keep last 10
+  stamp: header             # header: header.stamp is host time (ROS time) | mapped: a sensor clock, mapped as SampleTime is
+  frame_id: ""              # expected header.frame_id; "" = the first message's (a change is dropped)
+  max_future_s: 0.1         # stamp: header: a stamp later than the arrival + this is dropped [s]

@@ -12,7 +12,7 @@ bridge:                            # optional
   exit_at_end: true                # file source: stop the service (exit 0) after the last pose
 
 source:
-  type: tum_file                   # tum_file | udp
+  type: tum_file                   # tum_file | udp | ros2_odometry
   file:                            # a TUM pose stream "t x y z qx qy qz qw" (absolute T_odom_lidar)
     path: ../out/demo/dataset/lidar_odometry.tum   # relative to this file; --set source.file.path=...
     mode: realtime                 # realtime | rate | as_fast_as_possible
@@ -25,6 +25,13 @@ source:
     bind_address: 127.0.0.1        # loopback by default; the vehicle network address on the car
     port: 47011
     receive_buffer_bytes: 1048576
+  ros2:                            # nav_msgs/Odometry of a ROS 2 odometry (README "With a ROS 2 stack")
+    topic: /Odometry               # ROS 2 name; DDS topic rt/Odometry, QoS reliable, volatile, keep last 10
+    child_frame_to_imu: T_imu_lidar  # the message's child frame in the IMU frame: T_imu_lidar (vehicle.yaml) | identity | custom
+    # custom_T_imu_child: {translation_m: [0, 0, 0], rotation_rpy_deg: [0, 0, 0]}   # with custom
+    frame_id: ""                   # expected header.frame_id; "" = any (a change is an odometry reset)
+    child_frame_id: ""             # expected child_frame_id; "" = the first message's
+    queue_depth: 100               # messages held between the DDS callback and the chain
 
 chain:
   quat_unit_tol: 1.0e-3            # poses with | |q| - 1 | above are rejected

@@ -173,5 +173,16 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
       </qos>
     </data_reader>
+    <!-- ROS 2 topics (rt/...): ROS 2's default QoS (rmw_qos_profile_default): reliable, volatile,
+         keep last 10, no deadline or liveliness asked, so any ROS 2 node's default endpoints
+         match (a best-effort "sensor data" subscriber matches the reliable writer too). -->
+    <data_writer profile_name="ros2_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+    </data_writer>
+    <data_reader profile_name="ros2_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+    </data_reader>
   </profiles>
 </dds>

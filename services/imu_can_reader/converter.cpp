@@ -28,4 +28,18 @@ ImuSample FromMsg(const msg::Imu& m) {
   return s;
 }
 
+can::Ros2ImuInput FromRos2(const sensor_msgs::msg::dds_::Imu_& m, int64_t receive_ns) {
+  can::Ros2ImuInput in;
+  in.stamp_sec = m.header().stamp().sec();
+  in.stamp_nanosec = m.header().stamp().nanosec();
+  in.frame_id = m.header().frame_id();
+  in.gyro_radps = Vec3(m.angular_velocity().x(), m.angular_velocity().y(), m.angular_velocity().z());
+  in.accel_mps2 =
+      Vec3(m.linear_acceleration().x(), m.linear_acceleration().y(), m.linear_acceleration().z());
+  in.gyro_cov0 = m.angular_velocity_covariance()[0];
+  in.accel_cov0 = m.linear_acceleration_covariance()[0];
+  in.receive_ns = receive_ns;
+  return in;
+}
+
 }  // namespace roamer::imu_can_reader

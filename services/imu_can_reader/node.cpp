@@ -19,6 +19,8 @@ namespace {
 constexpr int64_t kLingerAfterEndNs = 1'000'000'000;
 // No sample for this long while the source runs: degraded.
 constexpr int64_t kSilentNs = 200'000'000;
+// Messages held between the ROS 2 callback and Spin(): 2.5 s at 400 Hz.
+constexpr size_t kRos2QueueDepth = 1000;
 
 void CheckAgainstVehicle(const can::XsensCanConfig& x, const ImuNoiseSpec& imu) {
   // vehicle.yaml describes the same sensor for the simulator and the estimator's noise model: a
@@ -41,6 +43,32 @@ void CheckAgainstVehicle(const can::XsensCanConfig& x, const ImuNoiseSpec& imu) 
 ImuCanReaderNode::ImuCanReaderNode(service::Context& ctx) : ctx_(ctx) {
   params_ = config::LoadImuCanReader(ctx.config());
   CheckAgainstVehicle(params_.xsens, ctx.vehicle().imu);
+  if (params_.source == "ros2_imu") {
+    auto topic = transport::Ros2DdsTopic(params_.ros2_topic);
+    if (!topic) throw std::runtime_error("ros2.topic: " + topic.reason);
+    ros2_pipeline_ = std::make_unique<can::Ros2ImuPipeline>(params_.ros2);
+    writer_ = ctx.participant().CreateWriter<msg::ImuPubSubType>(transport::kTopicImu,
+                                                                 transport::kImuWriter);
+    ros2_reader_ = ctx.participant().CreateReader<sensor_msgs::msg::dds_::Imu_PubSubType>(
+        *topic, transport::kRos2Reader,
+        [this](const sensor_msgs::msg::dds_::Imu_& m, const transport::SampleMeta& meta) {
+          can::Ros2ImuInput in = imu_can_reader::FromRos2(m, meta.reception_ns);
+          {
+            std::lock_guard<std::mutex> lock(ros2_mu_);
+            if (ros2_queue_.size() >= kRos2QueueDepth) {
+              ros2_queue_.pop_front();
+              ++ros2_queue_overflows_;
+            }
+            ros2_queue_.push_back(std::move(in));
+          }
+          ros2_cv_.notify_one();
+        });
+    start_ns_ = transport::HostNowNs();
+    service::LogInfo("source: ROS 2 sensor_msgs/Imu on " + params_.ros2_topic + " (DDS topic " +
+                     *topic + "), stamps " + can::ToString(params_.ros2.stamp) +
+                     "; publishing on " + transport::kTopicImu);
+    return;
+  }
   if (params_.source == "socketcan") {
     auto s = std::make_unique<can::SocketCanSource>(params_.socketcan);
     // Open now so a kernel without AF_CAN fails the start-up with its reason; a missing or
@@ -69,7 +97,45 @@ void ImuCanReaderNode::LogSourceMessages() {
   for (const std::string& m : source_->TakeMessages()) service::LogWarn(m);
 }
 
+void ImuCanReaderNode::Publish() {
+  for (const can::ImuOutput& o : out_) {
+    msg::Imu m = imu_can_reader::ToMsg(o, out_seq_++);
+    if (writer_->Write(m)) {
+      output_rate_.Tick();
+    } else {
+      ++write_failed_;
+    }
+  }
+}
+
+void ImuCanReaderNode::SpinRos2() {
+  std::deque<can::Ros2ImuInput> batch;
+  {
+    std::unique_lock<std::mutex> lock(ros2_mu_);
+    ros2_cv_.wait_for(lock, std::chrono::milliseconds(20), [this] { return !ros2_queue_.empty(); });
+    batch.swap(ros2_queue_);
+  }
+  ros2_rate_.Tick(batch.size());
+  out_.clear();
+  for (const can::Ros2ImuInput& in : batch) ros2_pipeline_->Push(in, &out_);
+  Publish();
+  if (!out_.empty()) last_output_ns_ = transport::HostNowNs();
+  if (ros2_pipeline_->clock_state() != logged_state_) {
+    logged_state_ = ros2_pipeline_->clock_state();
+    if (logged_state_ == can::ClockState::kRejected) {
+      service::LogError("configuration contradicts the data, not publishing: " +
+                        ros2_pipeline_->clock_reason());
+    } else {
+      service::LogInfo(std::string("IMU stamps ") + can::ToString(logged_state_));
+    }
+  }
+}
+
 void ImuCanReaderNode::Spin() {
+  if (ros2_pipeline_) {
+    SpinRos2();
+    return;
+  }
   const int64_t now = transport::HostNowNs();
   if (waiting_for_readers_) {
     // A replay would otherwise start before discovery and its first samples would go nowhere.
@@ -98,14 +164,7 @@ void ImuCanReaderNode::Spin() {
   frame_rate_.Tick(frames_.size());
   out_.clear();
   for (const can::TimedFrame& f : frames_) pipeline_->Push(f, &out_);
-  for (const can::ImuOutput& o : out_) {
-    msg::Imu m = imu_can_reader::ToMsg(o, out_seq_++);
-    if (writer_->Write(m)) {
-      output_rate_.Tick();
-    } else {
-      ++write_failed_;
-    }
-  }
+  Publish();
   if (!out_.empty()) last_output_ns_ = now;
   if (pipeline_->clock_state() != logged_state_) {
     logged_state_ = pipeline_->clock_state();
@@ -131,7 +190,43 @@ void ImuCanReaderNode::Spin() {
   }
 }
 
+void ImuCanReaderNode::UpdateRos2Health(int64_t now_ns) {
+  service::HealthReport& h = ctx_.health();
+  h.SetRate("ros2_in_hz", ros2_rate_.Sample(now_ns));
+  h.SetRate("imu_out_hz", output_rate_.Sample(now_ns));
+  const can::Ros2ImuCounters& c = ros2_pipeline_->counters();
+  h.Set("ros2_messages", c.messages);
+  h.Set("samples_published", c.published);
+  h.Set("dropped_bad_stamp", c.dropped_bad_stamp);
+  h.Set("dropped_not_provided", c.dropped_not_provided);
+  h.Set("dropped_nonfinite", c.dropped_nonfinite);
+  h.Set("dropped_frame_mismatch", c.dropped_frame_mismatch);
+  h.Set("dropped_future", c.dropped_future);
+  h.Set("dropped_out_of_order", c.dropped_out_of_order);
+  h.Set("dropped_config_rejected", c.dropped_rejected);
+  h.Set("dropped_clock_reset", c.dropped_clock_reset);
+  h.Set("clock_resets", ros2_pipeline_->clock_counters().resets);
+  h.Set("clock_check_failures", ros2_pipeline_->clock_counters().check_failures);
+  h.Set("write_failed", write_failed_);
+  {
+    std::lock_guard<std::mutex> lock(ros2_mu_);
+    h.Set("ros2_queue_overflows", ros2_queue_overflows_);
+  }
+  const int64_t silent_ns = now_ns - (last_output_ns_ ? last_output_ns_ : start_ns_);
+  if (ros2_pipeline_->clock_state() == can::ClockState::kRejected) {
+    h.SetDegraded("config contradicts data: " + ros2_pipeline_->clock_reason().substr(0, 100));
+  } else if (silent_ns > kSilentNs) {
+    h.SetDegraded("no IMU samples for " + std::to_string(NsToSeconds(silent_ns)) + " s");
+  } else {
+    h.SetRunning();
+  }
+}
+
 void ImuCanReaderNode::UpdateHealth(int64_t now_ns) {
+  if (ros2_pipeline_) {
+    UpdateRos2Health(now_ns);
+    return;
+  }
   service::HealthReport& h = ctx_.health();
   h.SetRate("can_frames_hz", frame_rate_.Sample(now_ns));
   h.SetRate("imu_out_hz", output_rate_.Sample(now_ns));

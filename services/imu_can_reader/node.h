@@ -1,15 +1,20 @@
 #pragma once
 // ImuCanReaderNode: CAN frames (SocketCAN or a candump log) → XsensImuPipeline → "roamer/imu".
 // No decoding or timing logic lives here: it reads frames, feeds the core, publishes, counts.
+#include <condition_variable>
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "roamer/can/frame_source.h"
+#include "roamer/can/ros2_imu_pipeline.h"
 #include "roamer/can/xsens_imu_pipeline.h"
 #include "roamer/config/imu_can_yaml.h"
 #include "roamer/service/service.h"
 #include "roamer_msgs/ImuPubSubTypes.h"
+#include "ros2_msgs/sensor_msgsPubSubTypes.h"
 
 namespace roamer {
 
@@ -21,6 +26,10 @@ class ImuCanReaderNode : public service::Node {
 
  private:
   void LogSourceMessages();
+  void Publish();
+  // source ros2_imu: sensor_msgs/Imu from a ROS 2 driver instead of CAN frames.
+  void SpinRos2();
+  void UpdateRos2Health(int64_t now_ns);
 
   service::Context& ctx_;
   config::ImuCanReaderParams params_;
@@ -39,6 +48,15 @@ class ImuCanReaderNode : public service::Node {
   bool waiting_for_readers_ = false;
   can::ClockState logged_state_ = can::ClockState::kStarting;
   uint64_t logged_resets_ = 0;
+
+  std::unique_ptr<can::Ros2ImuPipeline> ros2_pipeline_;
+  std::mutex ros2_mu_;
+  std::condition_variable ros2_cv_;
+  std::deque<can::Ros2ImuInput> ros2_queue_;  // callback → Spin, bounded
+  uint64_t ros2_queue_overflows_ = 0;
+  service::RateMeter ros2_rate_;
+  // Last, so it is destroyed first: no callback runs into the members above once they are gone.
+  std::unique_ptr<transport::Reader<sensor_msgs::msg::dds_::Imu_PubSubType>> ros2_reader_;
 };
 
 }  // namespace roamer

@@ -34,4 +34,18 @@ LidarOdometryMeasurement FromMsg(const msg::LidarOdometry& m) {
   return out;
 }
 
+lidar::Ros2OdometryInput FromRos2(const nav_msgs::msg::dds_::Odometry_& m) {
+  lidar::Ros2OdometryInput in;
+  in.stamp_sec = m.header().stamp().sec();
+  in.stamp_nanosec = m.header().stamp().nanosec();
+  in.frame_id = m.header().frame_id();
+  in.child_frame_id = m.child_frame_id();
+  const auto& pose = m.pose().pose();
+  in.position = Vec3(pose.position().x(), pose.position().y(), pose.position().z());
+  in.orientation_xyzw = {pose.orientation().x(), pose.orientation().y(), pose.orientation().z(),
+                         pose.orientation().w()};
+  for (size_t k = 0; k < 36; ++k) in.pose_covariance[k] = m.pose().covariance()[k];
+  return in;
+}
+
 }  // namespace roamer::lidar_bridge

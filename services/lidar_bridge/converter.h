@@ -3,7 +3,9 @@
 #include <cstdint>
 
 #include "roamer/core/measurements.h"
+#include "roamer/lidar/ros2_odometry.h"
 #include "roamer_msgs/LidarOdometry.h"
+#include "ros2_msgs/nav_msgs.h"
 
 namespace roamer::lidar_bridge {
 
@@ -11,5 +13,7 @@ namespace roamer::lidar_bridge {
 msg::LidarOdometry ToMsg(const LidarOdometryMeasurement& m, uint32_t seq);
 /// Topic sample → core measurement (used by subscribers and tests); the quaternion is normalised.
 LidarOdometryMeasurement FromMsg(const msg::LidarOdometry& m);
+/// ROS 2 nav_msgs/Odometry → the converter's plain input (a copy, nothing checked yet).
+lidar::Ros2OdometryInput FromRos2(const nav_msgs::msg::dds_::Odometry_& m);
 
 }  // namespace roamer::lidar_bridge

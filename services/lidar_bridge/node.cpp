@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "converter.h"
+#include "ros2_odometry_source.h"
 #include "roamer/core/time.h"
 #include "roamer/lidar/udp_source.h"
 #include "roamer/service/log.h"
@@ -27,9 +28,16 @@ LidarBridgeNode::LidarBridgeNode(service::Context& ctx) : ctx_(ctx) {
   // Chain ids must differ across restarts of this process (README "Chains"): seed them from the
   // host clock in milliseconds; each reset adds 1.
   params_.chain.first_chain_id = static_cast<uint32_t>(transport::HostNowNs() / 1'000'000);
-  auto src = lidar::OpenPoseSource(params_.source);
-  if (!src) throw std::runtime_error("LiDAR pose source: " + src.reason);
-  source_ = std::move(*src);
+  if (params_.source.type == lidar::LidarSourceType::kRos2Odometry) {
+    auto ros2 = std::make_unique<lidar_bridge::Ros2OdometrySource>(ctx.participant(),
+                                                                   params_.source.ros2);
+    ros2_source_ = ros2.get();
+    source_ = std::move(ros2);
+  } else {
+    auto src = lidar::OpenPoseSource(params_.source);
+    if (!src) throw std::runtime_error("LiDAR pose source: " + src.reason);
+    source_ = std::move(*src);
+  }
   chain_ = std::make_unique<lidar::LidarOdometryChain>(params_.chain);
   writer_ = ctx.participant().CreateWriter<msg::LidarOdometryPubSubType>(
       transport::kTopicLidarOdometry, transport::kLidarWriter);
@@ -135,6 +143,13 @@ void LidarBridgeNode::UpdateHealth(int64_t now_ns) {
     h.Set(std::string("chain_start_") + lidar::ToString(static_cast<lidar::ChainStartReason>(r)),
           c.chain_starts[r]);
   for (const auto& [reason, n] : source_->stats().rejected) h.Set("input_rejected_" + reason, n);
+  if (ros2_source_) {
+    h.Set("ros2_messages", ros2_source_->converter_counters().messages);
+    h.Set("ros2_frame_changes", ros2_source_->converter_counters().frame_changes);
+    h.Set("ros2_without_covariance", ros2_source_->converter_counters().without_covariance);
+    h.Set("ros2_queue_overflows", ros2_source_->queue_overflows());
+    h.Set("ros2_matched_writers", static_cast<uint64_t>(std::max(0, ros2_source_->matched_writers())));
+  }
   // Degraded when the odometry has been silent for longer than a gap the chain would break on.
   const int64_t silent_ns = now_ns - (last_input_ns_ ? last_input_ns_ : start_ns_);
   if (ended_ns_ != 0) {

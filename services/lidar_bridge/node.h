@@ -12,6 +12,9 @@
 #include "roamer_msgs/LidarOdometryPubSubTypes.h"
 
 namespace roamer {
+namespace lidar_bridge {
+class Ros2OdometrySource;
+}
 
 class LidarBridgeNode : public service::Node {
  public:
@@ -26,6 +29,7 @@ class LidarBridgeNode : public service::Node {
   service::Context& ctx_;
   config::LidarBridgeParams params_;
   std::unique_ptr<lidar::PoseSource> source_;
+  lidar_bridge::Ros2OdometrySource* ros2_source_ = nullptr;  // source_ when it is ROS 2
   std::unique_ptr<lidar::LidarOdometryChain> chain_;
   std::unique_ptr<transport::Writer<msg::LidarOdometryPubSubType>> writer_;
   service::RateMeter input_rate_, output_rate_;

@@ -7,7 +7,7 @@ trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" > "$prefix.log" 2>&1 || { cat "$prefix.log"; exit 1; }
 fail=0
 need() { [[ -e "$prefix/$1" ]] || { echo "missing after install: $1"; fail=1; }; }
-for s in radar_driver imu_can_reader lidar_bridge fusion_smoother supervisor; do
+for s in radar_driver imu_can_reader lidar_bridge fusion_smoother supervisor ros2_state_mirror; do
   need "bin/roamer_$s"
   need "etc/roamer/$s.yaml"
   unit="roamer-${s//_/-}.service"
@@ -31,7 +31,7 @@ else
   echo "systemd-analyze not installed: unit verification skipped"
 fi
 # Every installed service validates its installed config (--print-config exits 0).
-for s in radar_driver imu_can_reader lidar_bridge fusion_smoother supervisor; do
+for s in radar_driver imu_can_reader lidar_bridge fusion_smoother supervisor ros2_state_mirror; do
   ROAMER_PROFILES="$prefix/share/roamer/profiles/roamer_profiles.xml" \
     "$prefix/bin/roamer_$s" --config "$prefix/etc/roamer/$s.yaml" --print-config > /dev/null || { echo "roamer_$s rejects its installed config"; exit 1; }
 done

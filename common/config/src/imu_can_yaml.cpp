@@ -30,15 +30,20 @@ std::optional<uint32_t> OptionalCanId(const ParamReader& r, const std::string& k
 }  // namespace
 
 Status ImuCanReaderParams::Validate() const {
-  if (source != "socketcan" && source != "candump") {
-    return Status::Error("source must be 'socketcan' or 'candump', got '" + source + "'");
+  if (source != "socketcan" && source != "candump" && source != "ros2_imu") {
+    return Status::Error("source must be 'socketcan', 'candump' or 'ros2_imu', got '" + source +
+                         "'");
   }
   if (Status s = xsens.Validate(); !s) return Status::Error("xsens: " + s.reason);
   if (Status s = clock.Validate(); !s) return Status::Error("clock: " + s.reason);
   if (!(wait_for_subscribers_s >= 0.0 && wait_for_subscribers_s <= 600.0)) {
     return Status::Error("candump: wait_for_subscribers_s must be in [0, 600]");
   }
-  if (source == "socketcan") {
+  if (source == "ros2_imu") {
+    if (ros2_topic.empty() || ros2_topic[0] != '/')
+      return Status::Error("ros2: topic must be an absolute ROS 2 name, got '" + ros2_topic + "'");
+    if (Status s = ros2.Validate(); !s) return Status::Error(s.reason);
+  } else if (source == "socketcan") {
     if (Status s = socketcan.Validate(); !s) return Status::Error("socketcan: " + s.reason);
   } else {
     if (Status s = candump.Validate(); !s) return Status::Error("candump: " + s.reason);
@@ -107,8 +112,31 @@ ImuCanReaderParams LoadImuCanReader(const ParamReader& r) {
   cd.GetOr("stop_at_end", &p.stop_at_end);
   cd.GetOr("wait_for_subscribers_s", &p.wait_for_subscribers_s);
 
+  p.ros2.clock = p.clock;
+  p.ros2.rate_hz = p.xsens.output_rate_hz;
+  if (r.Has("ros2")) {
+    const ParamReader ros = r.Child("ros2");
+    ros.GetOr("topic", &p.ros2_topic);
+    std::string stamp = can::ToString(p.ros2.stamp);
+    ros.GetOr("stamp", &stamp);
+    if (stamp == "header") {
+      p.ros2.stamp = can::Ros2ImuStamp::kHeader;
+    } else if (stamp == "mapped") {
+      p.ros2.stamp = can::Ros2ImuStamp::kMapped;
+    } else {
+      ros.Fail("stamp", "expected 'header' or 'mapped', got '" + stamp + "'");
+    }
+    ros.GetOr("frame_id", &p.ros2.frame_id);
+    ros.GetOr("max_future_s", &p.ros2.max_future_s);
+  } else if (p.source == "ros2_imu") {
+    r.Fail("ros2", "missing (source is ros2_imu)");
+  }
+
   if (Status s = p.Validate(); !s) {
-    const std::string key = p.source != "socketcan" && p.source != "candump" ? "source" : p.source;
+    const std::string key =
+        p.source != "socketcan" && p.source != "candump" && p.source != "ros2_imu"
+            ? "source"
+            : (p.source == "ros2_imu" ? "ros2" : p.source);
     r.Fail(key, s.reason);
   }
   return p;

@@ -45,8 +45,10 @@ LidarBridgeParams LoadLidarBridge(const ParamReader& r, const VehicleParams& veh
     p.source.type = LidarSourceType::kTumFile;
   } else if (type == "udp") {
     p.source.type = LidarSourceType::kUdp;
+  } else if (type == "ros2_odometry") {
+    p.source.type = LidarSourceType::kRos2Odometry;
   } else {
-    src.Fail("type", "expected 'tum_file' or 'udp', got '" + type + "'");
+    src.Fail("type", "expected 'tum_file', 'udp' or 'ros2_odometry', got '" + type + "'");
   }
   // Both sub-maps are read whatever the type so that a typo in the unused one is still caught.
   if (src.Has("file")) {
@@ -79,6 +81,24 @@ LidarBridgeParams LoadLidarBridge(const ParamReader& r, const VehicleParams& veh
 
   lidar::LidarChainParams& c = p.chain;
   c.T_imu_lidar = vehicle.T_imu_lidar;
+  if (src.Has("ros2")) {
+    const ParamReader ros = src.Child("ros2");
+    lidar::LidarRos2SourceParams& r2 = p.source.ros2;
+    ros.GetOr("topic", &r2.topic);
+    ros.GetOr("child_frame_to_imu", &r2.child_frame_to_imu);
+    ros.GetOr("frame_id", &r2.frame_id);
+    ros.GetOr("child_frame_id", &r2.child_frame_id);
+    ros.GetOr("queue_depth", &r2.queue_depth);
+    // The message's pose is of child_frame_id; the chain's "LiDAR" frame is that frame.
+    Pose3 custom;
+    if (r2.child_frame_to_imu == "custom") ros.Get("custom_T_imu_child", &custom);
+    if (p.source.type == LidarSourceType::kRos2Odometry) {
+      if (r2.child_frame_to_imu == "identity") c.T_imu_lidar = Pose3::Identity();
+      if (r2.child_frame_to_imu == "custom") c.T_imu_lidar = custom;
+    }
+  } else if (p.source.type == LidarSourceType::kRos2Odometry) {
+    src.Fail("ros2", "missing (source.type is ros2_odometry)");
+  }
   c.nominal_period_s = 1.0 / vehicle.lidar_rate_hz;
   if (r.Has("chain")) {
     const ParamReader ch = r.Child("chain");

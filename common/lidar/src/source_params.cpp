@@ -36,6 +36,8 @@ const char* ToString(LidarSourceType t) {
       return "tum_file";
     case LidarSourceType::kUdp:
       return "udp";
+    case LidarSourceType::kRos2Odometry:
+      return "ros2_odometry";
   }
   return "unknown";
 }
@@ -64,8 +66,29 @@ Status LidarUdpSourceParams::Validate() const {
   return Status::Ok();
 }
 
+Status LidarRos2SourceParams::Validate() const {
+  if (topic.empty() || topic[0] != '/')
+    return Status::Error("ros2.topic: must be an absolute ROS 2 name ('/Odometry'), got '" + topic +
+                         "'");
+  if (child_frame_to_imu != "T_imu_lidar" && child_frame_to_imu != "identity" &&
+      child_frame_to_imu != "custom")
+    return Status::Error("ros2.child_frame_to_imu: expected 'T_imu_lidar', 'identity' or 'custom', got '" +
+                         child_frame_to_imu + "'");
+  if (queue_depth < 1 || queue_depth > 100000)
+    return Status::Error("ros2.queue_depth: must be in [1, 100000]");
+  return Status::Ok();
+}
+
 Status LidarSourceParams::Validate() const {
-  return type == LidarSourceType::kTumFile ? file.Validate() : udp.Validate();
+  switch (type) {
+    case LidarSourceType::kTumFile:
+      return file.Validate();
+    case LidarSourceType::kUdp:
+      return udp.Validate();
+    case LidarSourceType::kRos2Odometry:
+      return ros2.Validate();
+  }
+  return Status::Error("type: unknown");
 }
 
 }  // namespace roamer::lidar

@@ -84,6 +84,8 @@ PollStatus UdpPoseSource::Next(LidarPoseSample* out, int timeout_ms) {
 
 Result<std::unique_ptr<PoseSource>> OpenPoseSource(const LidarSourceParams& params) {
   using R = Result<std::unique_ptr<PoseSource>>;
+  if (params.type == LidarSourceType::kRos2Odometry)
+    return R::Error("source ros2_odometry needs a DDS participant: the service opens it");
   if (params.type == LidarSourceType::kUdp) {
     auto r = UdpPoseSource::Open(params.udp);
     if (!r) return R::Error(r.reason);

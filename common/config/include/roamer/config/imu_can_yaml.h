@@ -4,6 +4,7 @@
 #include <string>
 
 #include "roamer/can/candump_replay_source.h"
+#include "roamer/can/ros2_imu_pipeline.h"
 #include "roamer/can/sensor_clock.h"
 #include "roamer/can/socketcan_source.h"
 #include "roamer/can/xsens.h"
@@ -14,7 +15,7 @@ namespace roamer::config {
 
 /// Everything the imu_can_reader service needs besides the common `service:` keys.
 struct ImuCanReaderParams {
-  std::string source = "socketcan";     ///< "socketcan" or "candump"
+  std::string source = "socketcan";     ///< "socketcan", "candump" or "ros2_imu"
   can::SocketCanParams socketcan;       ///< used if source == "socketcan" (ids from xsens)
   can::CandumpReplayParams candump;     ///< used if source == "candump"
   bool stop_at_end = true;              ///< candump: stop the service when the log is done
@@ -22,6 +23,8 @@ struct ImuCanReaderParams {
                                         ///< at most this long [s] (0: start at once)
   can::XsensCanConfig xsens;            ///< message ids, id length, scales, tick, rate
   can::SensorClockParams clock;         ///< SampleTime → host clock estimator
+  std::string ros2_topic = "/imu/data"; ///< ros2_imu: absolute ROS 2 topic of sensor_msgs/Imu
+  can::Ros2ImuParams ros2;              ///< ros2_imu: stamps and frame (clock, rate from above)
 
   Status Validate() const;
 };

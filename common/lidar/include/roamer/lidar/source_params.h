@@ -38,13 +38,26 @@ struct LidarUdpSourceParams {
   Status Validate() const;
 };
 
-enum class LidarSourceType : uint8_t { kTumFile = 0, kUdp = 1 };
+/// A ROS 2 nav_msgs/Odometry topic (the DDS reader lives in the service: this library has no DDS).
+struct LidarRos2SourceParams {
+  std::string topic = "/Odometry";  ///< absolute ROS 2 topic name; the DDS topic is "rt" + topic
+  /// What T_imu_lidar of the chain is: "T_imu_lidar" (vehicle.yaml: the message's child frame is
+  /// the LiDAR), "identity" (the child frame is our IMU frame), or "custom" (custom_T_imu_child).
+  std::string child_frame_to_imu = "T_imu_lidar";
+  std::string frame_id;        ///< expected header.frame_id; empty = any
+  std::string child_frame_id;  ///< expected child_frame_id; empty = the first message's
+  int queue_depth = 100;       ///< messages held between the DDS callback and the chain
+  Status Validate() const;
+};
+
+enum class LidarSourceType : uint8_t { kTumFile = 0, kUdp = 1, kRos2Odometry = 2 };
 const char* ToString(LidarSourceType t);
 
 struct LidarSourceParams {
   LidarSourceType type = LidarSourceType::kTumFile;
   LidarFileSourceParams file;  ///< used if type == kTumFile
   LidarUdpSourceParams udp;    ///< used if type == kUdp
+  LidarRos2SourceParams ros2;  ///< used if type == kRos2Odometry
   Status Validate() const;
 };
 

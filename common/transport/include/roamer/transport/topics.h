@@ -1,4 +1,8 @@
 #pragma once
+#include <string>
+
+#include "roamer/core/status.h"
+
 // Topic names and QoS profile names, written down once. The QoS itself lives in
 // deploy/profiles/roamer_profiles.xml; code only names a profile.
 namespace roamer::transport {
@@ -36,6 +40,16 @@ inline constexpr const char* kSupervisorImuReader = "supervisor_imu_reader";
 inline constexpr const char* kSupervisorRadarReader = "supervisor_radar_reader";
 inline constexpr const char* kSupervisorLidarReader = "supervisor_lidar_reader";
 inline constexpr const char* kSupervisorStateReader = "supervisor_state_reader";
+
+// ROS 2 interoperability (README "With a ROS 2 stack"): ROS topic "/a/b" is the DDS topic
+// "rt/a/b"; QoS is ROS 2's default (reliable, volatile, keep last 10).
+inline constexpr const char* kRos2Writer = "ros2_writer";
+inline constexpr const char* kRos2Reader = "ros2_reader";
+
+/// DDS topic of an absolute ROS 2 topic name: "/a/b" -> "rt/a/b". ROS name rules: starts with
+/// '/', tokens of [A-Za-z0-9_] not starting with a digit, no empty token, no trailing '/'.
+/// Relative or private names ("a/b", "~/a") are refused: no namespace is known here.
+Result<std::string> Ros2DdsTopic(const std::string& ros_name);
 
 /// Type name registered for a known topic ("roamer::msg::Imu"), or nullptr if unknown.
 const char* TypeOfTopic(const char* topic);
