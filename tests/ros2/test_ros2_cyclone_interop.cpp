@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -69,12 +70,44 @@ bool WaitFor(Pred pred, double timeout_s) {
 }
 
 // Cyclone on loopback only, unicast discovery to the standard RTPS ports of the domain's
-// participant indices on 127.0.0.1 (Fast DDS listens there; lo carries no multicast).
-const char* kCycloneConfig =
-    "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/>"
-    "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
-    "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>"
-    "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
+// participant indices 0..20 on 127.0.0.1 (lo carries no multicast); its own index is 20, above
+// the services' (they take the lowest free ones).
+// ROAMER_CYCLONE_TRACE=FILE writes Cyclone's discovery trace there (for debugging).
+std::string CycloneConfig() {
+  std::string trace;
+  if (const char* f = std::getenv("ROAMER_CYCLONE_TRACE"); f && *f)
+    trace = std::string("<Tracing><Category>discovery</Category><OutputFile>") + f +
+            "</OutputFile></Tracing>";
+  return "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/>"
+         "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+         "<ParticipantIndex>20</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>"
+         "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>" +
+         trace + "</Domain></CycloneDDS>";
+}
+
+// The deployed Fast DDS profiles (same QoS) restricted to loopback for this test: Fast DDS does not
+// announce 127.0.0.1 while another interface is up, and a Cyclone limited to lo ignores a
+// participant without a loopback locator ("no unicast address"). So the transport is whitelisted
+// to 127.0.0.1 and discovery among the services goes to unicast peers on 127.0.0.1.
+std::string LoopbackProfiles(const std::string& out_path) {
+  std::ifstream in(ROAMER_DEPLOY_DIR "/profiles/roamer_profiles.xml");
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto insert_after = [&](const std::string& anchor, const std::string& what) {
+    const size_t at = xml.find(anchor);
+    if (at == std::string::npos) return false;
+    xml.insert(at + anchor.size(), what);
+    return true;
+  };
+  const bool ok =
+      insert_after("<type>UDPv4</type>",
+                   "<interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>") &&
+      insert_after("<builtin>",
+                   "<initialPeersList><locator><udpv4><address>127.0.0.1</address></udpv4>"
+                   "</locator></initialPeersList>");
+  if (!ok) return "";
+  std::ofstream(out_path) << xml;
+  return out_path;
+}
 
 struct ImuRecord {
   double gyro[3], accel[3];
@@ -156,10 +189,11 @@ TEST(Ros2CycloneInterop, RosInputsDriveTheEstimatorAndTheStateComesBackAsRos2Odo
 
   // ---- the services, on a private domain --------------------------------------------------------
   const int domain = test::TestDomainId(150);
-  const std::map<std::string, std::string> env = {
-      {"ROAMER_DOMAIN_ID", std::to_string(domain)},
-      {"ROAMER_PROFILES", ROAMER_DEPLOY_DIR "/profiles/roamer_profiles.xml"}};
   const std::string out_dir = std::string(ROAMER_BINARY_DIR) + "/tests/ros2";
+  const std::string profiles = LoopbackProfiles(out_dir + "/interop_profiles.xml");
+  ASSERT_FALSE(profiles.empty()) << "deploy/profiles/roamer_profiles.xml: no UDPv4 transport or builtin block";
+  const std::map<std::string, std::string> env = {{"ROAMER_DOMAIN_ID", std::to_string(domain)},
+                                                  {"ROAMER_PROFILES", profiles}};
   const std::string vehicle_file = kDataset + "/vehicle.yaml";
   auto service = [&](const std::string& name, std::vector<std::string> sets) {
     std::vector<std::string> argv = {test::BuildPath("services/" + name + "/roamer_" + name),
@@ -180,7 +214,7 @@ TEST(Ros2CycloneInterop, RosInputsDriveTheEstimatorAndTheStateComesBackAsRos2Odo
   auto mirror = service("ros2_state_mirror", {});
 
   // ---- the Cyclone side ----------------------------------------------------------------------
-  const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(domain), kCycloneConfig);
+  const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(domain), CycloneConfig().c_str());
   ASSERT_GT(dom, 0) << "Cyclone domain: " << dds_strretcode(dom);
   const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   ASSERT_GT(pp, 0) << dds_strretcode(pp);
