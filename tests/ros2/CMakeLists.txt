@@ -2,8 +2,8 @@
 # test against an independent DDS implementation: a Cyclone DDS peer whose C types Cyclone's own
 # idlc generates at build time from the same idl/ files, talking to the real service processes.
 roamer_test(test_ros2
-  SOURCES test_ros2_conventions.cpp test_ros2_odometry.cpp test_ros2_imu.cpp
-  LIBS roamer_lidar roamer_can roamer_core roamer_transport
+  SOURCES test_ros2_conventions.cpp test_ros2_odometry.cpp test_ros2_imu.cpp test_ros2_yaml.cpp
+  LIBS roamer_lidar roamer_can roamer_core roamer_config roamer_transport
   LABELS unit)
 
 find_package(CycloneDDS CONFIG QUIET)
