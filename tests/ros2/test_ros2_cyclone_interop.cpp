@@ -117,13 +117,18 @@ struct PoseRecord {
 };
 
 // ROS 2's default QoS (rmw_qos_profile_default) with XCDR1, as rmw_cyclonedds asks for.
+// ROAMER_CYCLONE_DEFAULT_REPRESENTATION=1 leaves the representation to Cyclone (for checking
+// what it picks on its own; README "With a ROS 2 stack").
 dds_qos_t* Ros2DefaultQos(int depth = 10) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
   dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
-  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
-  dds_qset_data_representation(q, 1, &xcdr1);
+  const char* keep = std::getenv("ROAMER_CYCLONE_DEFAULT_REPRESENTATION");
+  if (!(keep && std::string(keep) == "1")) {
+    const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+    dds_qset_data_representation(q, 1, &xcdr1);
+  }
   return q;
 }
 
