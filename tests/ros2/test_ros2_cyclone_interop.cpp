@@ -193,7 +193,7 @@ TEST(Ros2CycloneInterop, RosInputsDriveTheEstimatorAndTheStateComesBackAsRos2Odo
   ASSERT_GT(rest.size(), 300u);
 
   // ---- the services, on a private domain --------------------------------------------------------
-  const int domain = test::TestDomainId(150);
+  const int domain = test::TestDomainId(183);  // 183..232
   const std::string out_dir = std::string(ROAMER_BINARY_DIR) + "/tests/ros2";
   const std::string profiles = LoopbackProfiles(out_dir + "/interop_profiles.xml");
   ASSERT_FALSE(profiles.empty()) << "deploy/profiles/roamer_profiles.xml: no UDPv4 transport or builtin block";
