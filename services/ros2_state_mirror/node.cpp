@@ -16,29 +16,10 @@ namespace {
 // IMU's 2.5 ms grid, whose mapped stamps jitter by microseconds.
 constexpr int64_t kDueToleranceNs = 1'000'000;
 
-std::string DdsTopic(const config::ParamReader& r, const std::string& key, const std::string& name) {
-  auto t = transport::Ros2DdsTopic(name);
-  if (!t) r.Fail(key, t.reason);
-  return *t;
-}
 }  // namespace
 
 Ros2StateMirrorNode::Ros2StateMirrorNode(service::Context& ctx) : ctx_(ctx) {
-  const config::ParamReader r = ctx.config().Child("mirror");
-  r.GetOr("odometry_topic", &p_.odometry_topic);
-  r.GetOr("odometry_rate_hz", &p_.odometry_rate_hz);
-  r.GetOr("tf_topic", &p_.tf_topic);
-  r.GetOr("tf_rate_hz", &p_.tf_rate_hz);
-  r.GetOr("world_frame_id", &p_.world_frame_id);
-  r.GetOr("body_frame_id", &p_.body_frame_id);
-  if (!(p_.odometry_rate_hz > 0.0 && p_.odometry_rate_hz <= 1000.0))
-    r.Fail("odometry_rate_hz", "must be in (0, 1000]");
-  if (!(p_.tf_rate_hz >= 0.0 && p_.tf_rate_hz <= 1000.0)) r.Fail("tf_rate_hz", "must be in [0, 1000]");
-  if (p_.world_frame_id.empty()) r.Fail("world_frame_id", "must not be empty");
-  if (p_.body_frame_id.empty() || p_.body_frame_id == p_.world_frame_id)
-    r.Fail("body_frame_id", "must be non-empty and differ from world_frame_id");
-  const std::string odom_topic = DdsTopic(r, "odometry_topic", p_.odometry_topic);
-  const std::string tf_topic = DdsTopic(r, "tf_topic", p_.tf_topic);
+  p_ = LoadRos2Mirror(ctx.config());
   frames_ = {p_.world_frame_id, p_.body_frame_id};
   odom_period_ns_ = SecondsToNs(1.0 / p_.odometry_rate_hz);
   tf_period_ns_ = p_.tf_rate_hz > 0.0 ? SecondsToNs(1.0 / p_.tf_rate_hz) : 0;
@@ -46,17 +27,17 @@ Ros2StateMirrorNode::Ros2StateMirrorNode(service::Context& ctx) : ctx_(ctx) {
   omega_variance_radps2_ = imu.gyro_noise_density * imu.gyro_noise_density * imu.rate_hz;
 
   odom_writer_ = ctx.participant().CreateWriter<nav_msgs::msg::dds_::Odometry_PubSubType>(
-      odom_topic, transport::kRos2Writer);
+      p_.odometry_dds_topic, transport::kRos2Writer);
   if (tf_period_ns_ > 0)
     tf_writer_ = ctx.participant().CreateWriter<tf2_msgs::msg::dds_::TFMessage_PubSubType>(
-        tf_topic, transport::kRos2Writer);
+        p_.tf_dds_topic, transport::kRos2Writer);
   state_reader_ = ctx.participant().CreateReader<msg::StatePubSubType>(
       transport::kTopicState, transport::kStateReader,
       [this](const msg::State& s, const transport::SampleMeta&) { OnState(s); });
-  service::LogInfo("mirroring " + std::string(transport::kTopicState) + " to " + odom_topic + " (" +
+  service::LogInfo("mirroring " + std::string(transport::kTopicState) + " to " + p_.odometry_dds_topic + " (" +
                    std::to_string(p_.odometry_rate_hz) + " Hz, " + p_.world_frame_id + " -> " +
                    p_.body_frame_id + ")" +
-                   (tf_writer_ ? " and " + tf_topic + " (" + std::to_string(p_.tf_rate_hz) + " Hz)"
+                   (tf_writer_ ? " and " + p_.tf_dds_topic + " (" + std::to_string(p_.tf_rate_hz) + " Hz)"
                                : std::string(", no tf")));
 }
 

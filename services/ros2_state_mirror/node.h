@@ -12,21 +12,13 @@
 #include <string>
 
 #include "converter.h"
+#include "params.h"
 #include "roamer/service/service.h"
 #include "roamer_msgs/StatePubSubTypes.h"
 #include "ros2_msgs/nav_msgsPubSubTypes.h"
 #include "ros2_msgs/tf2_msgsPubSubTypes.h"
 
 namespace roamer {
-
-struct Ros2MirrorParams {
-  std::string odometry_topic = "/roamer/odometry";  ///< absolute ROS 2 name
-  double odometry_rate_hz = 100.0;                  ///< on the sample-time axis [Hz]
-  std::string tf_topic = "/tf";                     ///< absolute ROS 2 name
-  double tf_rate_hz = 10.0;                         ///< 0 = no transforms [Hz]
-  std::string world_frame_id = "roamer_world";      ///< odometry header.frame_id, tf parent
-  std::string body_frame_id = "roamer_imu";         ///< odometry child_frame_id, tf child
-};
 
 class Ros2StateMirrorNode : public service::Node {
  public:

@@ -8,6 +8,7 @@
 #include "roamer/config/lidar_yaml.h"
 #include "roamer/config/param_reader.h"
 #include "roamer/config/vehicle_yaml.h"
+#include "services/ros2_state_mirror/params.h"
 
 namespace roamer::config {
 namespace {
@@ -73,6 +74,32 @@ TEST(Ros2Yaml, ImuReaderRos2SourceLoadsAndBadStampModeNamesItsKey) {
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("ros2.stamp"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Ros2Yaml, MirrorFileLoadsAndBadValuesNameTheirKey) {
+  const ParamReader r = ParamReader::FromFile(kDir + "/ros2_state_mirror.yaml");
+  const Ros2MirrorParams p = LoadRos2Mirror(r);
+  EXPECT_EQ(p.odometry_dds_topic, "rt/roamer/odometry");
+  EXPECT_EQ(p.tf_dds_topic, "rt/tf");
+  EXPECT_DOUBLE_EQ(p.odometry_rate_hz, 100.0);
+  EXPECT_DOUBLE_EQ(p.tf_rate_hz, 10.0);
+  EXPECT_EQ(p.world_frame_id, "roamer_world");
+  EXPECT_EQ(p.body_frame_id, "roamer_imu");
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"odometry_topic", "roamer/odometry"},
+           {"odometry_rate_hz", "0"},
+           {"tf_rate_hz", "-1"},
+           {"body_frame_id", "roamer_world"},
+           {"tf_topic", "/tf/"}}) {
+    ParamReader bad = ParamReader::FromFile(kDir + "/ros2_state_mirror.yaml");
+    bad.Override("mirror." + key, value);
+    try {
+      LoadRos2Mirror(bad);
+      ADD_FAILURE() << key << "=" << value << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("mirror." + key), std::string::npos) << e.what();
+    }
   }
 }
 
