@@ -1,5 +1,6 @@
 #pragma once
-// ImuCanReaderNode: CAN frames (SocketCAN or a candump log) → XsensImuPipeline → "roamer/imu".
+// ImuCanReaderNode: CAN frames (SocketCAN or a candump log) → XsensImuPipeline → "roamer/imu",
+// or (source ros2_imu) ROS 2 sensor_msgs/Imu → Ros2ImuPipeline → "roamer/imu".
 // No decoding or timing logic lives here: it reads frames, feeds the core, publishes, counts.
 #include <condition_variable>
 #include <deque>

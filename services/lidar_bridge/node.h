@@ -1,5 +1,6 @@
 #pragma once
-// LidarBridgeNode: pulls absolute poses from the configured source (TUM file replay or UDP),
+// LidarBridgeNode: pulls absolute poses from the configured source (TUM file replay, UDP, or a
+// ROS 2 nav_msgs/Odometry topic),
 // runs them through the LidarOdometryChain and publishes each relative factor on
 // "roamer/lidar_odometry". No estimation logic here: conversion, counting, publishing.
 #include <memory>
