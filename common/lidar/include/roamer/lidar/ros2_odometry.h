@@ -59,7 +59,6 @@ struct Ros2OdometryParams {
   std::string frame_id;
   /// Expected child_frame_id; empty = the first message's.
   std::string child_frame_id;
-  Status Validate() const { return Status::Ok(); }
 };
 
 struct Ros2OdometryCounters {
