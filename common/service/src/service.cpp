@@ -229,6 +229,7 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
 
     transport::ParticipantOptions po;
     po.name = "roamer_" + info.name;
+    po.identity = info.name;
     po.profiles_file = profiles;
     po.domain_id = args.domain >= 0 ? args.domain : domain_id;
     if (args.domain >= 0) ::setenv("ROAMER_DOMAIN_ID", std::to_string(args.domain).c_str(), 1);

@@ -6,6 +6,10 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cctype>
+#include <set>
+
+#include "roamer/transport/security.h"
 
 namespace roamer::transport {
 
@@ -16,7 +20,52 @@ bool FileExists(const std::string& p) {
   struct stat st;
   return !p.empty() && ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
+
+std::string DirOf(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+// Fast DDS reports duplicate profiles when a file is loaded twice; each file is loaded once per process.
+void LoadProfilesOnce(const std::string& file) {
+  static std::mutex mu;
+  static std::set<std::string> loaded;
+  std::lock_guard<std::mutex> lock(mu);
+  if (loaded.count(file)) return;
+  if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
+    throw TransportError("cannot load Fast DDS profiles from " + file);
+  loaded.insert(file);
+}
+
+bool HasProperty(const dds::DomainParticipantQos& qos, const std::string& name) {
+  for (const auto& p : qos.properties().properties())
+    if (p.name() == name) return true;
+  return false;
+}
+
+void SetProperty(dds::DomainParticipantQos& qos, const std::string& name, const std::string& value) {
+  for (auto& p : qos.properties().properties()) {
+    if (p.name() == name) {
+      p.value() = value;
+      return;
+    }
+  }
+  qos.properties().properties().emplace_back(name, value);
+}
 }  // namespace
+
+std::string ResolveDdsProfile(const std::string& configured) {
+  std::string name = configured;
+  if (name.empty()) {
+    const char* env = std::getenv("ROAMER_DDS_PROFILE");
+    name = env && *env ? env : "simple";
+  }
+  for (char c : name) {
+    if (!(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_'))
+      throw TransportError("ROAMER_DDS_PROFILE must be [a-z0-9_]+, got '" + name + "'");
+  }
+  return name;
+}
 
 int64_t HostNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -57,24 +106,55 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   p->profiles_file_ = ResolveProfilesFile(options.profiles_file);
   p->domain_id_ = ResolveDomainId(options.domain_id);
   auto* factory = dds::DomainParticipantFactory::get_instance();
-  // Loading the same file twice reports duplicate profiles; load once per process.
-  static std::mutex load_mu;
-  static std::string loaded;
-  {
-    std::lock_guard<std::mutex> lock(load_mu);
-    if (loaded != p->profiles_file_) {
-      if (factory->load_XML_profiles_file(p->profiles_file_) != ReturnCode_t::RETCODE_OK)
-        throw TransportError("cannot load Fast DDS profiles from " + p->profiles_file_);
-      loaded = p->profiles_file_;
-    }
+  LoadProfilesOnce(p->profiles_file_);
+  // The participant profile: participant_<name>.xml beside the QoS file, profile
+  // roamer_participant_<name>. `simple` without its own file is the QoS file's participant profile.
+  const std::string dds_profile = ResolveDdsProfile(options.dds_profile);
+  std::string participant_profile = options.participant_profile;
+  std::string participant_file = p->profiles_file_;
+  const std::string candidate = DirOf(p->profiles_file_) + "/participant_" + dds_profile + ".xml";
+  if (FileExists(candidate)) {
+    LoadProfilesOnce(candidate);
+    participant_profile = "roamer_participant_" + dds_profile;
+    participant_file = candidate;
+  } else if (dds_profile != "simple") {
+    throw TransportError("DDS profile '" + dds_profile + "': no " + candidate);
   }
   dds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK)
-    throw TransportError("participant profile '" + options.participant_profile + "' not in " + p->profiles_file_);
+  if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw TransportError("participant profile '" + participant_profile + "' not in " + participant_file);
   qos.name(options.name);
+  // A profile that names the authentication plugin is a secure one: it runs with the identity
+  // files from the environment, checked here, or not at all. Identity files given to a profile
+  // without security plugins are refused too: the operator meant to run protected.
+  const bool secure = HasProperty(qos, "dds.sec.auth.plugin");
+  p->secure_ = secure;
+  if (secure) {
+    const SecurityFiles f = ResolveSecurityFiles(options.identity.empty() ? options.name : options.identity);
+    CheckSecurityFiles(f);
+    const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+    const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+    SetProperty(qos, auth + "identity_ca", "file://" + f.identity_ca);
+    SetProperty(qos, auth + "identity_certificate", "file://" + f.certificate);
+    SetProperty(qos, auth + "private_key", "file://" + f.private_key);
+    if (!f.identity_crl.empty()) SetProperty(qos, auth + "identity_crl", "file://" + f.identity_crl);
+    SetProperty(qos, access + "permissions_ca", "file://" + f.permissions_ca);
+    SetProperty(qos, access + "governance", "file://" + f.governance);
+    SetProperty(qos, access + "permissions", "file://" + f.permissions);
+    p->identity_ = f.identity;
+  } else if (SecurityEnvironmentSet()) {
+    throw TransportError("security identity files are set (ROAMER_SECURITY_DIR / ROAMER_SEC_*) but DDS profile '" +
+                         dds_profile + "' has no security plugins: set ROAMER_DDS_PROFILE=secure");
+  }
   p->participant_ = factory->create_participant(p->domain_id_, qos);
-  if (!p->participant_)
+  if (!p->participant_) {
+    if (secure)
+      throw TransportError("the security plugins refused identity '" + p->identity_ + "' on domain " +
+                           std::to_string(p->domain_id_) +
+                           " (permissions grant not matching the certificate, or outside its validity; see the "
+                           "Fast DDS error above)");
     throw TransportError("cannot create participant on domain " + std::to_string(p->domain_id_));
+  }
   p->publisher_ = p->participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   p->subscriber_ = p->participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!p->publisher_ || !p->subscriber_) throw TransportError("cannot create publisher/subscriber");

@@ -9,6 +9,9 @@
 //
 // Domain id: ROAMER_DOMAIN_ID (if set) overrides the configured one, so tests and the demo can
 // isolate themselves on a private domain without editing config files.
+// Participant profile: ROAMER_DDS_PROFILE (default `simple`) picks participant_<name>.xml beside the
+// profiles file; a profile with the DDS-Security plugins (`secure`) takes its identity files from
+// the environment (security.h) and refuses to start without valid ones.
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -41,14 +44,19 @@ class TransportError : public std::runtime_error {
 struct ParticipantOptions {
   std::string name = "roamer";           ///< participant name (shows in discovery)
   std::string profiles_file;             ///< empty: ResolveProfilesFile("")
-  std::string participant_profile = "roamer_participant";
+  std::string participant_profile = "roamer_participant";  ///< used by the `simple` DDS profile
   int domain_id = 0;                     ///< overridden by ROAMER_DOMAIN_ID if set
+  std::string dds_profile;               ///< empty: ResolveDdsProfile("")
+  std::string identity;                  ///< security identity; empty: `name` (ROAMER_SEC_IDENTITY overrides)
 };
 
 /// Profiles file: explicit path, else $ROAMER_PROFILES, else the installed one, else the source tree's.
 std::string ResolveProfilesFile(const std::string& configured);
 /// Domain: $ROAMER_DOMAIN_ID if set (0..232), else `configured`. Throws TransportError if invalid.
 int ResolveDomainId(int configured);
+/// DDS profile name: explicit, else $ROAMER_DDS_PROFILE, else "simple". The participant is created
+/// from profile roamer_participant_<name> in participant_<name>.xml beside the profiles file.
+std::string ResolveDdsProfile(const std::string& configured);
 /// Host wall-clock now [ns since epoch] (CLOCK_REALTIME), the clock all stamps are mapped to.
 int64_t HostNowNs();
 
@@ -165,8 +173,8 @@ class Participant {
   std::unique_ptr<Writer<PubSubT>> CreateWriter(const std::string& topic, const std::string& qos_profile) {
     eprosima::fastdds::dds::Topic* t = GetTopic(topic, [] { return new PubSubT(); });
     auto* w = publisher_->create_datawriter_with_profile(t, qos_profile);
-    if (!w) throw TransportError("cannot create writer on '" + topic + "' with profile '" + qos_profile +
-                                 "' (is the profile in " + profiles_file_ + "?)");
+    if (!w) throw TransportError("cannot create writer on '" + topic + "' with profile '" + qos_profile + "' " +
+                                 RefusalHint("publish"));
     return std::make_unique<Writer<PubSubT>>(publisher_, w);
   }
 
@@ -178,13 +186,15 @@ class Participant {
     auto reader = std::make_unique<Reader<PubSubT>>(std::move(cb), std::move(events));
     auto* r = subscriber_->create_datareader_with_profile(t, qos_profile, reader.get(),
                                                           eprosima::fastdds::dds::StatusMask::all());
-    if (!r) throw TransportError("cannot create reader on '" + topic + "' with profile '" + qos_profile +
-                                 "' (is the profile in " + profiles_file_ + "?)");
+    if (!r) throw TransportError("cannot create reader on '" + topic + "' with profile '" + qos_profile + "' " +
+                                 RefusalHint("subscribe to"));
     reader->Attach(subscriber_, r);
     return reader;
   }
 
   int domain_id() const { return domain_id_; }
+  /// True if the participant runs with the DDS-Security plugins.
+  bool secure() const { return secure_; }
   const std::string& profiles_file() const { return profiles_file_; }
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
 
@@ -198,8 +208,16 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  // Why a writer or reader was refused: a missing QoS profile, or (secure) no permission.
+  std::string RefusalHint(const std::string& verb) const {
+    if (secure_) return "(does the permissions of identity '" + identity_ + "' allow it to " + verb + " this topic?)";
+    return "(is the profile in " + profiles_file_ + "?)";
+  }
+
   std::string profiles_file_;
   int domain_id_ = 0;
+  bool secure_ = false;
+  std::string identity_;
 };
 
 }  // namespace roamer::transport
