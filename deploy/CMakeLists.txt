@@ -3,6 +3,9 @@
 file(GLOB ROAMER_PROFILES ${CMAKE_CURRENT_SOURCE_DIR}/profiles/*.xml)
 install(FILES ${ROAMER_PROFILES} DESTINATION ${ROAMER_SHARE_INSTALL_DIR}/profiles)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/systemd/roamer.target DESTINATION lib/systemd/system)
+# The services' system users (run `systemd-sysusers` after installing) and the provisioning tool.
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/sysusers/roamer.conf DESTINATION lib/sysusers.d)
+install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/security/roamer_provision DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${CMAKE_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} OPTIONAL)
 
 find_program(FASTDDS_TOOL fastdds PATHS /usr/bin)

@@ -21,6 +21,9 @@ need lib/systemd/system/roamer.target
 need lib/systemd/system/roamer-shm-clean.service
 need etc/roamer/vehicle.yaml
 need share/roamer/profiles/roamer_profiles.xml
+need share/roamer/profiles/participant_secure.xml
+need lib/sysusers.d/roamer.conf
+need bin/roamer_provision
 need bin/roamer_topic
 [[ $fail == 0 ]] || exit 1
 if command -v systemd-analyze >/dev/null; then

@@ -2,13 +2,14 @@
 // odometry and to read the State, and reports what it achieved as one JSON line on exit.
 //
 //   roamer_security_probe [--identity NAME] [--publish-lidar] [--subscribe-state] [--duration S]
+//                         [--until-state N]
 //
 // The profile and identity files come from the environment like any participant's
 // (ROAMER_DDS_PROFILE, ROAMER_SECURITY_DIR, ...). With --publish-lidar it publishes a fake scan at
-// 10 Hz: 5 cm of sideways motion, a 100x tighter covariance than the bridge's, and frame_id
-// "intruder-9f3c" so a capture or a recording can be searched for it. It runs for S seconds or
-// until SIGINT/SIGTERM. Exit: 0 ran, 3 a writer or reader was refused (message on stderr),
-// 1 start-up error.
+// 10 Hz: 5 cm of sideways motion, a covariance of 1e-8 on the diagonal (far tighter than any real
+// scan), and frame_id "intruder-9f3c" so a capture or a recording can be searched for it. It runs for S seconds, until
+// SIGINT/SIGTERM, or (--until-state) until it has received N State samples. Exit: 0 ran, 3 a
+// writer or reader was refused (message on stderr), 1 start-up error.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -34,6 +35,7 @@ struct Options {
   bool publish_lidar = false;
   bool subscribe_state = false;
   double duration_s = 1e9;
+  uint64_t until_state = 0;
 };
 
 msg::LidarOdometry FakeScan(uint32_t seq) {
@@ -63,8 +65,10 @@ int main(int argc, char** argv) {
     else if (a == "--publish-lidar") o.publish_lidar = true;
     else if (a == "--subscribe-state") o.subscribe_state = true;
     else if (a == "--duration" && i + 1 < argc) o.duration_s = std::atof(argv[++i]);
+    else if (a == "--until-state" && i + 1 < argc) o.until_state = std::strtoull(argv[++i], nullptr, 10);
     else {
-      std::fprintf(stderr, "usage: %s [--identity NAME] [--publish-lidar] [--subscribe-state] [--duration S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--identity NAME] [--publish-lidar] [--subscribe-state] [--duration S] "
+                   "[--until-state N]\n", argv[0]);
       return 1;
     }
   }
@@ -106,13 +110,14 @@ int main(int argc, char** argv) {
   auto next = t0;
   uint32_t seq = 0;
   while (!g_stop && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < o.duration_s) {
+    if (o.until_state > 0 && state && state->received() >= o.until_state) break;
     if (lidar) {
       auto m = FakeScan(seq++);
       if (lidar->Write(m)) ++written;
       else ++write_failures;
       lidar_matched_max = std::max(lidar_matched_max, lidar->MatchedReaders());
     }
-    next += std::chrono::milliseconds(100);
+    next += std::chrono::milliseconds(lidar ? 100 : 10);
     std::this_thread::sleep_until(next);
   }
   std::printf("{\"refused\": false, \"secure\": %s, \"lidar_written\": %llu, \"lidar_write_failures\": %llu, "

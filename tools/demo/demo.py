@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """The main job: the paper's experiment through the real services, recorded, evaluated, plotted.
 
-  tools/roamer demo [--scenario FILE] [--seed N] [--out DIR] [--rate R]
+  tools/roamer demo [--scenario FILE] [--seed N] [--out DIR] [--rate R] [--secure]
 
 1. generates the simulated drive (or reuses it when scenario, vehicle and seed are identical);
 2. starts the five services as separate processes on a private DDS domain, replays the drive
    through them at `rate` times real time, kills the LiDAR bridge (SIGKILL) at 50 s of drive time
-   and restarts it at 80 s, and records every topic (MCAP);
+   and restarts it at 80 s, and records every topic (MCAP); with --secure under the DDS-Security
+   profile, with identities freshly provisioned into OUT/security (tools/security/roamer_provision);
 3. runs the offline runner for LI, RI, LRI, Dropout-LI, Dropout-LRI (paper, forward-velocity
    factors) and RI-3D, LRI-3D (radial-speed factors);
 4. evaluates every run against the truth and prints the paper's four tables beside the DDS run's
@@ -111,13 +112,23 @@ def evaluate(build, out, name, logs, t_window=None):
         return json.load(f)
 
 
-def dds_run(build, ds, out, logs, rate, domain):
+def provision(out, logs):
+    """Fresh CAs, governance, identities and permissions for one secure run."""
+    sec = os.path.join(out, "security")
+    shutil.rmtree(sec, ignore_errors=True)
+    run([os.path.join(SRC, "tools/security/roamer_provision"), "init", sec], os.path.join(logs, "provision.log"),
+        "provisioning of the DDS-Security identities")
+    return sec
+
+
+def dds_run(build, ds, out, logs, rate, domain, security_dir=None):
     """The paper's dropout as a process fault: SIGKILL the bridge at 50 s, restart it at 80 s."""
     run_dir = os.path.join(out, "dds_run")
     shutil.rmtree(run_dir, ignore_errors=True)
     topics = ["roamer/imu", "roamer/radar_velocity", "roamer/lidar_odometry", "roamer/state", "roamer/state_smoothed",
               "roamer/sensor_status", "roamer/health"]
-    sset = orchestra.ServiceSet(build, SRC, ds, run_dir, domain, rate=rate, record_topics=topics)
+    sset = orchestra.ServiceSet(build, SRC, ds, run_dir, domain, rate=rate, record_topics=topics,
+                                security_dir=security_dir)
     duration = float(manifest_value(ds, "duration_s"))
     sset.start_all()
     try:
@@ -200,6 +211,8 @@ def main():
     ap.add_argument("--rate", type=float, default=2.0, help="replay rate factor of the DDS run (default 2)")
     ap.add_argument("--domain", type=int, default=90 + os.getpid() % 40)
     ap.add_argument("--skip-dds", action="store_true", help="offline configurations only")
+    ap.add_argument("--secure", action="store_true",
+                    help="DDS run under the DDS-Security profile with freshly provisioned identities")
     a = ap.parse_args()
     out = os.path.abspath(a.out)
     logs = os.path.join(out, "logs")
@@ -217,9 +230,11 @@ def main():
     radar_log, reused = ensure_radar(a.build, ds, out, logs)
     faults = {}
     if not a.skip_dds:
-        progress(3, total, "DDS run: 5 services on domain %d at %.1fx real time, LiDAR bridge SIGKILL at 50 s, "
-                 "restart at 80 s" % (a.domain, a.rate))
-        faults = dds_run(a.build, ds, out, logs, a.rate, a.domain)
+        security_dir = provision(out, logs) if a.secure else None
+        progress(3, total, "DDS run%s: 5 services on domain %d at %.1fx real time, LiDAR bridge SIGKILL at 50 s, "
+                 "restart at 80 s" % (" (secure profile, identities in %s)" % security_dir if a.secure else "",
+                                     a.domain, a.rate))
+        faults = dds_run(a.build, ds, out, logs, a.rate, a.domain, security_dir)
     progress(4, total, "offline runner: " + ", ".join(n for n, _ in OFFLINE_RUNS))
 
     def offline(item):
@@ -245,7 +260,7 @@ def main():
                 runs[name]["offline"] = json.load(f)
     radar = radar_figures(a.build, ds, radar_log, logs)
     metrics = {"scenario": os.path.relpath(a.scenario, SRC), "seed": a.seed, "runs": runs, "radar": radar,
-               "faults": faults}
+               "faults": faults, "dds_profile": "secure" if a.secure else "simple"}
     with open(os.path.join(out, "metrics.json"), "w") as f:
         json.dump(metrics, f, indent=2)
     dropout_rows = [(n, runs[n]) for n in ["Dropout-LI", "Dropout-LRI", "DDS-Dropout-LRI"] if n in runs]

@@ -101,7 +101,7 @@ class ServiceSet:
     """The five services plus loggers, on one domain, replaying one dataset."""
 
     def __init__(self, build, source_dir, dataset, run_dir, domain, rate=1.0, smoother_sets=(),
-                 record_topics=None):
+                 record_topics=None, security_dir=None):
         self.build, self.src, self.dataset, self.run_dir = build, source_dir, dataset, run_dir
         self.domain, self.rate = domain, float(rate)
         self.smoother_sets = list(smoother_sets)
@@ -110,6 +110,19 @@ class ServiceSet:
         self.env = dict(os.environ)
         self.env["ROAMER_DOMAIN_ID"] = str(domain)
         self.env["ROAMER_PROFILES"] = os.path.join(source_dir, "deploy/profiles/roamer_profiles.xml")
+        # Secure profile (README "Security"): every service authenticates as itself (its name is its
+        # identity), the loggers and the recorder as the recorder role.
+        self.security_dir = security_dir
+        if security_dir:
+            self.env["ROAMER_DDS_PROFILE"] = "secure"
+            self.env["ROAMER_SECURITY_DIR"] = security_dir
+        else:
+            self.env["ROAMER_DDS_PROFILE"] = "simple"
+            for k in [k for k in self.env if k == "ROAMER_SECURITY_DIR" or k.startswith("ROAMER_SEC_")]:
+                del self.env[k]
+        self.recorder_env = dict(self.env)
+        if security_dir:
+            self.recorder_env["ROAMER_SEC_IDENTITY"] = "recorder"
         self.procs = {}
         self.h0 = None
         self.events = []  # (host_s, what)
@@ -172,14 +185,14 @@ class ServiceSet:
         """Starts loggers and services; the replay begins lead_s seconds later (H0)."""
         self.h0 = time.time() + lead_s
         self.procs["state_logger"] = Proc("state_logger", [self.tool("tools/demo/roamer_state_logger"), "--prefix",
-                                                           os.path.join(self.run_dir, "dds")], self.env,
+                                                           os.path.join(self.run_dir, "dds")], self.recorder_env,
                                           self.log_path("state_logger"))
         if self.record_topics:
             rec = self.tool("tools/record/roamer_record")
             self.procs["recorder"] = Proc("recorder", [rec, "--domain", str(self.domain), "--topics",
                                                        ",".join(self.record_topics), "--out",
                                                        os.path.join(self.run_dir, "recording.mcap")],
-                                          self.env, self.log_path("recorder"))
+                                          self.recorder_env, self.log_path("recorder"))
         for name in ["supervisor", "fusion_smoother", "radar_driver", "lidar_bridge", "imu_can_reader"]:
             self.start(name)
 
