@@ -2,7 +2,8 @@
 // another over loopback, once under the plain profile and once under the secure one, in the same
 // run. Latency = reception time − the writer's source timestamp (one host clock); CPU = user+system
 // time of the publisher process and of the subscriber process over the publishing phase, as % of
-// one core. Discovery and the security handshake are excluded (the publisher starts after matching).
+// one core. Discovery and the security handshake are excluded (the publisher starts after
+// matching).
 //
 //   bench_security --security-dir DIR [--duration S] [--rate HZ]
 //
@@ -38,13 +39,16 @@ struct Options {
 };
 
 double CpuSeconds(const rusage& r) {
-  return r.ru_utime.tv_sec + r.ru_utime.tv_usec * 1e-6 + r.ru_stime.tv_sec + r.ru_stime.tv_usec * 1e-6;
+  return r.ru_utime.tv_sec + r.ru_utime.tv_usec * 1e-6 + r.ru_stime.tv_sec +
+         r.ru_stime.tv_usec * 1e-6;
 }
 
 void SelectProfile(const Options& o) {
   ::setenv("ROAMER_DDS_PROFILE", o.profile.c_str(), 1);
-  if (o.profile == "secure") ::setenv("ROAMER_SECURITY_DIR", o.security_dir.c_str(), 1);
-  else ::unsetenv("ROAMER_SECURITY_DIR");
+  if (o.profile == "secure")
+    ::setenv("ROAMER_SECURITY_DIR", o.security_dir.c_str(), 1);
+  else
+    ::unsetenv("ROAMER_SECURITY_DIR");
 }
 
 int Publish(const Options& o) {
@@ -92,7 +96,8 @@ int RunProfile(const Options& o, const char* self) {
   po.identity = "planner";
   auto p = transport::Participant::Create(po);
   auto r = p->CreateReader<msg::StatePubSubType>(
-      transport::kTopicState, transport::kStateReader, [&](const msg::State&, const transport::SampleMeta& meta) {
+      transport::kTopicState, transport::kStateReader,
+      [&](const msg::State&, const transport::SampleMeta& meta) {
         std::lock_guard<std::mutex> l(mu);
         latency_us.push_back((meta.reception_ns - meta.source_timestamp_ns) * 1e-3);
       });
@@ -101,13 +106,15 @@ int RunProfile(const Options& o, const char* self) {
   const pid_t child = fork();
   if (child == 0) {
     const std::string d = std::to_string(o.duration_s), hz = std::to_string(o.rate_hz);
-    execl(self, self, "--role", "pub", "--profile", o.profile.c_str(), "--security-dir", o.security_dir.c_str(),
-          "--duration", d.c_str(), "--rate", hz.c_str(), static_cast<char*>(nullptr));
+    execl(self, self, "--role", "pub", "--profile", o.profile.c_str(), "--security-dir",
+          o.security_dir.c_str(), "--duration", d.c_str(), "--rate", hz.c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   int status = 0;
   rusage child_usage{};
-  if (wait4(child, &status, 0, &child_usage) != child || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  if (wait4(child, &status, 0, &child_usage) != child || !WIFEXITED(status) ||
+      WEXITSTATUS(status) != 0) {
     std::fprintf(stderr, "bench_security: publisher failed (%s)\n", o.profile.c_str());
     return 1;
   }
@@ -127,8 +134,8 @@ int RunProfile(const Options& o, const char* self) {
   auto pct = [&](double q) { return l[std::min(l.size() - 1, static_cast<size_t>(q * l.size()))]; };
   // The child's CPU includes its start-up and matching; the subscriber's covers the same span.
   const double wall_s = o.duration_s;
-  std::printf("%-8s %8zu %10.1f %10.1f %10.1f %12.1f %12.1f\n", o.profile.c_str(), l.size(), pct(0.5), pct(0.99),
-              l.back(), 100.0 * CpuSeconds(child_usage) / wall_s,
+  std::printf("%-8s %8zu %10.1f %10.1f %10.1f %12.1f %12.1f\n", o.profile.c_str(), l.size(),
+              pct(0.5), pct(0.99), l.back(), 100.0 * CpuSeconds(child_usage) / wall_s,
               100.0 * (CpuSeconds(self1) - CpuSeconds(self0)) / wall_s);
   std::fflush(stdout);
   return 0;
@@ -140,11 +147,16 @@ int main(int argc, char** argv) {
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--security-dir") o.security_dir = v;
-    else if (k == "--duration") o.duration_s = std::atof(v.c_str());
-    else if (k == "--rate") o.rate_hz = std::atof(v.c_str());
-    else if (k == "--role") o.role = v;
-    else if (k == "--profile") o.profile = v;
+    if (k == "--security-dir")
+      o.security_dir = v;
+    else if (k == "--duration")
+      o.duration_s = std::atof(v.c_str());
+    else if (k == "--rate")
+      o.rate_hz = std::atof(v.c_str());
+    else if (k == "--role")
+      o.role = v;
+    else if (k == "--profile")
+      o.profile = v;
     else {
       std::fprintf(stderr, "usage: %s --security-dir DIR [--duration S] [--rate HZ]\n", argv[0]);
       return 1;
@@ -156,11 +168,14 @@ int main(int argc, char** argv) {
   }
   try {
     if (o.role == "pub") return Publish(o);
-    if (!std::getenv("ROAMER_DOMAIN_ID")) ::setenv("ROAMER_DOMAIN_ID", std::to_string(200 + getpid() % 30).c_str(), 1);
-    std::printf("State %.0f Hz for %.0f s per profile, publisher and subscriber as two processes over loopback\n",
-                o.rate_hz, o.duration_s);
-    std::printf("%-8s %8s %10s %10s %10s %12s %12s\n", "profile", "samples", "p50 [us]", "p99 [us]", "max [us]",
-                "pub CPU [%]", "sub CPU [%]");
+    if (!std::getenv("ROAMER_DOMAIN_ID"))
+      ::setenv("ROAMER_DOMAIN_ID", std::to_string(200 + getpid() % 30).c_str(), 1);
+    std::printf(
+        "State %.0f Hz for %.0f s per profile, publisher and subscriber as two processes over "
+        "loopback\n",
+        o.rate_hz, o.duration_s);
+    std::printf("%-8s %8s %10s %10s %10s %12s %12s\n", "profile", "samples", "p50 [us]", "p99 [us]",
+                "max [us]", "pub CPU [%]", "sub CPU [%]");
     for (const char* prof : {"simple", "secure"}) {
       o.profile = prof;
       if (int rc = RunProfile(o, argv[0]); rc != 0) return rc;

@@ -14,7 +14,7 @@ under the plain profile and once under the secure one with freshly provisioned i
       thousands of times in the plain run's capture (the control that the search can find it).
 Processes are always cleaned up (orchestra.py); the capture is removed when the test passes.
 
-  test_security_drive.py --build BUILD --dataset DIR --out DIR [--rate R]
+  test_security_drive.py --build BUILD --dataset DIR --out DIR [--rate R]   (R default 1, real time)
 """
 import argparse
 import json
@@ -40,6 +40,9 @@ METRICS = ["rpe10_full_rmse", "ape_trans_rmse_m", "vel_fwd_rmse_mps", "vel_lat_r
 SAME_RESULT_BOUND = {"rpe10_full_rmse": 0.03, "ape_trans_rmse_m": 0.3, "vel_fwd_rmse_mps": 0.01,
                      "vel_lat_rmse_mps": 0.01, "vel_vert_rmse_mps": 0.02}
 PLAIN_CONTROL_MIN_STATES = 1000
+# The plain run's own figures on this drive are RPE10 0.093, lateral velocity 0.026 m/s; far above
+# these the host starved the services of CPU and (a) compares two bad runs.
+PLAIN_SANE = {"rpe10_full_rmse": 0.2, "vel_lat_rmse_mps": 0.06}
 
 
 def rtps_ports(domain):
@@ -181,7 +184,7 @@ def main():
     ap.add_argument("--build", required=True)
     ap.add_argument("--dataset", required=True)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--rate", type=float, default=1.25)
+    ap.add_argument("--rate", type=float, default=1.0, help="replay rate (1: real time)")
     a = ap.parse_args()
     out = os.path.abspath(a.out)
     build, ds = os.path.abspath(a.build), os.path.abspath(a.dataset)
@@ -207,6 +210,9 @@ def main():
         if not ok:
             failures.append(what)
 
+    for k, bound in PLAIN_SANE.items():
+        check(plain["metrics"][k] <= bound, "(a control) plain run %s %.4f <= %.2f (else the host starved it)" %
+              (k, plain["metrics"][k], bound))
     print("%-22s %10s %10s %10s" % ("metric", "plain", "secure", "bound"))
     for k in METRICS:
         p, s = plain["metrics"][k], secure["metrics"][k]

@@ -21,9 +21,10 @@ namespace {
 
 const char* const kEnvDir = "ROAMER_SECURITY_DIR";
 const char* const kEnvIdentity = "ROAMER_SEC_IDENTITY";
-const char* const kEnvExplicit[] = {"ROAMER_SEC_IDENTITY_CA", "ROAMER_SEC_CERT", "ROAMER_SEC_KEY",
-                                    "ROAMER_SEC_PERMISSIONS_CA", "ROAMER_SEC_GOVERNANCE",
-                                    "ROAMER_SEC_PERMISSIONS", "ROAMER_SEC_CRL"};
+const char* const kEnvExplicit[] = {"ROAMER_SEC_IDENTITY_CA", "ROAMER_SEC_CERT",
+                                    "ROAMER_SEC_KEY",         "ROAMER_SEC_PERMISSIONS_CA",
+                                    "ROAMER_SEC_GOVERNANCE",  "ROAMER_SEC_PERMISSIONS",
+                                    "ROAMER_SEC_CRL"};
 
 std::string Env(const char* name) {
   const char* v = std::getenv(name);
@@ -48,26 +49,44 @@ std::string OpenSslError() {
   return out.empty() ? "unknown OpenSSL error" : out;
 }
 
-struct BioFree { void operator()(BIO* b) const { BIO_free_all(b); } };
-struct X509Free { void operator()(X509* x) const { X509_free(x); } };
-struct StoreFree { void operator()(X509_STORE* s) const { X509_STORE_free(s); } };
-struct CtxFree { void operator()(X509_STORE_CTX* c) const { X509_STORE_CTX_free(c); } };
-struct KeyFree { void operator()(EVP_PKEY* k) const { EVP_PKEY_free(k); } };
-struct Pkcs7Free { void operator()(PKCS7* p) const { PKCS7_free(p); } };
-struct CrlFree { void operator()(X509_CRL* c) const { X509_CRL_free(c); } };
+struct BioFree {
+  void operator()(BIO* b) const { BIO_free_all(b); }
+};
+struct X509Free {
+  void operator()(X509* x) const { X509_free(x); }
+};
+struct StoreFree {
+  void operator()(X509_STORE* s) const { X509_STORE_free(s); }
+};
+struct CtxFree {
+  void operator()(X509_STORE_CTX* c) const { X509_STORE_CTX_free(c); }
+};
+struct KeyFree {
+  void operator()(EVP_PKEY* k) const { EVP_PKEY_free(k); }
+};
+struct Pkcs7Free {
+  void operator()(PKCS7* p) const { PKCS7_free(p); }
+};
+struct CrlFree {
+  void operator()(X509_CRL* c) const { X509_CRL_free(c); }
+};
 using BioPtr = std::unique_ptr<BIO, BioFree>;
 
 BioPtr OpenReadable(const std::string& what, const std::string& path) {
   if (path.empty()) throw TransportError("security: no " + what + " file given");
   BioPtr b(BIO_new_file(path.c_str(), "r"));
-  if (!b) throw TransportError("security: cannot read " + what + " " + path + ": " + std::strerror(errno));
+  if (!b)
+    throw TransportError("security: cannot read " + what + " " + path + ": " +
+                         std::strerror(errno));
   return b;
 }
 
 std::unique_ptr<X509, X509Free> LoadCert(const std::string& what, const std::string& path) {
   BioPtr b = OpenReadable(what, path);
   std::unique_ptr<X509, X509Free> x(PEM_read_bio_X509(b.get(), nullptr, nullptr, nullptr));
-  if (!x) throw TransportError("security: " + what + " " + path + " is not a PEM certificate: " + OpenSslError());
+  if (!x)
+    throw TransportError("security: " + what + " " + path +
+                         " is not a PEM certificate: " + OpenSslError());
   return x;
 }
 
@@ -94,8 +113,11 @@ std::unique_ptr<X509_STORE, StoreFree> StoreOf(X509* ca, const std::string& crl_
     throw TransportError("security: cannot build a certificate store: " + OpenSslError());
   if (!crl_path.empty()) {
     BioPtr b = OpenReadable("identity CRL", crl_path);
-    std::unique_ptr<X509_CRL, CrlFree> crl(PEM_read_bio_X509_CRL(b.get(), nullptr, nullptr, nullptr));
-    if (!crl) throw TransportError("security: identity CRL " + crl_path + " is not a PEM CRL: " + OpenSslError());
+    std::unique_ptr<X509_CRL, CrlFree> crl(
+        PEM_read_bio_X509_CRL(b.get(), nullptr, nullptr, nullptr));
+    if (!crl)
+      throw TransportError("security: identity CRL " + crl_path +
+                           " is not a PEM CRL: " + OpenSslError());
     X509_STORE_add_crl(store.get(), crl.get());
     X509_STORE_set_flags(store.get(), X509_V_FLAG_CRL_CHECK);
   }
@@ -104,17 +126,20 @@ std::unique_ptr<X509_STORE, StoreFree> StoreOf(X509* ca, const std::string& crl_
 
 // A signed document (governance, permissions) verified the way the Access-Permissions plugin does:
 // S/MIME, the signer chaining to the permissions CA.
-void CheckSigned(const std::string& what, const std::string& path, X509* permissions_ca, const std::string& ca_path) {
+void CheckSigned(const std::string& what, const std::string& path, X509* permissions_ca,
+                 const std::string& ca_path) {
   BioPtr in = OpenReadable(what, path);
   BIO* content_raw = nullptr;
   std::unique_ptr<PKCS7, Pkcs7Free> p7(SMIME_read_PKCS7(in.get(), &content_raw));
   BioPtr content(content_raw);
-  if (!p7) throw TransportError("security: " + what + " " + path + " is not an S/MIME signed document: " + OpenSslError());
+  if (!p7)
+    throw TransportError("security: " + what + " " + path +
+                         " is not an S/MIME signed document: " + OpenSslError());
   auto store = StoreOf(permissions_ca, "");
   BioPtr out(BIO_new(BIO_s_mem()));
   if (PKCS7_verify(p7.get(), nullptr, store.get(), content.get(), out.get(), PKCS7_TEXT) != 1)
-    throw TransportError("security: " + what + " " + path + " is not signed by the permissions CA " + ca_path +
-                         ": " + OpenSslError());
+    throw TransportError("security: " + what + " " + path +
+                         " is not signed by the permissions CA " + ca_path + ": " + OpenSslError());
 }
 
 }  // namespace
@@ -155,8 +180,8 @@ SecurityFiles ResolveSecurityFiles(const std::string& identity) {
       {"ROAMER_SEC_GOVERNANCE", &f.governance},   {"ROAMER_SEC_PERMISSIONS", &f.permissions}};
   for (const auto& [var, value] : required) {
     if (value->empty())
-      throw TransportError(std::string("security: the secure profile needs ") + kEnvDir + " or " + var +
-                           " (identity '" + f.identity + "')");
+      throw TransportError(std::string("security: the secure profile needs ") + kEnvDir + " or " +
+                           var + " (identity '" + f.identity + "')");
   }
   return f;
 }
@@ -166,13 +191,14 @@ void CheckSecurityFiles(const SecurityFiles& f) {
   {
     struct stat st;
     if (::stat(f.private_key.c_str(), &st) != 0)
-      throw TransportError("security: cannot read private key " + f.private_key + " of identity '" + f.identity +
-                           "': " + std::strerror(errno));
+      throw TransportError("security: cannot read private key " + f.private_key + " of identity '" +
+                           f.identity + "': " + std::strerror(errno));
     if (st.st_mode & (S_IRWXG | S_IRWXO)) {
       char mode[8];
       std::snprintf(mode, sizeof(mode), "%04o", static_cast<unsigned>(st.st_mode & 07777));
-      throw TransportError("security: private key " + f.private_key + " is accessible to group or others (mode " +
-                           mode + "); it must be readable only by the service's user (chmod 0400)");
+      throw TransportError("security: private key " + f.private_key +
+                           " is accessible to group or others (mode " + mode +
+                           "); it must be readable only by the service's user (chmod 0400)");
     }
   }
   auto ca = LoadCert("identity CA", f.identity_ca);
@@ -181,11 +207,13 @@ void CheckSecurityFiles(const SecurityFiles& f) {
   {
     BioPtr b = OpenReadable("private key", f.private_key);
     key.reset(PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr));
-    if (!key) throw TransportError("security: private key " + f.private_key + " is not an unencrypted PEM key: " +
-                                   OpenSslError());
+    if (!key)
+      throw TransportError("security: private key " + f.private_key +
+                           " is not an unencrypted PEM key: " + OpenSslError());
   }
   if (X509_check_private_key(cert.get(), key.get()) != 1)
-    throw TransportError("security: private key " + f.private_key + " does not belong to certificate " + f.certificate);
+    throw TransportError("security: private key " + f.private_key +
+                         " does not belong to certificate " + f.certificate);
 
   auto store = StoreOf(ca.get(), f.identity_crl);
   std::unique_ptr<X509_STORE_CTX, CtxFree> ctx(X509_STORE_CTX_new());
@@ -196,7 +224,8 @@ void CheckSecurityFiles(const SecurityFiles& f) {
     std::string why = X509_verify_cert_error_string(err);
     if (err == X509_V_ERR_CERT_HAS_EXPIRED) why += " (not after " + NotAfter(cert.get()) + ")";
     if (err == X509_V_ERR_CERT_NOT_YET_VALID) why += " (not before " + NotBefore(cert.get()) + ")";
-    if (err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY || err == X509_V_ERR_CERT_SIGNATURE_FAILURE)
+    if (err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY ||
+        err == X509_V_ERR_CERT_SIGNATURE_FAILURE)
       why += ": not signed by the identity CA";
     throw TransportError("security: certificate " + f.certificate + " of identity '" + f.identity +
                          "' rejected against identity CA " + f.identity_ca + ": " + why);

@@ -17,11 +17,11 @@
 namespace roamer::transport {
 
 struct SecurityFiles {
-  std::string identity;        ///< identity name (directory under ROAMER_SECURITY_DIR)
-  std::string identity_ca;     ///< PEM, the CA that signs identity certificates
-  std::string certificate;     ///< PEM, this participant's certificate
-  std::string private_key;     ///< PEM, this participant's private key (unencrypted, mode 0400/0600)
-  std::string identity_crl;    ///< PEM CRL of the identity CA; empty if none
+  std::string identity;      ///< identity name (directory under ROAMER_SECURITY_DIR)
+  std::string identity_ca;   ///< PEM, the CA that signs identity certificates
+  std::string certificate;   ///< PEM, this participant's certificate
+  std::string private_key;   ///< PEM, this participant's private key (unencrypted, mode 0400/0600)
+  std::string identity_crl;  ///< PEM CRL of the identity CA; empty if none
   std::string permissions_ca;  ///< PEM, the CA that signs governance and permissions
   std::string governance;      ///< S/MIME signed governance document
   std::string permissions;     ///< S/MIME signed permissions document of this identity
