@@ -115,14 +115,16 @@ def evaluate(build, ds, run_dir):
         return json.load(f)
 
 
-def drive(name, build, ds, out, domain, rate, security_dir):
+def drive(name, build, ds, out, domain, rate, security_dir, attack, end_s=None):
+    """One replay; with `attack` the attacker, the probes and the capture run alongside."""
     run_dir = os.path.join(out, name)
     shutil.rmtree(run_dir, ignore_errors=True)
     sset = orchestra.ServiceSet(build, SRC, ds, run_dir, domain, rate=rate, record_topics=["roamer/lidar_odometry"],
                                 security_dir=security_dir)
     duration = float(orchestra.manifest_value(ds, "duration_s"))
     res = {"name": name, "domain": domain, "rate_factor": rate}
-    cap = Capture(os.path.join(run_dir, "loopback.pcap"), domain, os.path.join(run_dir, "tcpdump.log"))
+    os.makedirs(run_dir, exist_ok=True)
+    cap = Capture(os.path.join(run_dir, "loopback.pcap"), domain, os.path.join(run_dir, "tcpdump.log")) if attack else None
     plain_env = unauthenticated_env(sset.env)
     attacker = None
     probes_log = os.path.join(run_dir, "probes.log")
@@ -132,16 +134,17 @@ def drive(name, build, ds, out, domain, rate, security_dir):
         args = [os.path.join(build, "tests/security/roamer_security_probe"), "--subscribe-state"]
         if security_dir:
             args.append("--publish-lidar")
-        attacker = orchestra.Proc("attacker", args, plain_env, os.path.join(run_dir, "attacker.log"))
+        if attack:
+            attacker = orchestra.Proc("attacker", args, plain_env, os.path.join(run_dir, "attacker.log"))
         sset.start_all()
-        checked = False
-        t_end = sset.host_time_of(duration) + 2.0
+        checked = not attack
+        t_end = sset.host_time_of(min(duration, end_s or duration)) + 2.0
         while time.time() < t_end:
             time.sleep(0.1)
             dead = sset.check_alive(orchestra.SERVICES)
-            if dead and time.time() < sset.host_time_of(duration) - 1.0:
+            if dead and time.time() < sset.host_time_of(min(duration, end_s or duration)) - 1.0:
                 raise RuntimeError("%s exited during the run:\n%s" % (dead[0], sset.procs[dead[0]].tail()))
-            if not checked and sset.drive_time_now() >= 20.0:
+            if not checked and sset.drive_time_now() >= 12.0:
                 checked = True
                 if security_dir:
                     # (c) valid certificates, no permission to publish LidarOdometry.
@@ -164,7 +167,11 @@ def drive(name, build, ds, out, domain, rate, security_dir):
         if attacker:
             attacker.stop()
         sset.stop_all()
-        cap.stop()
+        if cap:
+            cap.stop()
+    if not attack:
+        res["metrics"] = {k: evaluate(build, ds, run_dir).get(k) for k in METRICS}
+        return res
     res["attacker"] = last_json(os.path.join(run_dir, "attacker.log"))
     with open(cap.path, "rb") as f:
         pcap = f.read()
@@ -175,7 +182,6 @@ def drive(name, build, ds, out, domain, rate, security_dir):
         mcap = f.read()
     res["recording_bytes"] = len(mcap)
     res["recording_intruder_markers"] = mcap.count(INTRUDER_MARKER)
-    res["metrics"] = {k: evaluate(build, ds, run_dir).get(k) for k in METRICS}
     return res
 
 
@@ -185,6 +191,7 @@ def main():
     ap.add_argument("--dataset", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--rate", type=float, default=1.0, help="replay rate (1: real time)")
+    ap.add_argument("--part", choices=["results", "attack"], required=True)
     a = ap.parse_args()
     out = os.path.abspath(a.out)
     build, ds = os.path.abspath(a.build), os.path.abspath(a.dataset)
@@ -197,12 +204,6 @@ def main():
     subprocess.run([os.path.join(SRC, "tools/security/roamer_provision"), "init", pki], check=True,
                    stdout=subprocess.DEVNULL)
     domain = 140 + os.getpid() % 40
-    plain = drive("plain", build, ds, out, domain, a.rate, None)
-    secure = drive("secure", build, ds, out, domain + 41, a.rate, pki)
-    report = {"plain": plain, "secure": secure}
-    with open(os.path.join(out, "security_drive.json"), "w") as f:
-        json.dump(report, f, indent=2)
-
     failures = []
 
     def check(ok, what):
@@ -210,43 +211,60 @@ def main():
         if not ok:
             failures.append(what)
 
-    for k, bound in PLAIN_SANE.items():
-        check(plain["metrics"][k] <= bound, "(a control) plain run %s %.4f <= %.2f (else the host starved it)" %
-              (k, plain["metrics"][k], bound))
-    print("%-22s %10s %10s %10s" % ("metric", "plain", "secure", "bound"))
-    for k in METRICS:
-        p, s = plain["metrics"][k], secure["metrics"][k]
-        print("%-22s %10.4f %10.4f %10.4f" % (k, p, s, SAME_RESULT_BOUND[k]))
-        check(abs(s - p) <= SAME_RESULT_BOUND[k], "(a) %s secure %.4f vs plain %.4f within %.3f" %
-              (k, s, p, SAME_RESULT_BOUND[k]))
-    att = secure["attacker"] or {}
-    check(att.get("lidar_written", 0) > 0, "(b) the unauthenticated probe published %s fake scans" % att.get("lidar_written"))
-    check(att.get("lidar_matched_max", -1) == 0, "(b) its LiDAR writer matched %s readers" % att.get("lidar_matched_max"))
-    check(att.get("state_matched_max", -1) == 0 and att.get("state_received", -1) == 0,
-          "(b) its State reader matched %s writers and received %s samples" %
-          (att.get("state_matched_max"), att.get("state_received")))
-    check(secure["recording_bytes"] > 0 and secure["recording_intruder_markers"] == 0,
-          "(b) fake scans in the secure recording of roamer/lidar_odometry: %d" % secure["recording_intruder_markers"])
-    check(plain.get("unauthenticated_state_received", 0) >= 50,
-          "(b control) without security the same probe received %s State samples" %
-          plain.get("unauthenticated_state_received"))
-    for ident in ("planner", "recorder"):
-        r = secure.get("refused_" + ident, {})
-        check(r.get("exit") == 3 and r.get("refused"), "(c) %s publishing LidarOdometry refused: %s" %
-              (ident, secure.get("refused_" + ident + "_message") or r))
-    check(secure.get("planner_state_received", 0) >= 50,
-          "(c control) the planner identity received %s State samples" % secure.get("planner_state_received"))
-    check(secure["capture_bytes"] > 1000000 and secure["capture_state_markers"] == 0,
-          "(d) plaintext State frame_id in the secure capture (%d bytes): %d" %
-          (secure["capture_bytes"], secure["capture_state_markers"]))
-    check(plain["capture_state_markers"] >= PLAIN_CONTROL_MIN_STATES,
-          "(d control) plaintext State frame_id in the plain capture: %d" % plain["capture_state_markers"])
+    report = {}
+    if a.part == "results":
+        plain = drive("plain", build, ds, out, domain, a.rate, None, attack=False)
+        secure = drive("secure", build, ds, out, domain + 41, a.rate, pki, attack=False)
+        report = {"plain": plain, "secure": secure}
+        for k, bound in PLAIN_SANE.items():
+            check(plain["metrics"][k] <= bound, "(a control) plain run %s %.4f <= %.2f (else the host starved it)" %
+                  (k, plain["metrics"][k], bound))
+        print("%-22s %10s %10s %10s" % ("metric", "plain", "secure", "bound"))
+        for k in METRICS:
+            p, s_ = plain["metrics"][k], secure["metrics"][k]
+            print("%-22s %10.4f %10.4f %10.4f" % (k, p, s_, SAME_RESULT_BOUND[k]))
+            check(abs(s_ - p) <= SAME_RESULT_BOUND[k], "(a) %s secure %.4f vs plain %.4f within %.3f" %
+                  (k, s_, p, SAME_RESULT_BOUND[k]))
+    else:
+        plain = drive("plain_attack", build, ds, out, domain, a.rate, None, attack=True, end_s=20.0)
+        secure = drive("secure_attack", build, ds, out, domain + 41, a.rate, pki, attack=True, end_s=45.0)
+        report = {"plain": plain, "secure": secure}
+        att = secure["attacker"] or {}
+        check(att.get("lidar_written", 0) > 0, "(b) the unauthenticated probe published %s fake scans" %
+              att.get("lidar_written"))
+        check(att.get("lidar_matched_max", -1) == 0, "(b) its LiDAR writer matched %s readers" %
+              att.get("lidar_matched_max"))
+        check(att.get("state_matched_max", -1) == 0 and att.get("state_received", -1) == 0,
+              "(b) its State reader matched %s writers and received %s samples" %
+              (att.get("state_matched_max"), att.get("state_received")))
+        check(secure["recording_bytes"] > 0 and secure["recording_intruder_markers"] == 0,
+              "(b) fake scans in the secure recording of roamer/lidar_odometry: %d" %
+              secure["recording_intruder_markers"])
+        ctl = plain["attacker"] or {}
+        check(plain.get("unauthenticated_state_received", 0) >= 50 and ctl.get("state_received", 0) > 0,
+              "(b control) without security the same probes received %s and %s State samples" %
+              (plain.get("unauthenticated_state_received"), ctl.get("state_received")))
+        for ident in ("planner", "recorder"):
+            r = secure.get("refused_" + ident, {})
+            check(r.get("exit") == 3 and r.get("refused"), "(c) %s publishing LidarOdometry refused: %s" %
+                  (ident, secure.get("refused_" + ident + "_message") or r))
+        check(secure.get("planner_state_received", 0) >= 50,
+              "(c control) the planner identity received %s State samples" % secure.get("planner_state_received"))
+        check(secure["capture_bytes"] > 1000000 and secure["capture_state_markers"] == 0,
+              "(d) plaintext State frame_id in the secure capture (%d bytes): %d" %
+              (secure["capture_bytes"], secure["capture_state_markers"]))
+        check(plain["capture_state_markers"] >= PLAIN_CONTROL_MIN_STATES,
+              "(d control) plaintext State frame_id in the plain capture: %d" % plain["capture_state_markers"])
+    with open(os.path.join(out, "security_%s.json" % a.part), "w") as f:
+        json.dump(report, f, indent=2)
     if failures:
         print("%d check(s) failed; runs kept in %s" % (len(failures), out))
         return 1
     for r in (plain, secure):
-        os.remove(os.path.join(out, r["name"], "loopback.pcap"))
-    print("all checks passed (report %s)" % os.path.join(out, "security_drive.json"))
+        pcap = os.path.join(out, r["name"], "loopback.pcap")
+        if os.path.exists(pcap):
+            os.remove(pcap)
+    print("all checks passed (report %s)" % os.path.join(out, "security_%s.json" % a.part))
     return 0
 
 
