@@ -1,9 +1,11 @@
 #!/usr/bin/python3
-"""DDS-Security on the whole drive (README "Security"): the five services, the state logger and the
-recorder as processes on a private domain, the default drive replayed through them twice, once
-under the plain profile and once under the secure one with freshly provisioned identities.
+"""DDS-Security with the real services (README "Security"): the five services, the state logger and
+the recorder as processes on a private domain, the default drive replayed through them under the
+plain profile and under the secure one with freshly provisioned identities.
 
+  --part results: the whole drive, plain then secure, nothing else running:
   (a) the secure run gives the same results as the plain one (APE, RPE 10 m, velocity errors);
+  --part attack: 45 s secure, 20 s plain (the controls):
   (b) a participant without a certificate, publishing fake LiDAR odometry and subscribing to the
       State through the whole secure run, matches no reader and no writer, receives nothing, and
       its marker never reaches a recording made with a valid identity;
@@ -14,7 +16,7 @@ under the plain profile and once under the secure one with freshly provisioned i
       thousands of times in the plain run's capture (the control that the search can find it).
 Processes are always cleaned up (orchestra.py); the capture is removed when the test passes.
 
-  test_security_drive.py --build BUILD --dataset DIR --out DIR [--rate R]   (R default 1, real time)
+  test_security_drive.py --part results|attack --build BUILD --dataset DIR --out DIR [--rate R]
 """
 import argparse
 import json
@@ -35,9 +37,10 @@ STATE_MARKER = b"\x06\x00\x00\x00world\x00"
 INTRUDER_MARKER = b"intruder-9f3c"  # frame_id of the probe's fake scans (security_probe.cpp)
 METRICS = ["rpe10_full_rmse", "ape_trans_rmse_m", "vel_fwd_rmse_mps", "vel_lat_rmse_mps", "vel_vert_rmse_mps"]
 # (a): largest |secure - plain| accepted per metric. Two DDS runs of the same drive differ by the
-# scheduling of the processes (which IMU samples a solve sees); the attack this guards against moved
-# the lateral velocity error by 0.38 m/s and RPE10 by 0.37.
-SAME_RESULT_BOUND = {"rpe10_full_rmse": 0.03, "ape_trans_rmse_m": 0.3, "vel_fwd_rmse_mps": 0.01,
+# scheduling of the processes (which IMU samples a solve sees): five plain runs here gave RPE10
+# 0.085-0.094, APE 0.75-0.87 m, forward velocity 0.067-0.083 m/s, lateral 0.026-0.032, vertical
+# 0.041-0.043. The attack this guards against moved lateral velocity by 0.38 m/s and RPE10 by 0.37.
+SAME_RESULT_BOUND = {"rpe10_full_rmse": 0.03, "ape_trans_rmse_m": 0.3, "vel_fwd_rmse_mps": 0.02,
                      "vel_lat_rmse_mps": 0.01, "vel_vert_rmse_mps": 0.02}
 PLAIN_CONTROL_MIN_STATES = 1000
 # The plain run's own figures on this drive are RPE10 0.093, lateral velocity 0.026 m/s; far above
