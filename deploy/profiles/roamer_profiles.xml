@@ -181,11 +181,11 @@
          match (a best-effort "sensor data" subscriber matches the reliable writer too). -->
     <data_writer profile_name="ros2_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
-      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
     </data_writer>
     <data_reader profile_name="ros2_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
-      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
     </data_reader>
   </profiles>
 </dds>
