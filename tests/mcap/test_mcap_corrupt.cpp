@@ -135,8 +135,9 @@ TEST(McapCorrupt, SpecificErrorsNameTheProblem) {
   }
 }
 
-TEST(McapCorrupt, CompressedChunksAreUnsupportedNotMisread) {
-  // Hand-made file: magic, Header, a Chunk claiming zstd, DataEnd, Footer, magic (CRCs 0).
+TEST(McapCorrupt, CorruptZstdChunkIsAnErrorNotMisread) {
+  // Hand-made file: magic, Header, a Chunk claiming zstd over 3 bytes that are no zstd frame,
+  // DataEnd, Footer, magic (CRCs 0).
   std::vector<uint8_t> b(kMagic, kMagic + 8);
   auto u = [&](uint64_t v, int n) {
     for (int i = 0; i < n; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "bytes.h"
+#include "roamer/compression/compression.h"
 #include "roamer/mcap/crc32.h"
 #include "roamer/mcap/format.h"
 
@@ -218,16 +219,28 @@ bool ReaderImpl::ParseChunk(const Record& r) {
   if (!b.U32(&crc)) return FieldError(r, "uncompressed_crc");
   if (!b.Str(&compression)) return FieldError(r, "compression");
   if (!b.U64(&records_size) || records_size > b.remaining()) return FieldError(r, "records");
-  if (!compression.empty())
-    return Corrupt("Chunk at " + At(r.pos) + " is compressed with '" + compression +
-                   "': this reader handles uncompressed chunks only (re-write the file with "
-                   "`mcap convert --compression none`)");
-  if (records_size != uncompressed_size)
+  const uint8_t* records = b.here();
+  const uint64_t records_pos = static_cast<uint64_t>(records - data_);
+  if (!compression.empty()) {
+    // Records of a compressed chunk live in a buffer of their own; positions inside it are
+    // reported as records_pos + offset in the uncompressed records (not file offsets).
+    compression::Codec codec;
+    if (compression == "zstd") codec = compression::Codec::kZstd;
+    else if (compression == "lz4") codec = compression::Codec::kLz4;
+    else
+      return Corrupt("Chunk at " + At(r.pos) + " uses compression '" + compression +
+                     "', which this reader does not know (MCAP registers \"\", \"zstd\", \"lz4\")");
+    auto buf = std::make_shared<std::vector<uint8_t>>();
+    if (Status s = compression::Decompress(codec, records, records_size, uncompressed_size, buf.get()); !s)
+      return Corrupt("Chunk at " + At(r.pos) + " (" + compression + "): " + s.reason);
+    out_->decompressed_.push_back(buf);
+    records = buf->data();
+    records_size = buf->size();
+  } else if (records_size != uncompressed_size) {
     return Corrupt("Chunk at " + At(r.pos) + ": uncompressed_size " +
                    std::to_string(uncompressed_size) + " differs from the records length " +
                    std::to_string(records_size));
-  const uint8_t* records = b.here();
-  const uint64_t records_pos = static_cast<uint64_t>(records - data_);
+  }
   if (options_.check_crcs && crc != 0) {
     const uint32_t actual = ComputeCrc32(records, records_size);
     if (actual != crc)

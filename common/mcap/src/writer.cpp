@@ -1,5 +1,7 @@
 #include "roamer/mcap/writer.h"
 
+#include "roamer/compression/compression.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -58,6 +60,8 @@ Status VectorSink::Write(const uint8_t* data, size_t size) {
 
 Status WriterOptions::Validate() const {
   if (chunk_size_bytes == 0) return Status::Error("chunk_size_bytes must be > 0");
+  if (!compression.empty() && compression != "zstd" && compression != "lz4")
+    return Status::Error("compression '" + compression + "': use \"\", \"zstd\" or \"lz4\"");
   return Status::Ok();
 }
 
@@ -202,9 +206,21 @@ Status McapWriter::CloseChunk() {
   b.U64(index.message_end_time);
   b.U64(chunk_records_.size());  // uncompressed_size
   b.U32(ComputeCrc32(chunk_records_.data(), chunk_records_.size()));
-  b.Str("");  // compression: none
-  b.U64(chunk_records_.size());
-  b.Raw(chunk_records_.data(), chunk_records_.size());
+  b.Str(options_.compression);
+  if (options_.compression.empty()) {
+    b.U64(chunk_records_.size());
+    b.Raw(chunk_records_.data(), chunk_records_.size());
+    index.compressed_size = chunk_records_.size();
+  } else {
+    std::vector<uint8_t> packed;
+    const compression::Codec codec =
+        options_.compression == "zstd" ? compression::Codec::kZstd : compression::Codec::kLz4;
+    if (Status s = compression::Compress(codec, chunk_records_.data(), chunk_records_.size(), &packed); !s)
+      return Status::Error("chunk compression: " + s.reason);
+    b.U64(packed.size());
+    b.Raw(packed.data(), packed.size());
+    index.compressed_size = packed.size();
+  }
   b.EndRecord(at);
   index.chunk_length = bytes.size();
 
@@ -290,7 +306,7 @@ Status McapWriter::Close() {
       b.U16U64Map(c.message_index_offsets);
       b.U64(c.message_index_length);
       b.Str("");
-      b.U64(c.records_size);  // compressed_size
+      b.U64(c.compressed_size);
       b.U64(c.records_size);  // uncompressed_size
       b.EndRecord(ci);
     }

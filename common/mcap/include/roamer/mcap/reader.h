@@ -4,7 +4,8 @@
 // the data-section and summary CRCs, that every message refers to a known channel, that the
 // summary's Statistics and ChunkIndex records agree with what the data section holds. Any
 // violation is an error naming the byte offset and what was expected; nothing is read out of
-// bounds. Compressed chunks (lz4, zstd) are reported as unsupported: our writer never makes them.
+// bounds. Chunks may be uncompressed, zstd or lz4 (frame format); any other compression is an
+// error naming the chunk. Messages of compressed chunks point into a decompressed copy.
 //
 // With ReaderOptions::recover_truncated a file that simply stops (a recorder that was killed)
 // yields the messages of its complete records, and truncated() says so.
@@ -94,6 +95,7 @@ class McapReader {
   std::map<uint16_t, SchemaInfo> schemas_;
   std::map<uint16_t, ChannelInfo> channels_;
   std::vector<MessageView> messages_;
+  std::vector<std::shared_ptr<const std::vector<uint8_t>>> decompressed_;
   bool has_summary_ = false;
   uint64_t chunk_count_ = 0;
   bool truncated_ = false;

@@ -1,5 +1,5 @@
 #pragma once
-// MCAP writer (https://mcap.dev/spec, version 0), uncompressed chunks, fully indexed:
+// MCAP writer (https://mcap.dev/spec, version 0), chunks uncompressed or zstd/lz4, fully indexed:
 //   Magic Header [Chunk MessageIndex*]* DataEnd
 //   Summary{Schema* Channel* Statistics ChunkIndex*} SummaryOffset* Footer Magic
 // Schema and Channel records are written into the chunk open when they are added, and copied into
@@ -65,6 +65,8 @@ struct WriterOptions {
   std::string library = "roamer_mcap 0.1";
   /// A chunk is closed once its records reach this size [bytes].
   uint64_t chunk_size_bytes = 1024 * 1024;
+  /// Chunk compression: "" (none), "zstd" or "lz4" (LZ4 frame), the names the spec registers.
+  std::string compression;
   Status Validate() const;
 };
 
@@ -132,6 +134,7 @@ class McapWriter {
     std::map<uint16_t, uint64_t> message_index_offsets;
     uint64_t message_index_length = 0;
     uint64_t records_size = 0;
+    uint64_t compressed_size = 0;
   };
 
   McapWriter(std::unique_ptr<ByteSink> sink, WriterOptions options)
