@@ -30,6 +30,20 @@ radar:
     min_votes: 6                  # supporters the mode needs (of 12 pixels)
     min_pixels: 6                 # voting pixels the beam needs
     consensus_tie: abstain        # tie between candidates with different supporters
+  pointcloud:               # optional: Doppler point-cloud radars (roamer/radar/pointcloud_ego_velocity.h)
+    min_range_m: 1.0              # nearer detections are dropped [m]
+    max_range_m: 100.0            # [m]
+    min_snr_db: -1.0e9            # weaker detections are dropped [dB]
+    max_abs_radial_speed_mps: 40.0  # implausible range rates are dropped [m/s]
+    ransac_iterations: 100        # 3-point minimal sets per scan
+    inlier_threshold_mps: 0.15    # |v_d + u^T v_R| of an inlier [m/s]
+    min_inliers: 8                # fewer: no consensus, scan not used
+    min_azimuth_spread_deg: 10.0  # inliers spanning less azimuth: degenerate
+    min_elevation_spread_deg: 2.0 # detections spanning less elevation: 2-D solve, v_z unobserved
+    min_information_ratio: 1.0e-4 # lambda_min / lambda_max of H^T H below this: degenerate
+    sigma_floor_mps: 0.02         # lower bound of the residual sigma in the covariance [m/s]
+    max_radial_per_scan: 8        # inliers handed to the smoother's radial-speed factor (0 = all)
+    seed: 1                       # RANSAC sampler seed (runs are reproducible)
 
 source:
   kind: simulation          # simulation | beam_file | tcp

@@ -12,9 +12,14 @@
 #include "roamer/config/lidar_yaml.h"
 #include "roamer/config/radar_yaml.h"
 #include "roamer/config/vehicle_yaml.h"
+#include "roamer/config/scenario_yaml.h"
+#include "roamer/core/time.h"
 #include "roamer/dataset/dataset.h"
+#include "roamer/dataset/radar_points.h"
 #include "roamer/formats/tum.h"
 #include "roamer/radar/beam_processor.h"
+#include "roamer/sim/drive.h"
+#include "roamer/sim/pointcloud_radar.h"
 
 namespace roamer::offline {
 
@@ -84,39 +89,97 @@ std::vector<RadarVelocityMeasurement> ComputeRadar(const std::string& dataset_di
   return out;
 }
 
+std::vector<ImuSample> DatasetImu(const dataset::Dataset& ds, const std::string& imu_config, size_t* parse_errors) {
+  std::vector<ImuSample> out;
+  if (ds.HasFile("imu_samples.log")) {
+    for (const auto& e : ReadInputLog(ds.paths().imu_samples)) {
+      const auto* s = std::get_if<ImuSample>(&e);
+      if (s == nullptr) throw std::runtime_error(ds.paths().imu_samples + ": holds a non-IMU event");
+      out.push_back(*s);
+    }
+    if (out.empty()) throw std::runtime_error(ds.paths().imu_samples + ": no IMU sample");
+    return out;
+  }
+  // candump log → Xsens pipeline (the IMU/CAN reader's decoder and clock mapper).
+  const config::ImuCanReaderParams ip = config::LoadImuCanReaderFile(imu_config);
+  can::XsensImuPipeline pipe(ip.xsens, ip.clock);
+  std::ifstream in(ds.paths().imu_candump);
+  if (!in) throw std::runtime_error(ds.paths().imu_candump + ": cannot open");
+  std::string line;
+  std::vector<can::ImuOutput> outs;
+  while (std::getline(in, line)) {
+    can::TimedFrame f;
+    if (!can::ParseCandumpLine(line, &f)) {
+      ++*parse_errors;
+      continue;
+    }
+    outs.clear();
+    pipe.Push(f, &outs);
+    for (const auto& s : outs) out.push_back(s.imu);
+  }
+  pipe.Flush();
+  if (out.empty())
+    throw std::runtime_error("no IMU sample decoded from " + ds.paths().imu_candump + " (clock: " + pipe.clock_reason() + ")");
+  return out;
+}
+
+std::vector<RadarPointCloud> DatasetPointClouds(const dataset::Dataset& ds) {
+  if (ds.HasFile("radar_points.csv")) {
+    auto r = dataset::ReadRadarPointsFile(ds.paths().radar_points);
+    if (!r) throw std::runtime_error(r.reason);
+    return std::move(*r);
+  }
+  if (ds.imported()) throw std::runtime_error(ds.paths().dir + ": imported dataset without radar_points.csv");
+  const sim::ScenarioParams scenario = config::LoadScenarioFile(ds.scenario_path());
+  const VehicleParams vehicle = config::LoadVehicleFile(ds.vehicle_path());
+  auto drive = sim::Drive::Build(scenario, vehicle, ds.seed());
+  if (!drive) throw std::runtime_error(ds.paths().dir + ": drive: " + drive.reason);
+  auto scene = sim::RadarScene::Read(ds.paths().radar_scene_bin);
+  if (!scene) throw std::runtime_error(scene.reason);
+  const sim::PointCloudRadarParams rp;
+  const sim::PointCloudRadarModel model(rp, vehicle.T_imu_radar, drive->terrain(), *scene, ds.seed());
+  std::vector<RadarPointCloud> out;
+  const uint64_t n = model.ScanCount(drive->duration_s());
+  out.reserve(n);
+  for (uint64_t i = 0; i < n; ++i) {
+    const double t = model.ScanTime(i);
+    out.push_back(model.Render(drive->truth().At(t), i, drive->t0_ns() + SecondsToNs(t)).cloud);
+  }
+  return out;
+}
+
+std::vector<RadarVelocityMeasurement> PointCloudRadar(const std::vector<RadarPointCloud>& scans,
+                                                      const radar::PointCloudEgoVelocityParams& p, InputReport* report) {
+  const radar::PointCloudEgoVelocity front(p);
+  std::vector<RadarVelocityMeasurement> out;
+  for (const RadarPointCloud& c : scans) {
+    const radar::EgoVelocityEstimate e = front.Process(c);
+    ++report->radar_beams;
+    report->radar_points_dropped += e.dropped_non_finite + e.dropped_gate;
+    if (e.status == radar::EgoVelocityStatus::kDegenerate) ++report->radar_scans_degenerate;
+    if (e.status == radar::EgoVelocityStatus::kNoConsensus || e.status == radar::EgoVelocityStatus::kTooFewPoints)
+      ++report->radar_scans_no_consensus;
+    if (e.status != radar::EgoVelocityStatus::kOk) continue;
+    for (const RadarVelocityMeasurement& r : e.radial) out.push_back(r);
+  }
+  report->radar_valid = out.size();
+  return out;
+}
+
 std::vector<formats::InputEvent> BuildInputs(const InputOptions& o, InputReport* report) {
   auto ds = dataset::OpenDataset(o.dataset_dir);
   if (!ds) throw std::runtime_error(ds.reason);
   const VehicleParams vehicle = config::LoadVehicleFile(ds->vehicle_path());
   std::vector<Timed> events;
 
-  // IMU: candump log → Xsens pipeline (the IMU/CAN reader's decoder and clock mapper).
-  {
-    const config::ImuCanReaderParams ip = config::LoadImuCanReaderFile(o.imu_config);
-    can::XsensImuPipeline pipe(ip.xsens, ip.clock);
-    std::ifstream in(ds->paths().imu_candump);
-    if (!in) throw std::runtime_error(ds->paths().imu_candump + ": cannot open");
-    std::string line;
-    std::vector<can::ImuOutput> outs;
-    while (std::getline(in, line)) {
-      can::TimedFrame f;
-      if (!can::ParseCandumpLine(line, &f)) {
-        ++report->imu_parse_errors;
-        continue;
-      }
-      outs.clear();
-      pipe.Push(f, &outs);
-      for (const auto& s : outs) events.push_back({s.imu.stamp_ns + kImuArrivalNs, 0, events.size(), s.imu});
-    }
-    pipe.Flush();
-    report->imu_samples = pipe.counters().published;
-    if (report->imu_samples == 0)
-      throw std::runtime_error("no IMU sample decoded from " + ds->paths().imu_candump + " (clock: " +
-                               pipe.clock_reason() + ")");
-  }
+  // IMU: imu_samples.log, or the candump log through the IMU/CAN reader's Xsens pipeline.
+  for (const ImuSample& s : DatasetImu(*ds, o.imu_config, &report->imu_parse_errors))
+    events.push_back({s.stamp_ns + kImuArrivalNs, 0, events.size(), s});
+  report->imu_samples = events.size();
 
-  // LiDAR: TUM poses → the bridge's chain (extrinsics, covariance, withholding).
-  {
+  // LiDAR: TUM poses → the bridge's chain (extrinsics, covariance, withholding). An imported
+  // recording may have none.
+  if (!ds->imported() || ds->HasFile("lidar_odometry.tum")) {
     config::LidarBridgeParams lp = config::LoadLidarBridgeFile(o.lidar_config);
     lp.chain.T_imu_lidar = vehicle.T_imu_lidar;
     lp.chain.withhold_enabled = o.lidar_dropout;
@@ -145,13 +208,31 @@ std::vector<formats::InputEvent> BuildInputs(const InputOptions& o, InputReport*
     report->lidar_rejected += rep.errors.size();
   }
 
-  // Radar: precomputed log or synthesis + processing (the radar driver's code).
+  // Radar: precomputed log, point clouds through the point-cloud front-end, or beam synthesis +
+  // processing (the radar driver's code).
   {
-    const std::vector<RadarVelocityMeasurement> radar =
-        o.radar_log.empty() ? ComputeRadar(o.dataset_dir, o.radar_config, o.radar_threads) : ReadRadarLog(o.radar_log);
+    std::string source = o.radar_source;
+    if (source == "auto") source = ds->imported() ? "pointcloud" : "beams";
+    if (source != "beams" && source != "pointcloud")
+      throw std::runtime_error("radar source '" + o.radar_source + "': use auto, beams or pointcloud");
+    if (ds->imported() && source == "beams") throw std::runtime_error("an imported dataset has no EchoDrive beams");
+    report->radar_source = source;
+    std::vector<RadarVelocityMeasurement> radar;
+    if (!o.radar_log.empty()) {
+      radar = ReadRadarLog(o.radar_log);
+    } else if (source == "pointcloud") {
+      if (!ds->imported() || ds->HasFile("radar_points.csv"))
+        radar = PointCloudRadar(DatasetPointClouds(*ds), config::LoadPointCloudFrontEndFromDriverFile(o.radar_config),
+                                report);
+    } else {
+      radar = ComputeRadar(o.dataset_dir, o.radar_config, o.radar_threads);
+    }
+    const bool counted = source == "pointcloud" && o.radar_log.empty();
     for (const auto& r : radar) {
-      ++report->radar_beams;
-      report->radar_valid += r.valid;
+      if (!counted) {
+        ++report->radar_beams;
+        report->radar_valid += r.valid;
+      }
       events.push_back({r.stamp_ns + kRadarArrivalNs, 1, events.size(), r});
     }
   }

@@ -5,6 +5,12 @@
 //                  [--dropout START END] [--radar-log FILE] [--config-dir config]
 //                  [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]
 //                  [--restart-at T_S [--restart-gap G_S] [--restart-no-prior]]
+//                  [--radar-source auto|beams|pointcloud]
+//
+// --radar-source pointcloud runs the Doppler point-cloud front-end (RANSAC ego-velocity, its
+// inliers' radial speeds into the radial-speed factor) on radar_points.csv of an imported dataset
+// (roamer_import), or on scans rendered from a simulated dataset's scene; auto picks pointcloud
+// for imported datasets and the EchoDrive beams otherwise.
 //
 // Writes DIR/trajectory.tum (T_world_imu at IMU rate), DIR/smoothed.tum (the newest node after
 // each solve), DIR/velocity.csv (world and body
@@ -49,6 +55,7 @@ namespace {
                "                      [--dropout START_S END_S] [--radar-log FILE] [--config-dir DIR]\n"
                "                      [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]\n"
                "                      [--radar-threads N] [--restart-at T_S [--restart-gap G_S] [--restart-no-prior]]\n"
+               "                      [--radar-source auto|beams|pointcloud]\n"
                "                      [--quiet]\n");
   std::exit(code);
 }
@@ -85,6 +92,7 @@ int main(int argc, char** argv) {
       in.dropout_end_s = std::atof(v().c_str());
     } else if (k == "--radar-log") in.radar_log = v();
     else if (k == "--radar-threads") in.radar_threads = std::atoi(v().c_str());
+    else if (k == "--radar-source") in.radar_source = v();
     else if (k == "--config-dir") config_dir = v();
     else if (k == "--record-inputs") record = v();
     else if (k == "--replay-inputs") replay = v();
@@ -128,9 +136,12 @@ int main(int argc, char** argv) {
     std::vector<formats::InputEvent> events = replay.empty() ? offline::BuildInputs(in, &rep) : offline::ReadInputLog(replay);
     const double inputs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_inputs).count();
     if (!quiet)
-      std::fprintf(stderr, "roamer_offline: %zu events (imu %zu, lidar factors %zu of %zu poses, withheld %zu, radar %zu beams, %zu valid) in %.1f s\n",
+      std::fprintf(stderr, "roamer_offline: %zu events (imu %zu, lidar factors %zu of %zu poses, withheld %zu, radar %zu %s, %zu valid) in %.1f s\n",
                    events.size(), rep.imu_samples, rep.lidar_factors, rep.lidar_poses, rep.lidar_withheld,
-                   rep.radar_beams, rep.radar_valid, inputs_s);
+                   rep.radar_beams, rep.radar_source == "pointcloud" ? "scans" : "beams", rep.radar_valid, inputs_s);
+    if (!quiet && rep.radar_source == "pointcloud")
+      std::fprintf(stderr, "roamer_offline: point-cloud radar: %zu scans degenerate, %zu without consensus, %zu points dropped\n",
+                   rep.radar_scans_degenerate, rep.radar_scans_no_consensus, rep.radar_points_dropped);
 
     estimation::EstimateWriter writer;
     if (auto s = writer.Open(out_dir + "/trajectory.tum", out_dir + "/velocity.csv"); !s) throw std::runtime_error(s.reason);

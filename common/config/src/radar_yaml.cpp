@@ -93,9 +93,37 @@ radar::RadarSourceParams LoadRadarSource(const ParamReader& s, const std::string
   return p;
 }
 
+radar::PointCloudEgoVelocityParams LoadPointCloudFrontEnd(const ParamReader& r) {
+  radar::PointCloudEgoVelocityParams p;
+  r.GetOr("min_range_m", &p.min_range_m);
+  r.GetOr("max_range_m", &p.max_range_m);
+  r.GetOr("min_snr_db", &p.min_snr_db);
+  r.GetOr("max_abs_radial_speed_mps", &p.max_abs_radial_speed_mps);
+  r.GetOr("ransac_iterations", &p.ransac_iterations);
+  r.GetOr("inlier_threshold_mps", &p.inlier_threshold_mps);
+  r.GetOr("min_inliers", &p.min_inliers);
+  r.GetOr("min_azimuth_spread_deg", &p.min_azimuth_spread_deg);
+  r.GetOr("min_elevation_spread_deg", &p.min_elevation_spread_deg);
+  r.GetOr("min_information_ratio", &p.min_information_ratio);
+  r.GetOr("sigma_floor_mps", &p.sigma_floor_mps);
+  r.GetOr("max_radial_per_scan", &p.max_radial_per_scan);
+  int64_t seed = static_cast<int64_t>(p.seed);
+  r.GetOr("seed", &seed);
+  p.seed = static_cast<uint64_t>(seed);
+  if (auto s = p.Validate(); !s) r.Fail("", s.reason);
+  return p;
+}
+
+radar::PointCloudEgoVelocityParams LoadPointCloudFrontEndFromDriverFile(const std::string& path) {
+  const ParamReader radar = ParamReader::FromFile(path).Child("radar");
+  if (!radar.Has("pointcloud")) return {};
+  return LoadPointCloudFrontEnd(radar.Child("pointcloud"));
+}
+
 RadarDriverParams LoadRadarDriver(const ParamReader& r, const std::string& base_dir) {
   RadarDriverParams p;
   p.processing = LoadRadarProcessor(r.Child("radar"));
+  if (r.Child("radar").Has("pointcloud")) p.pointcloud = LoadPointCloudFrontEnd(r.Child("radar").Child("pointcloud"));
   p.source = LoadRadarSource(r.Child("source"), base_dir);
   return p;
 }

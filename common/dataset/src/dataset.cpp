@@ -21,10 +21,14 @@ DatasetPaths DatasetPaths::In(const std::string& dir) {
   p.vehicle_yaml = d + "vehicle.yaml";
   p.radar_yaml = d + "radar.yaml";
   p.radar_scene_bin = d + "radar_scene.bin";
+  p.imu_samples = d + "imu_samples.log";
+  p.radar_points = d + "radar_points.csv";
+  p.import_map = d + "import_map.yaml";
   return p;
 }
 
-std::vector<std::string> RequiredDatasetFiles() {
+std::vector<std::string> RequiredDatasetFiles(const std::string& origin) {
+  if (origin == kOriginImport) return {"imu_samples.log", "vehicle.yaml", "import_map.yaml"};
   return {"imu.candump", "lidar_odometry.tum", "truth.tum", "truth_velocity.csv",
           "scenario.yaml", "vehicle.yaml", "radar.yaml"};
 }
@@ -37,7 +41,9 @@ Status VerifyDatasetFiles(const std::string& dir, const DatasetManifest& m) {
       return Status::Error("manifest: invalid file name '" + f.name + "'");
     if (!listed.insert(f.name).second) return Status::Error("manifest: file '" + f.name + "' listed twice");
   }
-  for (const std::string& req : RequiredDatasetFiles())
+  if (m.origin != kOriginSimulation && m.origin != kOriginImport)
+    return Status::Error("manifest: origin '" + m.origin + "' is neither simulation nor import");
+  for (const std::string& req : RequiredDatasetFiles(m.origin))
     if (!listed.count(req)) return Status::Error("manifest: required file '" + req + "' is not listed");
   for (const ManifestFile& f : m.files) {
     const Result<FileDigest> dg = DigestFile(d + f.name);
@@ -50,6 +56,12 @@ Status VerifyDatasetFiles(const std::string& dir, const DatasetManifest& m) {
                            FormatHex64(f.fnv1a64) + " (file corrupted or edited)");
   }
   return Status::Ok();
+}
+
+bool Dataset::HasFile(const std::string& name) const {
+  for (const ManifestFile& f : manifest_.files)
+    if (f.name == name) return true;
+  return false;
 }
 
 Result<Dataset> OpenDataset(const std::string& dir) {

@@ -55,6 +55,7 @@ std::string FormatManifest(const DatasetManifest& m) {
     << "# Checksums: FNV-1a 64 over every byte of the file (offset 0xcbf29ce484222325, prime 0x100000001b3).\n";
   o << "format: " << kDatasetFormatName << "\n";
   o << "format_version: " << m.format_version << "\n";
+  if (m.origin != kOriginSimulation) o << "origin: " << m.origin << "\n";
   o << "generator: " << Quote(m.generator) << "\n";
   o << "scenario: " << Quote(m.scenario_name) << "\n";
   o << "scenario_file: scenario.yaml\n";
@@ -82,6 +83,10 @@ std::string FormatManifest(const DatasetManifest& m) {
   o << "]\n";
   o << "stats:\n";
   for (const auto& [k, v] : m.stats) o << "  " << k << ": " << Num(v) << "\n";
+  if (!m.import_info.empty()) {
+    o << "import:\n";
+    for (const auto& [k, v] : m.import_info) o << "  " << k << ": " << Quote(v) << "\n";
+  }
   o << "files:\n";
   for (const ManifestFile& f : m.files)
     o << "  - {name: " << f.name << ", size_bytes: " << f.size_bytes << ", fnv1a64: \"" << FormatHex64(f.fnv1a64)
@@ -105,6 +110,11 @@ Result<DatasetManifest> ParseManifest(const std::string& text, const std::string
     if (m.format_version != kDatasetFormatVersion)
       throw ParseError{"format_version " + std::to_string(m.format_version) + " not supported (reader is " +
                        std::to_string(kDatasetFormatVersion) + ")"};
+    if (root["origin"]) m.origin = As<std::string>(root, "origin", "");
+    if (const YAML::Node imp = root["import"]; imp) {
+      if (!imp.IsMap()) throw ParseError{"'import' is not a map"};
+      for (const auto& kv : imp) m.import_info.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
+    }
     m.generator = As<std::string>(root, "generator", "");
     m.scenario_name = As<std::string>(root, "scenario", "");
     m.seed = As<uint64_t>(root, "seed", "");

@@ -27,12 +27,21 @@ struct DatasetPaths {
   std::string vehicle_yaml;        ///< vehicle.yaml (verbatim copy of the vehicle file)
   std::string radar_yaml;          ///< radar.yaml (radar scene seed, parameters, scene file)
   std::string radar_scene_bin;     ///< radar_scene.bin (RadarScene::Write format), if present
+  // Imported recordings (origin "import", tools/import):
+  std::string imu_samples;         ///< imu_samples.log (estimator input log I lines, SI, IMU frame)
+  std::string radar_points;        ///< radar_points.csv (point-cloud radar scans, radar_points.h)
+  std::string import_map;          ///< import_map.yaml (verbatim copy of the mapping file)
   /// The standard names under `dir`.
   static DatasetPaths In(const std::string& dir);
 };
 
-/// The names of the files a dataset must list (relative to its folder).
-std::vector<std::string> RequiredDatasetFiles();
+/// Where a dataset came from: "simulation" (roamer_sim) or "import" (roamer_import).
+constexpr const char* kOriginSimulation = "simulation";
+constexpr const char* kOriginImport = "import";
+
+/// The names of the files a dataset of this origin must list (relative to its folder). An
+/// imported recording needs only the IMU and the vehicle; LiDAR, radar and truth are optional.
+std::vector<std::string> RequiredDatasetFiles(const std::string& origin = kOriginSimulation);
 
 struct ManifestFile {
   std::string name;         ///< relative to the dataset folder
@@ -42,6 +51,9 @@ struct ManifestFile {
 
 struct DatasetManifest {
   int format_version = kDatasetFormatVersion;
+  std::string origin = kOriginSimulation;  ///< "simulation" | "import" (absent = simulation)
+  /// Import facts in file order (source file, its size and checksum, format, topics, …).
+  std::vector<std::pair<std::string, std::string>> import_info;
   std::string generator;            ///< e.g. "roamer_sim 0.1.0"
   std::string scenario_name;
   uint64_t seed = 0;
@@ -81,6 +93,9 @@ class Dataset {
   const std::string& scenario_path() const { return paths_.scenario_yaml; }
   /// Path of the vehicle copy (load with roamer::config::LoadVehicleFile).
   const std::string& vehicle_path() const { return paths_.vehicle_yaml; }
+  bool imported() const { return manifest_.origin == kOriginImport; }
+  /// True when the manifest lists `name` (a file of the folder).
+  bool HasFile(const std::string& name) const;
 
  private:
   friend Result<Dataset> OpenDataset(const std::string& dir);
