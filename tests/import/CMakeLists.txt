@@ -1,0 +1,16 @@
+# Bag import: bad input against the importer library, and the full round trip (simulated drive →
+# ROS 1 bag / ROS 2 MCAP → roamer_import → roamer_offline RI and LRI) against the native dataset.
+roamer_test(test_import SOURCES test_import.cpp LIBS roamer_importer roamer_bag LABELS unit)
+add_test(NAME bag_roundtrip_equality
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bag_roundtrip.py ${CMAKE_CURRENT_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/roundtrip_work)
+set_tests_properties(bag_roundtrip_equality PROPERTIES LABELS accuracy TIMEOUT 600)
+# The script finds the tools in one folder.
+add_custom_target(bag_roundtrip_tools ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/bin
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:roamer_sim_tool> ${CMAKE_CURRENT_BINARY_DIR}/bin/roamer_sim
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:roamer_bag_export> ${CMAKE_CURRENT_BINARY_DIR}/bin/roamer_bag_export
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:roamer_import> ${CMAKE_CURRENT_BINARY_DIR}/bin/roamer_import
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:roamer_offline> ${CMAKE_CURRENT_BINARY_DIR}/bin/roamer_offline
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:roamer_eval_tool> ${CMAKE_CURRENT_BINARY_DIR}/bin/roamer_eval
+  DEPENDS roamer_sim_tool roamer_bag_export roamer_import roamer_offline roamer_eval_tool)
