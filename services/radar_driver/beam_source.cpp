@@ -17,9 +17,11 @@
 #include "roamer/config/scenario_yaml.h"
 #include "roamer/config/vehicle_yaml.h"
 #include "roamer/dataset/dataset.h"
+#include "roamer/dataset/radar_points.h"
 #include "roamer/dataset/writer.h"
 #include "roamer/formats/beam_file.h"
 #include "roamer/sim/drive.h"
+#include "roamer/sim/pointcloud_radar.h"
 #include "roamer/sim/radar_beam_synthesizer.h"
 #include "roamer/sim/radar_scene.h"
 
@@ -213,6 +215,72 @@ std::string SimBeamSource::Describe() const {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Point clouds
+
+Result<std::vector<RadarPointCloud>> LoadDatasetPointClouds(const std::string& dir) {
+  using R = Result<std::vector<RadarPointCloud>>;
+  auto ds = dataset::OpenDataset(dir);
+  if (!ds) return R::Error(ds.reason);
+  if (ds->HasFile("radar_points.csv")) {
+    auto r = dataset::ReadRadarPointsFile(ds->paths().radar_points);
+    if (!r) return R::Error(r.reason);
+    return R::Ok(std::move(*r));
+  }
+  if (ds->imported()) return R::Error(dir + ": imported dataset without radar_points.csv (no radar topic mapped)");
+  try {
+    const sim::ScenarioParams scenario = config::LoadScenarioFile(ds->scenario_path());
+    const VehicleParams vehicle = config::LoadVehicleFile(ds->vehicle_path());
+    auto drive = sim::Drive::Build(scenario, vehicle, ds->seed());
+    if (!drive) return R::Error(dir + ": drive: " + drive.reason);
+    auto scene = sim::RadarScene::Read(ds->paths().radar_scene_bin);
+    if (!scene) return R::Error(scene.reason);
+    const sim::PointCloudRadarParams rp;
+    const sim::PointCloudRadarModel model(rp, vehicle.T_imu_radar, drive->terrain(), *scene, ds->seed());
+    std::vector<RadarPointCloud> out;
+    const uint64_t n = model.ScanCount(drive->duration_s());
+    out.reserve(n);
+    for (uint64_t i = 0; i < n; ++i) {
+      const double t = model.ScanTime(i);
+      out.push_back(model.Render(drive->truth().At(t), i, drive->t0_ns() + SecondsToNs(t)).cloud);
+    }
+    return R::Ok(std::move(out));
+  } catch (const std::exception& e) {
+    return R::Error(dir + ": " + e.what());
+  }
+}
+
+Result<std::unique_ptr<PointCloudSource>> PointCloudSource::Open(const radar::RadarSourceParams& p) {
+  using R = Result<std::unique_ptr<PointCloudSource>>;
+  std::unique_ptr<PointCloudSource> s(new PointCloudSource(p));
+  auto scans = LoadDatasetPointClouds(p.dataset_dir);
+  if (!scans) return R::Error(scans.reason);
+  s->scans_ = std::move(*scans);
+  size_t first = std::min<size_t>(p.start_beam, s->scans_.size());
+  if (!s->scans_.empty() && p.start_offset_s > 0.0) {
+    const int64_t from = s->scans_.front().stamp_ns + SecondsToNs(p.start_offset_s);
+    while (first < s->scans_.size() && s->scans_[first].stamp_ns < from) ++first;
+  }
+  s->next_ = first;
+  s->end_ = p.max_beams ? std::min(s->scans_.size(), first + p.max_beams) : s->scans_.size();
+  const int64_t anchor = s->scans_.empty() ? 0 : s->scans_.front().stamp_ns + SecondsToNs(p.start_offset_s);
+  s->pacer_ = Pacer(p.rate_factor, p.start_at_unix_s, anchor);
+  return R::Ok(std::move(s));
+}
+
+PollResult PointCloudSource::Poll(RadarPointCloud* out, int timeout_ms) {
+  if (next_ >= end_) return PollResult::kEnd;
+  if (!WaitUntilDue(&pacer_, scans_[next_].stamp_ns, timeout_ms)) return PollResult::kWait;
+  *out = scans_[next_++];
+  if (p_.restamp_to_now) out->stamp_ns = HostNowNs();
+  return PollResult::kBeam;
+}
+
+std::string PointCloudSource::Describe() const {
+  return "pointcloud " + p_.dataset_dir + " (" + std::to_string(scans_.size()) + " scans, replaying " +
+         std::to_string(next_) + ".." + std::to_string(end_) + ", rate_factor " + std::to_string(p_.rate_factor) + ")";
+}
+
+// ---------------------------------------------------------------------------------------------
 // TCP
 
 struct TcpBeamSource::Impl {
@@ -363,6 +431,8 @@ Result<std::unique_ptr<BeamSource>> OpenBeamSource(const radar::RadarSourceParam
       if (!s) return R::Error(s.reason);
       return R::Ok(std::move(*s));
     }
+    case radar::BeamSourceKind::kPointCloud:
+      return R::Error("kind pointcloud delivers point clouds, not beams (PointCloudSource)");
   }
   return R::Error("unknown source kind");
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "roamer/core/radar_geometry.h"
+#include "roamer/core/radar_points.h"
 #include "roamer/core/status.h"
 #include "roamer/core/vehicle.h"
 #include "roamer/radar/source_params.h"
@@ -111,7 +112,30 @@ class TcpBeamSource : public BeamSource {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The source the params name.
+/// The source the params name (not kPointCloud: see PointCloudSource).
 Result<std::unique_ptr<BeamSource>> OpenBeamSource(const radar::RadarSourceParams& p);
+
+/// A dataset's Doppler point-cloud scans: radar_points.csv when the manifest lists it (an imported
+/// recording), else rendered from a simulated dataset's scene by sim::PointCloudRadarModel
+/// (default parameters, the dataset's seed). The error names the dataset and the problem.
+Result<std::vector<RadarPointCloud>> LoadDatasetPointClouds(const std::string& dataset_dir);
+
+/// Point-cloud scans of a dataset (LoadDatasetPointClouds), paced like the simulation source:
+/// start_offset_s / start_beam (= first scan) / max_beams (scans) / start_at_unix_s as for beams.
+class PointCloudSource {
+ public:
+  static Result<std::unique_ptr<PointCloudSource>> Open(const radar::RadarSourceParams& p);
+  /// kBeam: *out holds the next scan; kWait; kEnd.
+  PollResult Poll(RadarPointCloud* out, int timeout_ms);
+  std::string Describe() const;
+  size_t scan_count() const { return scans_.size(); }
+
+ private:
+  PointCloudSource(const radar::RadarSourceParams& p) : p_(p), pacer_(p.rate_factor) {}
+  radar::RadarSourceParams p_;
+  std::vector<RadarPointCloud> scans_;
+  size_t next_ = 0, end_ = 0;
+  Pacer pacer_;
+};
 
 }  // namespace roamer::radar_driver

@@ -29,9 +29,16 @@ const RadarRejectReason kReasons[] = {
 RadarDriverNode::RadarDriverNode(service::Context& ctx) : ctx_(ctx) {
   params_ = config::LoadRadarDriver(ctx.config(), DirOf(ctx.config_path()));
   const RadarWaveform& wf = ctx.vehicle().radar_waveform;
-  auto src = radar_driver::OpenBeamSource(params_.source);
-  if (!src) throw std::runtime_error("radar beam source: " + src.reason);
-  source_ = std::move(*src);
+  if (params_.source.kind == radar::BeamSourceKind::kPointCloud) {
+    auto pc = radar_driver::PointCloudSource::Open(params_.source);
+    if (!pc) throw std::runtime_error("radar point-cloud source: " + pc.reason);
+    pc_source_ = std::move(*pc);
+    front_end_ = std::make_unique<radar::PointCloudEgoVelocity>(params_.pointcloud);
+  } else {
+    auto src = radar_driver::OpenBeamSource(params_.source);
+    if (!src) throw std::runtime_error("radar beam source: " + src.reason);
+    source_ = std::move(*src);
+  }
   if (auto* sim = dynamic_cast<radar_driver::SimBeamSource*>(source_.get())) {
     const RadarWaveform& swf = sim->vehicle().radar_waveform;
     if (swf.n_range != wf.n_range || swf.n_doppler != wf.n_doppler ||
@@ -44,7 +51,11 @@ RadarDriverNode::RadarDriverNode(service::Context& ctx) : ctx_(ctx) {
   writer_ = ctx.participant().CreateWriter<msg::RadarVelocityPubSubType>(
       transport::kTopicRadarVelocity, transport::kRadarWriter);
   const radar::CellRect e = processor_->envelope();
-  service::LogInfo("source: " + source_->Describe() + "; envelope range bins [" +
+  if (pc_source_) {
+    ctx_.health().Set("scans_degenerate", 0);
+    ctx_.health().Set("points_dropped", 0);
+  }
+  service::LogInfo("source: " + (pc_source_ ? pc_source_->Describe() : source_->Describe()) + "; envelope range bins [" +
                    std::to_string(e.r0) + ", " + std::to_string(e.r1) + "), Doppler bins [" +
                    std::to_string(e.k0) + ", " + std::to_string(e.k1) + "); CA-CFAR N = " +
                    std::to_string(params_.processing.cfar.FullReferenceCells()) + ", alpha = " +
@@ -88,10 +99,59 @@ void RadarDriverNode::Handle(RadarBeam& beam) {
   Publish(m, ms);
 }
 
+void RadarDriverNode::HandleScan(const RadarPointCloud& scan) {
+  const auto t0 = std::chrono::steady_clock::now();
+  beam_rate_.Tick();
+  ctx_.health().Increment("beams");
+  const radar::EgoVelocityEstimate e = front_end_->Process(scan);
+  const float ms = std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  period_ms_.push_back(ms);
+  if (e.dropped_non_finite + e.dropped_gate > 0) ctx_.health().Increment("points_dropped", e.dropped_non_finite + e.dropped_gate);
+  if (e.status == radar::EgoVelocityStatus::kOk && !e.radial.empty()) {
+    accepted_rate_.Tick();
+    ctx_.health().Increment("accepted");
+    for (const RadarVelocityMeasurement& m : e.radial) Publish(m, ms);
+    return;
+  }
+  RadarVelocityMeasurement m;
+  m.stamp_ns = scan.stamp_ns;
+  m.seq = scan.seq;
+  m.reason = e.status == radar::EgoVelocityStatus::kTooFewPoints ? RadarRejectReason::kNoDetections
+                                                                  : RadarRejectReason::kNoConsensus;
+  if (e.status == radar::EgoVelocityStatus::kDegenerate) ctx_.health().Increment("scans_degenerate");
+  ctx_.health().Increment(std::string("rejected_") + ToString(m.reason));
+  Publish(m, ms);
+}
+
+void RadarDriverNode::SpinPointCloud() {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(40);
+  while (std::chrono::steady_clock::now() < deadline) {
+    const radar_driver::PollResult r = pc_source_->Poll(&scan_, kPollTimeoutMs);
+    if (r == radar_driver::PollResult::kBeam) {
+      HandleScan(scan_);
+      continue;
+    }
+    if (r == radar_driver::PollResult::kEnd) {
+      if (params_.source.stop_at_end) {
+        service::LogInfo("source finished after " + std::to_string(ctx_.health().Get("beams")) + " scans");
+        ended_ = true;
+        end_ns_ = transport::HostNowNs();
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(kPollTimeoutMs));
+      }
+    }
+    return;
+  }
+}
+
 void RadarDriverNode::Spin() {
   if (ended_) {
     if (transport::HostNowNs() - end_ns_ > kLingerAfterEndNs) ctx_.RequestStop(0);
     std::this_thread::sleep_for(std::chrono::milliseconds(kPollTimeoutMs));
+    return;
+  }
+  if (pc_source_) {
+    SpinPointCloud();
     return;
   }
   std::string why;

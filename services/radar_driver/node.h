@@ -2,6 +2,12 @@
 // Radar driver node: beams from the configured source → BeamValidator → BeamProcessor →
 // one RadarVelocity per beam (valid or not) on roamer/radar_velocity; health with the beam rate,
 // processing time (p50/max over the health period) and rejection counts per reason.
+// With source kind `pointcloud` a scan takes a beam's place: the point-cloud front-end
+// (radar.pointcloud) yields its inliers' radial speeds, each one valid RadarVelocity on the same
+// topic; a scan without a usable fit goes out as one invalid RadarVelocity. The same counters
+// count scans ("beams", "accepted", rejected_no_detections for too few points,
+// rejected_no_consensus for no consensus or degenerate geometry), plus "scans_degenerate" and
+// "points_dropped" (non-finite or gated detections).
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,11 +30,16 @@ class RadarDriverNode : public service::Node {
 
  private:
   void Handle(RadarBeam& beam);
+  void HandleScan(const RadarPointCloud& scan);
+  void SpinPointCloud();
   void Publish(const RadarVelocityMeasurement& m, float processing_ms);
 
   service::Context& ctx_;
   config::RadarDriverParams params_;
   std::unique_ptr<radar_driver::BeamSource> source_;
+  std::unique_ptr<radar_driver::PointCloudSource> pc_source_;
+  std::unique_ptr<radar::PointCloudEgoVelocity> front_end_;
+  RadarPointCloud scan_;
   std::unique_ptr<radar::BeamValidator> validator_;
   std::unique_ptr<radar::BeamProcessor> processor_;
   std::unique_ptr<transport::Writer<msg::RadarVelocityPubSubType>> writer_;

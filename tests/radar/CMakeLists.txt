@@ -11,3 +11,5 @@ roamer_test(test_radar_sim_accuracy SOURCES test_radar_sim_accuracy.cpp
 set_tests_properties(test_radar_sim_accuracy PROPERTIES FIXTURES_REQUIRED dataset_default_s1)
 # Point-cloud radar front-end against the simulator's point-cloud radar model.
 roamer_test(test_pointcloud_ego_velocity SOURCES test_pointcloud_ego_velocity.cpp LIBS roamer_radar roamer_sim LABELS unit)
+roamer_test(test_pointcloud_source SOURCES test_pointcloud_source.cpp LIBS roamer_radar_sources roamer_dataset LABELS unit)
+set_tests_properties(test_pointcloud_source PROPERTIES FIXTURES_REQUIRED dataset_default_s1)

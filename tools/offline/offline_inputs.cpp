@@ -12,14 +12,10 @@
 #include "roamer/config/lidar_yaml.h"
 #include "roamer/config/radar_yaml.h"
 #include "roamer/config/vehicle_yaml.h"
-#include "roamer/config/scenario_yaml.h"
 #include "roamer/core/time.h"
 #include "roamer/dataset/dataset.h"
-#include "roamer/dataset/radar_points.h"
 #include "roamer/formats/tum.h"
 #include "roamer/radar/beam_processor.h"
-#include "roamer/sim/drive.h"
-#include "roamer/sim/pointcloud_radar.h"
 
 namespace roamer::offline {
 
@@ -124,28 +120,9 @@ std::vector<ImuSample> DatasetImu(const dataset::Dataset& ds, const std::string&
 }
 
 std::vector<RadarPointCloud> DatasetPointClouds(const dataset::Dataset& ds) {
-  if (ds.HasFile("radar_points.csv")) {
-    auto r = dataset::ReadRadarPointsFile(ds.paths().radar_points);
-    if (!r) throw std::runtime_error(r.reason);
-    return std::move(*r);
-  }
-  if (ds.imported()) throw std::runtime_error(ds.paths().dir + ": imported dataset without radar_points.csv");
-  const sim::ScenarioParams scenario = config::LoadScenarioFile(ds.scenario_path());
-  const VehicleParams vehicle = config::LoadVehicleFile(ds.vehicle_path());
-  auto drive = sim::Drive::Build(scenario, vehicle, ds.seed());
-  if (!drive) throw std::runtime_error(ds.paths().dir + ": drive: " + drive.reason);
-  auto scene = sim::RadarScene::Read(ds.paths().radar_scene_bin);
-  if (!scene) throw std::runtime_error(scene.reason);
-  const sim::PointCloudRadarParams rp;
-  const sim::PointCloudRadarModel model(rp, vehicle.T_imu_radar, drive->terrain(), *scene, ds.seed());
-  std::vector<RadarPointCloud> out;
-  const uint64_t n = model.ScanCount(drive->duration_s());
-  out.reserve(n);
-  for (uint64_t i = 0; i < n; ++i) {
-    const double t = model.ScanTime(i);
-    out.push_back(model.Render(drive->truth().At(t), i, drive->t0_ns() + SecondsToNs(t)).cloud);
-  }
-  return out;
+  auto r = radar_driver::LoadDatasetPointClouds(ds.paths().dir);
+  if (!r) throw std::runtime_error(r.reason);
+  return std::move(*r);
 }
 
 std::vector<RadarVelocityMeasurement> PointCloudRadar(const std::vector<RadarPointCloud>& scans,

@@ -49,8 +49,7 @@ std::vector<formats::InputEvent> BuildInputs(const InputOptions& o, InputReport*
 /// The dataset's IMU samples: imu_samples.log of an imported dataset, or the candump log through
 /// the IMU/CAN reader's Xsens pipeline. Throws on bad input.
 std::vector<ImuSample> DatasetImu(const dataset::Dataset& ds, const std::string& imu_config, size_t* parse_errors);
-/// The dataset's point-cloud radar scans (radar_points.csv, or rendered from a simulated
-/// dataset's scene with the default sim::PointCloudRadarParams at the dataset's seed).
+/// The dataset's point-cloud radar scans (radar_driver::LoadDatasetPointClouds). Throws.
 std::vector<RadarPointCloud> DatasetPointClouds(const dataset::Dataset& ds);
 /// The point-cloud front-end over scans: the radial-speed measurements for the smoother.
 std::vector<RadarVelocityMeasurement> PointCloudRadar(const std::vector<RadarPointCloud>& scans,

@@ -12,6 +12,9 @@ enum class BeamSourceKind : uint8_t {
   kSimulation = 0,  ///< synthesise beams from a simulated-drive dataset (roamer_sim)
   kBeamFile = 1,    ///< replay a .rbeam file (roamer/formats/beam_file.h)
   kTcp = 2,         ///< beam records over TCP from an adapter (services/radar_driver/README.md)
+  /// Doppler point-cloud scans of a dataset (radar_points.csv of an imported recording, or
+  /// rendered from a simulated dataset's scene), through the point-cloud front-end.
+  kPointCloud = 3,
 };
 const char* ToString(BeamSourceKind k);
 bool ParseBeamSourceKind(const std::string& s, BeamSourceKind* out);
@@ -21,7 +24,7 @@ struct RadarSourceParams {
   /// Replay pacing for simulation and beam_file: 1 = real time (beam stamps), 2 = twice as
   /// fast, 0 = as fast as possible.
   double rate_factor = 1.0;
-  std::string dataset_dir;        ///< simulation: dataset folder (OpenDataset)
+  std::string dataset_dir;        ///< simulation, pointcloud: dataset folder (OpenDataset)
   std::string beam_file;          ///< beam_file: path of the .rbeam file
   uint64_t start_beam = 0;        ///< simulation/beam_file: first beam index
   double start_offset_s = 0.0;    ///< simulation: skip the beams of the drive's first seconds [s]
