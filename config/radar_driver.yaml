@@ -46,9 +46,9 @@ radar:
     seed: 1                       # RANSAC sampler seed (runs are reproducible)
 
 source:
-  kind: simulation          # simulation | beam_file | tcp
+  kind: simulation          # simulation | beam_file | tcp | pointcloud (point-cloud scans of a dataset, radar.pointcloud)
   rate_factor: 1.0          # 1 = real time, 0 = as fast as possible (simulation, beam_file)
-  dataset_dir: ""           # simulation: dataset folder (relative to this file's folder)
+  dataset_dir: ""           # simulation, pointcloud: dataset folder (relative to this file's folder)
   beam_file: ""             # beam_file: .rbeam path (relative to this file's folder)
   start_beam: 0             # first beam index
   start_offset_s: 0.0       # simulation: skip the drive's first seconds (beams before are not replayed)

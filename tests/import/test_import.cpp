@@ -150,5 +150,23 @@ TEST(Import, BadMappingFileNamesTheKey) {
   EXPECT_NE(r.reason.find("extra_key"), std::string::npos) << r.reason;
 }
 
+TEST(ImportMap, EveryExampleUnderConfigImportLoads) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(ROAMER_CONFIG_DIR) + "/import")) {
+    if (e.path().extension() != ".yaml") continue;
+    const ImportMap m = LoadImportMap(e.path().string());
+    EXPECT_FALSE(m.imu.topic.empty()) << e.path();
+    if (!m.radar.topic.empty()) {
+      EXPECT_FALSE(m.radar.fields.doppler.empty()) << e.path();
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+  const ImportMap sim = LoadImportMap(std::string(ROAMER_CONFIG_DIR) + "/import/roamer_sim.yaml");
+  EXPECT_EQ(sim.radar.fields.snr, "intensity");
+  EXPECT_NEAR(sim.radar.T_imu_radar.p.x(), 1.20, 1e-12);
+  EXPECT_EQ(sim.ground_truth.twist_topic, "/ground_truth/twist");
+}
+
 }  // namespace
 }  // namespace roamer::import

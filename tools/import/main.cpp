@@ -4,6 +4,8 @@
 // The mapping file is described in config/import/README.md. Prints a JSON summary on stdout and a
 // progress line on stderr.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -20,13 +22,17 @@ int main(int argc, char** argv) {
   app.add_option("--vehicle", o.default_vehicle, "base vehicle file when the map names none");
   app.add_flag("--quiet", quiet, "no progress line");
   CLI11_PARSE(app, argc, argv);
+  // On a terminal one line rewritten in place; into a log one line per 20 %.
+  const bool tty = isatty(STDERR_FILENO) != 0;
   if (!quiet)
-    o.progress = [](uint64_t done, uint64_t total) {
-      std::fprintf(stderr, "\rroamer_import: %3.0f %% (%llu of %llu messages)", 100.0 * done / total,
-                   static_cast<unsigned long long>(done), static_cast<unsigned long long>(total));
+    o.progress = [tty](uint64_t done, uint64_t total) {
+      const double pct = 100.0 * static_cast<double>(done) / static_cast<double>(total);
+      if (!tty && static_cast<uint64_t>(pct + 0.5) % 20 != 0) return;
+      std::fprintf(stderr, "%sroamer_import: %3.0f %% (%llu of %llu messages)%s", tty ? "\r" : "", pct,
+                   static_cast<unsigned long long>(done), static_cast<unsigned long long>(total), tty ? "" : "\n");
     };
   const auto r = roamer::import::RunImport(o);
-  if (!quiet) std::fprintf(stderr, "\n");
+  if (!quiet && tty) std::fprintf(stderr, "\n");
   if (!r) {
     std::fprintf(stderr, "roamer_import: %s\n", r.reason.c_str());
     return 1;
