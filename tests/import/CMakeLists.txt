@@ -14,3 +14,9 @@ add_custom_target(bag_roundtrip_tools ALL
   COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:roamer_offline> ${CMAKE_CURRENT_BINARY_DIR}/bin/roamer_offline
   COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:roamer_eval_tool> ${CMAKE_CURRENT_BINARY_DIR}/bin/roamer_eval
   DEPENDS roamer_sim_tool roamer_bag_export roamer_import roamer_offline roamer_eval_tool)
+# ROS's own ROS 1 bag library reads our bags, and bags it writes (bz2, roslz4) import identically
+# (skipped when Debian python3-rosbag is missing).
+add_test(NAME rosbag_crosscheck
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/rosbag_crosscheck.py ${CMAKE_CURRENT_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/rosbag_work)
+set_tests_properties(rosbag_crosscheck PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300)

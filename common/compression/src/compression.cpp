@@ -5,6 +5,7 @@
 #include <zstd.h>
 
 #include <climits>
+#include <cstring>
 
 namespace roamer::compression {
 
@@ -94,8 +95,15 @@ Status Compress(Codec codec, const uint8_t* data, size_t size, std::vector<uint8
       return Status::Ok();
     }
     case Codec::kLz4: {
-      out->resize(LZ4F_compressFrameBound(size, nullptr));
-      const size_t n = LZ4F_compressFrame(out->data(), out->size(), data, size, nullptr);
+      // The frame roslz4 (ROS 1 bags) writes and can read back: independent 1 MB blocks and a
+      // content checksum. Any LZ4 frame reader (MCAP's) accepts it too.
+      LZ4F_preferences_t prefs;
+      std::memset(&prefs, 0, sizeof prefs);
+      prefs.frameInfo.blockSizeID = LZ4F_max1MB;
+      prefs.frameInfo.blockMode = LZ4F_blockIndependent;
+      prefs.frameInfo.contentChecksumFlag = LZ4F_contentChecksumEnabled;
+      out->resize(LZ4F_compressFrameBound(size, &prefs));
+      const size_t n = LZ4F_compressFrame(out->data(), out->size(), data, size, &prefs);
       if (LZ4F_isError(n)) return Status::Error(std::string("lz4: ") + LZ4F_getErrorName(n));
       out->resize(n);
       return Status::Ok();
