@@ -108,6 +108,37 @@ TEST(RadarYaml, ShippedFileLoadsAndMatchesInClassDefaults) {
   EXPECT_TRUE(p.Validate());
 }
 
+TEST(RadarYaml, PointCloudFrontEndOfTheShippedFileIsTheInClassDefaults) {
+  const std::string path = std::string(ROAMER_CONFIG_DIR) + "/radar_driver.yaml";
+  const radar::PointCloudEgoVelocityParams p = LoadPointCloudFrontEndFromDriverFile(path);
+  const radar::PointCloudEgoVelocityParams d;
+  EXPECT_DOUBLE_EQ(p.min_range_m, d.min_range_m);
+  EXPECT_DOUBLE_EQ(p.max_range_m, d.max_range_m);
+  EXPECT_DOUBLE_EQ(p.min_snr_db, d.min_snr_db);
+  EXPECT_DOUBLE_EQ(p.max_abs_radial_speed_mps, d.max_abs_radial_speed_mps);
+  EXPECT_EQ(p.ransac_iterations, d.ransac_iterations);
+  EXPECT_DOUBLE_EQ(p.inlier_threshold_mps, d.inlier_threshold_mps);
+  EXPECT_EQ(p.min_inliers, d.min_inliers);
+  EXPECT_DOUBLE_EQ(p.min_azimuth_spread_deg, d.min_azimuth_spread_deg);
+  EXPECT_DOUBLE_EQ(p.min_elevation_spread_deg, d.min_elevation_spread_deg);
+  EXPECT_DOUBLE_EQ(p.min_information_ratio, d.min_information_ratio);
+  EXPECT_DOUBLE_EQ(p.sigma_floor_mps, d.sigma_floor_mps);
+  EXPECT_EQ(p.max_radial_per_scan, d.max_radial_per_scan);
+  EXPECT_EQ(p.seed, d.seed);
+  // Values other than the defaults are read, and a bad one names its key.
+  const ParamReader r = ParamReader::FromString("inlier_threshold_mps: 0.3\nmin_inliers: 12\nseed: 7\n", "pc.yaml");
+  const radar::PointCloudEgoVelocityParams q = LoadPointCloudFrontEnd(r);
+  EXPECT_DOUBLE_EQ(q.inlier_threshold_mps, 0.3);
+  EXPECT_EQ(q.min_inliers, 12);
+  EXPECT_EQ(q.seed, 7u);
+  try {
+    (void)LoadPointCloudFrontEnd(ParamReader::FromString("min_inliers: 2\n", "pc.yaml"));
+    ADD_FAILURE() << "min_inliers 2 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("min_inliers"), std::string::npos) << e.what();
+  }
+}
+
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const auto pos = s.find(from);
   EXPECT_NE(pos, std::string::npos) << from;

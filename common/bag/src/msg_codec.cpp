@@ -77,7 +77,7 @@ class Decoder {
     if (!Align(sizeof(T), path)) return false;
     const uint8_t* p = nullptr;
     if (!Take(sizeof(T), path, &p)) return false;
-    std::memcpy(v, p, sizeof(T));  // little-endian host (checked at build time by the target list)
+    std::memcpy(v, p, sizeof(T));  // wire and host little-endian (x86-64, arm64: the targets)
     return true;
   }
   bool Count(const std::string& path, size_t min_element, uint32_t* n) {
