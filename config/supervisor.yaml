@@ -32,3 +32,8 @@ supervisor:
     min_valid_fraction: 0.3
     window_s: 2.0
     min_speed_mps: 2.0
+  stamp_skew:                  # radar and LiDAR stamps against the IMU clock (hosts' clocks in step?)
+    window_s: 2.0              # median lag (arrival on the IMU clock - stamp) over this window
+    min_samples: 10
+    max_ahead_s: 0.02          # median lag below -20 ms: the sensor host's clock is ahead
+    max_lag_s: 0.5             # median lag above 0.5 s: its clock is behind (or latency too large)

@@ -28,3 +28,5 @@ install(CODE "
     configure_file(\${t} \${dst} @ONLY)
   endforeach()
 ")
+# The commented environment file (/etc/default/roamer): every variable the units and the transport read.
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/roamer.env.example DESTINATION ${ROAMER_SHARE_INSTALL_DIR})

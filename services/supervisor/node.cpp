@@ -24,7 +24,9 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
       radar_("radar", {}),
       imu_("imu", {}),
       state_("state", {}),
-      consistency_({}) {
+      consistency_({}),
+      lidar_skew_("lidar", {}),
+      radar_skew_("radar", {}) {
   const config::ParamReader r = ctx.config().Child("supervisor");
   r.Get("publish_period_s", &p_.publish_period_s);
   r.Get("replay_rate_factor", &p_.replay_rate_factor);
@@ -49,12 +51,20 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
   rq.Get("min_valid_fraction", &p_.radar_min_valid_fraction);
   rq.Get("window_s", &p_.radar_valid_window_s);
   rq.Get("min_speed_mps", &p_.radar_min_speed_mps);
+  const config::ParamReader sk = r.Child("stamp_skew");
+  sk.Get("window_s", &p_.stamp_skew.window_s);
+  sk.Get("min_samples", &p_.stamp_skew.min_samples);
+  sk.Get("max_ahead_s", &p_.stamp_skew.max_ahead_s);
+  sk.Get("max_lag_s", &p_.stamp_skew.max_lag_s);
+  if (auto s = p_.stamp_skew.Validate(); !s) sk.Fail("window_s", s.reason);
 
   lidar_ = supervision::SensorMonitor("lidar", p_.lidar);
   radar_ = supervision::SensorMonitor("radar", p_.radar);
   imu_ = supervision::SensorMonitor("imu", p_.imu);
   state_ = supervision::SensorMonitor("state", p_.state);
   consistency_ = supervision::LidarConsistency(p_.lidar_consistency);
+  lidar_skew_ = supervision::StampSkew("lidar", p_.stamp_skew);
+  radar_skew_ = supervision::StampSkew("radar", p_.stamp_skew);
 
   auto& part = ctx.participant();
   status_writer_ = part.CreateWriter<msg::SensorStatusPubSubType>(transport::kTopicSensorStatus, transport::kStatusWriter);
@@ -93,13 +103,16 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
         std::lock_guard<std::mutex> l(mu_);
         const int64_t now = SampleNow(meta.reception_ns);
         radar_.OnMessage(now);
+        radar_skew_.Add(m.header().stamp_ns(), now);
         radar_tally_.push_back({now, m.valid()});
         if (m.valid()) consistency_.AddRadarForwardSpeed(m.header().stamp_ns(), m.forward_speed_mps());
       }, radar_ev);
   lidar_reader_ = part.CreateReader<msg::LidarOdometryPubSubType>(transport::kTopicLidarOdometry, transport::kSupervisorLidarReader,
       [this](const msg::LidarOdometry& m, const transport::SampleMeta& meta) {
         std::lock_guard<std::mutex> l(mu_);
-        lidar_.OnMessage(SampleNow(meta.reception_ns));
+        const int64_t now = SampleNow(meta.reception_ns);
+        lidar_.OnMessage(now);
+        lidar_skew_.Add(m.header().stamp_ns(), now);
         const auto& p = m.p_prev_curr_m();
         consistency_.AddLidarStep(m.stamp_prev_ns(), m.header().stamp_ns(), std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]));
       }, lidar_ev);
@@ -223,11 +236,22 @@ void SupervisorNode::UpdateHealth(int64_t now_ns) {
   h.SetRate("radar_hz", radar_.rate_hz());
   h.SetRate("imu_hz", imu_.rate_hz());
   h.SetRate("state_hz", state_.rate_hz());
+  std::string skew;
+  const int64_t sample_now = SampleNow(now_ns);
+  for (auto* sk : {&lidar_skew_, &radar_skew_}) {
+    const auto v = sk->Evaluate(sample_now);
+    if (!v) continue;
+    const auto ms = static_cast<uint64_t>(std::llround(std::abs(v->median_lag_s) * 1e3));
+    h.Set("stamp_lag_ms_" + sk->sensor(), v->median_lag_s >= 0 ? ms : 0);
+    h.Set("stamp_ahead_ms_" + sk->sensor(), v->median_lag_s < 0 ? ms : 0);
+    if (v->skewed) skew += (skew.empty() ? "" : "; ") + v->reason;
+  }
   std::string stale;
   for (const auto& [name, v] : services_)
     if (now_ns - v.first > 3'000'000'000LL) stale += (stale.empty() ? "" : ", ") + name;
   h.Set("services_seen", services_.size());
-  if (!stale.empty()) h.SetDegraded("no health from: " + stale);
+  if (!stale.empty()) h.SetDegraded("no health from: " + stale + (skew.empty() ? "" : "; " + skew));
+  else if (!skew.empty()) h.SetDegraded(skew);
   else h.SetRunning(std::string("lidar ") + supervision::ToString(lidar_.state()) + ", radar " +
                     supervision::ToString(radar_.state()) + ", imu " + supervision::ToString(imu_.state()));
 }

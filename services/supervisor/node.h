@@ -6,6 +6,11 @@
 // newest State and republishes it on roamer/state_backup (transient local), so that a restarted
 // smoother starts from it.
 //
+// Clocks of other hosts: every radar and LiDAR sample's stamp is compared with its arrival on the
+// sample clock (supervision/stamp_skew.h); the median lags go out on roamer/health
+// (stamp_lag_ms_<sensor>, stamp_ahead_ms_<sensor>) and a skewed stream makes the supervisor's
+// health degraded with the reason.
+//
 // Clock: the sample clock. now = newest IMU stamp + (host time since it arrived) × replay rate
 // factor; while the IMU streams this is the IMU's own time (independent of host load and of the
 // replay rate), and when the IMU itself stops it keeps advancing with host time.
@@ -18,6 +23,7 @@
 #include "roamer/service/service.h"
 #include "roamer/supervision/lidar_consistency.h"
 #include "roamer/supervision/sensor_monitor.h"
+#include "roamer/supervision/stamp_skew.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
 #include "roamer_msgs/ImuPubSubTypes.h"
 #include "roamer_msgs/LidarOdometryPubSubTypes.h"
@@ -39,6 +45,7 @@ struct SupervisorParams {
   double radar_min_valid_fraction = 0.3;  ///< below this share of valid beams while moving: degraded
   double radar_valid_window_s = 2.0;
   double radar_min_speed_mps = 2.0;       ///< the radar check needs the vehicle moving
+  supervision::StampSkewParams stamp_skew;  ///< clock check of radar and LiDAR stamps
 };
 
 class SupervisorNode : public service::Node {
@@ -57,6 +64,7 @@ class SupervisorNode : public service::Node {
   std::mutex mu_;
   supervision::SensorMonitor lidar_, radar_, imu_, state_;
   supervision::LidarConsistency consistency_;
+  supervision::StampSkew lidar_skew_, radar_skew_;
   int64_t last_imu_stamp_ns_ = 0, last_imu_host_ns_ = 0;
   std::optional<msg::State> latest_state_;
   double est_forward_speed_ = 0.0;

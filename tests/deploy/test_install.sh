@@ -16,11 +16,22 @@ for s in radar_driver imu_can_reader lidar_bridge fusion_smoother supervisor; do
   grep -q "^Type=notify" "$prefix/lib/systemd/system/$unit" || { echo "$unit: not Type=notify"; fail=1; }
   grep -q "^WatchdogSec=" "$prefix/lib/systemd/system/$unit" || { echo "$unit: no WatchdogSec"; fail=1; }
   grep -q "^PartOf=roamer.target" "$prefix/lib/systemd/system/$unit" || { echo "$unit: not PartOf the target"; fail=1; }
+  grep -q "^EnvironmentFile=-/etc/default/roamer" "$prefix/lib/systemd/system/$unit" || { echo "$unit: no /etc/default/roamer"; fail=1; }
 done
 need lib/systemd/system/roamer.target
 need lib/systemd/system/roamer-shm-clean.service
 need etc/roamer/vehicle.yaml
 need share/roamer/profiles/roamer_profiles.xml
+for prof in simple discovery_server udp_iface; do need "share/roamer/profiles/participant_$prof.xml"; done
+need share/roamer/roamer.env.example
+# The discovery servers: fastdds discovery with ids 0 and 1, ordered before every service.
+for u in roamer-discovery roamer-discovery-backup; do
+  need "lib/systemd/system/$u.service"
+  grep -q "^ExecStart=.*fastdds discovery -i [01] " "$prefix/lib/systemd/system/$u.service" || { echo "$u: not a fastdds discovery server"; fail=1; }
+  for s in imu-can-reader radar-driver lidar-bridge fusion-smoother supervisor; do
+    grep -q "^Before=.*roamer-$s.service" "$prefix/lib/systemd/system/$u.service" || { echo "$u: not ordered before roamer-$s"; fail=1; }
+  done
+done
 need bin/roamer_topic
 [[ $fail == 0 ]] || exit 1
 if command -v systemd-analyze >/dev/null; then

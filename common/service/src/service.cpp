@@ -247,7 +247,7 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
 
   LogInfo("configuration " + ctx.config_path_ + " (vehicle " + ctx.vehicle_path_ + "), domain " +
           std::to_string(ctx.participant_->domain_id()) + ", profiles " + ctx.participant_->profiles_file() +
-          ":\n" + config::FormatEffective(*ctx.config_));
+          ", " + ctx.participant_->participant_summary() + ":\n" + config::FormatEffective(*ctx.config_));
 
   SystemdNotifier notifier;
   notifier.Ready();

@@ -1,11 +1,15 @@
 #include "roamer/transport/dds.h"
 
+#include "roamer/transport/participant_profile.h"
+
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <sys/stat.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <optional>
+#include <set>
 
 namespace roamer::transport {
 
@@ -57,20 +61,31 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   p->profiles_file_ = ResolveProfilesFile(options.profiles_file);
   p->domain_id_ = ResolveDomainId(options.domain_id);
   auto* factory = dds::DomainParticipantFactory::get_instance();
-  // Loading the same file twice reports duplicate profiles; load once per process.
+  // The participant profile: named by the caller, else chosen by ROAMER_DDS_PROFILE from its own
+  // file (participant_profile.h), which is loaded after the QoS file.
+  std::optional<ParticipantProfileSelection> selection;
+  std::string profile = options.participant_profile;
+  if (profile.empty()) {
+    selection = ResolveParticipantProfile(p->profiles_file_);
+    profile = selection->profile;
+  }
+  // Loading the same file twice reports duplicate profiles; load each once per process.
   static std::mutex load_mu;
-  static std::string loaded;
+  static std::set<std::string> loaded;
   {
     std::lock_guard<std::mutex> lock(load_mu);
-    if (loaded != p->profiles_file_) {
-      if (factory->load_XML_profiles_file(p->profiles_file_) != ReturnCode_t::RETCODE_OK)
-        throw TransportError("cannot load Fast DDS profiles from " + p->profiles_file_);
-      loaded = p->profiles_file_;
+    for (const std::string* file : {&p->profiles_file_, selection ? &selection->file : nullptr}) {
+      if (!file || loaded.count(*file)) continue;
+      if (factory->load_XML_profiles_file(*file) != ReturnCode_t::RETCODE_OK)
+        throw TransportError("cannot load Fast DDS profiles from " + *file);
+      loaded.insert(*file);
     }
   }
   dds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK)
-    throw TransportError("participant profile '" + options.participant_profile + "' not in " + p->profiles_file_);
+  const std::string& profile_file = selection ? selection->file : p->profiles_file_;
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw TransportError("participant profile '" + profile + "' not in " + profile_file);
+  if (selection) p->participant_summary_ = ApplySiteSettings(*selection, &qos);
   qos.name(options.name);
   p->participant_ = factory->create_participant(p->domain_id_, qos);
   if (!p->participant_)

@@ -41,7 +41,8 @@ class TransportError : public std::runtime_error {
 struct ParticipantOptions {
   std::string name = "roamer";           ///< participant name (shows in discovery)
   std::string profiles_file;             ///< empty: ResolveProfilesFile("")
-  std::string participant_profile = "roamer_participant";
+  /// empty: the profile ROAMER_DDS_PROFILE selects (participant_profile.h); else a profile of the QoS file
+  std::string participant_profile;
   int domain_id = 0;                     ///< overridden by ROAMER_DOMAIN_ID if set
 };
 
@@ -186,6 +187,8 @@ class Participant {
 
   int domain_id() const { return domain_id_; }
   const std::string& profiles_file() const { return profiles_file_; }
+  /// The participant profile and the site values applied to it (for the start-up log).
+  const std::string& participant_summary() const { return participant_summary_; }
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
 
  private:
@@ -199,6 +202,7 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::string profiles_file_;
+  std::string participant_summary_;
   int domain_id_ = 0;
 };
 
