@@ -26,8 +26,8 @@ def run_profile(a, profile):
     mh.atexit.register(hosts.delete)
     mh.Hosts.delete_stale()
     hosts.create()
-    hosts.wait_reachable()
     run_dir = os.path.join(a.out, profile)
+    mh.shutil.rmtree(run_dir, ignore_errors=True)
     sset = mh.MultiHostSet(hosts, profile, a.build, mh.SRC, a.dataset, run_dir, a.domain, rate=a.rate)
     probe = os.path.join(a.build, "tools/demo/roamer_latency_probe")
     try:
@@ -60,6 +60,7 @@ def main():
     ap.add_argument("--rate", type=float, default=1.0)
     ap.add_argument("--domain", type=int, default=180 + os.getpid() % 40)
     a = ap.parse_args()
+    a.build, a.dataset, a.out = (os.path.abspath(x) for x in (a.build, a.dataset, a.out))
     why = mh.netns_permitted() if os.geteuid() == 0 else "not root"
     if why:
         print("network namespaces not permitted here: " + why)

@@ -161,7 +161,7 @@ TEST(ParticipantProfile, UdpIfaceNeedsAndWhitelistsTheInterface) {
   const auto shared = Udp(qos);
   ApplySiteSettings(s, &qos, env.lookup());
   ASSERT_TRUE(Udp(qos));
-  EXPECT_EQ(Udp(qos)->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
+  EXPECT_EQ(Udp(qos)->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});  // loopback once
   EXPECT_TRUE(shared->interfaceWhiteList.empty()) << "the profile's own descriptor must stay untouched";
   EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.discoveryProtocol,
             eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE);

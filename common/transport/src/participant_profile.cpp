@@ -175,13 +175,17 @@ std::string ApplySiteSettings(const ParticipantProfileSelection& selection,
       if (!udp) continue;
       // A copy: the descriptor from the XML is shared by every participant of the profile.
       auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+      // Loopback stays allowed: Fast DDS turns a remote locator that is an address of this host
+      // (a discovery server on the same computer) into 127.0.0.1, which a whitelist without it
+      // would make unreachable. Loopback traffic never leaves the computer.
       copy->interfaceWhiteList = {address};
+      if (address != "127.0.0.1") copy->interfaceWhiteList.push_back("127.0.0.1");
       t = copy;
       ++restricted;
     }
     if (restricted == 0)
       throw TransportError("ROAMER_DDS_INTERFACE is set but profile " + selection.profile + " has no UDPv4 transport");
-    summary += ", UDPv4 on " + iface + " (" + address + ")";
+    summary += ", UDPv4 on " + iface + " (" + address + ") and loopback";
   }
   return summary;
 }
