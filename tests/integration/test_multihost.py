@@ -19,9 +19,10 @@ The default drive is replayed at --rate with these events (drive time):
          backup server, and must report every sensor ok again
   50 s   host B's link down (ip link set roam0 down), 80 s up again: the supervisor flags the LiDAR
          dropout within 0.3 s, the State never stops, LiDAR is ok again within 2 s
-and the State at host A is checked against the truth with the bounds of the one-host fault suite
-(test_faults.py, kill9_lidar: the same 50-80 s LiDAR outage as a killed process), and against the
-offline replay of the smoother's own input log (bit-identical smoothed states).
+and the State at host A is checked for the accuracy of one host: bit-identical to the offline
+replay of the smoother's own input log (what the estimator computes from the inputs that crossed
+the hosts), the whole IMU stream received, and the velocity error outside the LiDAR outage within
+the one-host bound (test_faults.py's kill9_lidar is the same 50-80 s outage as a killed process).
 
   test_multihost.py --build BUILD --dataset DIR --out DIR [--rate R]
 Exit 0: passed; 77: skipped (network namespaces not permitted here); 1: failed.

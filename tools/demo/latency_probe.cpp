@@ -78,8 +78,8 @@ int main(int argc, char** argv) {
         [&](const roamer::msg::Imu& m, const roamer::transport::SampleMeta&) {
           std::lock_guard<std::mutex> l(mu);
           imu_publish_ns[m.header().stamp_ns()] = m.header().publish_stamp_ns();
-          // Keep 2 s of samples (800): a State is never older than that.
-          while (imu_publish_ns.size() > 800) imu_publish_ns.erase(imu_publish_ns.begin());
+          // Keep 30 s of samples: a State later than that counts as unmatched, not as a latency.
+          while (imu_publish_ns.size() > 12000) imu_publish_ns.erase(imu_publish_ns.begin());
         });
     auto state = p->CreateReader<roamer::msg::StatePubSubType>(
         roamer::transport::kTopicState, roamer::transport::kStateReader,
