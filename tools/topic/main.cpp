@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
     if (o.domain >= 0) ::setenv("ROAMER_DOMAIN_ID", std::to_string(o.domain).c_str(), 1);
     transport::ParticipantOptions po;
     po.name = "roamer_topic";
+    po.discover_all_endpoints = true;  // `list` must see topics it has no reader or writer on
     auto p = transport::Participant::Create(po);
     if (o.cmd == "list") {
       DiscoveryListener listener;

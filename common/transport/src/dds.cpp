@@ -86,6 +86,9 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw TransportError("participant profile '" + profile + "' not in " + profile_file);
   if (selection) p->participant_summary_ = ApplySiteSettings(*selection, &qos);
+  auto& protocol = qos.wire_protocol().builtin.discovery_config.discoveryProtocol;
+  if (options.discover_all_endpoints && protocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT)
+    protocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT;
   qos.name(options.name);
   p->participant_ = factory->create_participant(p->domain_id_, qos);
   if (!p->participant_)

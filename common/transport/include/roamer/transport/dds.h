@@ -44,6 +44,9 @@ struct ParticipantOptions {
   /// empty: the profile ROAMER_DDS_PROFILE selects (participant_profile.h); else a profile of the QoS file
   std::string participant_profile;
   int domain_id = 0;                     ///< overridden by ROAMER_DOMAIN_ID if set
+  /// A discovery-server client receives only the endpoints of topics it uses itself; true makes it a
+  /// SUPER_CLIENT, which receives all of them (tools that list the system, e.g. roamer_topic list).
+  bool discover_all_endpoints = false;
 };
 
 /// Profiles file: explicit path, else $ROAMER_PROFILES, else the installed one, else the source tree's.
