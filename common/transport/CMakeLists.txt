@@ -2,7 +2,7 @@
 # OpenSSL checks DDS-Security identity files before a secure participant is created.
 find_package(OpenSSL REQUIRED)
 roamer_library(roamer_transport
-  SOURCES src/dds.cpp src/security.cpp src/topics.cpp
+  SOURCES src/dds.cpp src/participant_profile.cpp src/security.cpp src/topics.cpp
   PUBLIC_LIBS roamer_core roamer_idl roamer_ros2_idl fastrtps fastcdr Threads::Threads
   PRIVATE_LIBS OpenSSL::Crypto)
 target_compile_definitions(roamer_transport PRIVATE

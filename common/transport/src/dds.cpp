@@ -1,12 +1,14 @@
 #include "roamer/transport/dds.h"
 
+#include "roamer/transport/participant_profile.h"
+
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <sys/stat.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
-#include <cctype>
+#include <optional>
 #include <set>
 
 #include "roamer/transport/security.h"
@@ -19,11 +21,6 @@ namespace {
 bool FileExists(const std::string& p) {
   struct stat st;
   return !p.empty() && ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
-
-std::string DirOf(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
 }
 
 // Fast DDS reports duplicate profiles when a file is loaded twice; each file is loaded once per process.
@@ -53,19 +50,6 @@ void SetProperty(dds::DomainParticipantQos& qos, const std::string& name, const 
   qos.properties().properties().emplace_back(name, value);
 }
 }  // namespace
-
-std::string ResolveDdsProfile(const std::string& configured) {
-  std::string name = configured;
-  if (name.empty()) {
-    const char* env = std::getenv("ROAMER_DDS_PROFILE");
-    name = env && *env ? env : "simple";
-  }
-  for (char c : name) {
-    if (!(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_'))
-      throw TransportError("ROAMER_DDS_PROFILE must be [a-z0-9_]+, got '" + name + "'");
-  }
-  return name;
-}
 
 int64_t HostNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -106,23 +90,24 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   p->profiles_file_ = ResolveProfilesFile(options.profiles_file);
   p->domain_id_ = ResolveDomainId(options.domain_id);
   auto* factory = dds::DomainParticipantFactory::get_instance();
-  LoadProfilesOnce(p->profiles_file_);
-  // The participant profile: participant_<name>.xml beside the QoS file, profile
-  // roamer_participant_<name>. `simple` without its own file is the QoS file's participant profile.
-  const std::string dds_profile = ResolveDdsProfile(options.dds_profile);
-  std::string participant_profile = options.participant_profile;
-  std::string participant_file = p->profiles_file_;
-  const std::string candidate = DirOf(p->profiles_file_) + "/participant_" + dds_profile + ".xml";
-  if (FileExists(candidate)) {
-    LoadProfilesOnce(candidate);
-    participant_profile = "roamer_participant_" + dds_profile;
-    participant_file = candidate;
-  } else if (dds_profile != "simple") {
-    throw TransportError("DDS profile '" + dds_profile + "': no " + candidate);
+  // The participant profile: named by the caller, else chosen by ROAMER_DDS_PROFILE from its own
+  // file (participant_profile.h), which is loaded after the QoS file.
+  std::optional<ParticipantProfileSelection> selection;
+  std::string profile = options.participant_profile;
+  if (profile.empty()) {
+    selection = ResolveParticipantProfile(p->profiles_file_);
+    profile = selection->profile;
   }
+  LoadProfilesOnce(p->profiles_file_);
+  if (selection) LoadProfilesOnce(selection->file);
   dds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK)
-    throw TransportError("participant profile '" + participant_profile + "' not in " + participant_file);
+  const std::string& profile_file = selection ? selection->file : p->profiles_file_;
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw TransportError("participant profile '" + profile + "' not in " + profile_file);
+  if (selection) p->participant_summary_ = ApplySiteSettings(*selection, &qos);
+  auto& protocol = qos.wire_protocol().builtin.discovery_config.discoveryProtocol;
+  if (options.discover_all_endpoints && protocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT)
+    protocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT;
   qos.name(options.name);
   // A profile that names the authentication plugin is a secure one: it runs with the identity
   // files from the environment, checked here, or not at all. Identity files given to a profile
@@ -143,8 +128,8 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
     SetProperty(qos, access + "permissions", "file://" + f.permissions);
     p->identity_ = f.identity;
   } else if (SecurityEnvironmentSet()) {
-    throw TransportError("security identity files are set (ROAMER_SECURITY_DIR / ROAMER_SEC_*) but DDS profile '" +
-                         dds_profile + "' has no security plugins: set ROAMER_DDS_PROFILE=secure");
+    throw TransportError("security identity files are set (ROAMER_SECURITY_DIR / ROAMER_SEC_*) but participant profile '" +
+                         profile + "' has no security plugins: set ROAMER_DDS_PROFILE=secure");
   }
   p->participant_ = factory->create_participant(p->domain_id_, qos);
   if (!p->participant_) {

@@ -44,19 +44,19 @@ class TransportError : public std::runtime_error {
 struct ParticipantOptions {
   std::string name = "roamer";           ///< participant name (shows in discovery)
   std::string profiles_file;             ///< empty: ResolveProfilesFile("")
-  std::string participant_profile = "roamer_participant";  ///< used by the `simple` DDS profile
+  /// empty: the profile ROAMER_DDS_PROFILE selects (participant_profile.h); else a profile of the QoS file
+  std::string participant_profile;
   int domain_id = 0;                     ///< overridden by ROAMER_DOMAIN_ID if set
-  std::string dds_profile;               ///< empty: ResolveDdsProfile("")
   std::string identity;                  ///< security identity; empty: `name` (ROAMER_SEC_IDENTITY overrides)
+  /// A discovery-server client receives only the endpoints of topics it uses itself; true makes it a
+  /// SUPER_CLIENT, which receives all of them (tools that list the system, e.g. roamer_topic list).
+  bool discover_all_endpoints = false;
 };
 
 /// Profiles file: explicit path, else $ROAMER_PROFILES, else the installed one, else the source tree's.
 std::string ResolveProfilesFile(const std::string& configured);
 /// Domain: $ROAMER_DOMAIN_ID if set (0..232), else `configured`. Throws TransportError if invalid.
 int ResolveDomainId(int configured);
-/// DDS profile name: explicit, else $ROAMER_DDS_PROFILE, else "simple". The participant is created
-/// from profile roamer_participant_<name> in participant_<name>.xml beside the profiles file.
-std::string ResolveDdsProfile(const std::string& configured);
 /// Host wall-clock now [ns since epoch] (CLOCK_REALTIME), the clock all stamps are mapped to.
 int64_t HostNowNs();
 
@@ -196,6 +196,8 @@ class Participant {
   /// True if the participant runs with the DDS-Security plugins.
   bool secure() const { return secure_; }
   const std::string& profiles_file() const { return profiles_file_; }
+  /// The participant profile and the site values applied to it (for the start-up log).
+  const std::string& participant_summary() const { return participant_summary_; }
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
 
  private:
@@ -215,6 +217,7 @@ class Participant {
   }
 
   std::string profiles_file_;
+  std::string participant_summary_;
   int domain_id_ = 0;
   bool secure_ = false;
   std::string identity_;
