@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <mutex>
 #include <thread>
+
+#include <unistd.h>
 #include <vector>
 
 #include "roamer/testing/child_process.h"
@@ -55,9 +57,21 @@ TEST(TransportPubSub, EveryTopicTypeCrossesProcesses) {
     auto r5 = p->CreateReader<msg::SensorStatusPubSubType>("test/status", "status_reader", [&](const msg::SensorStatus& m, const transport::SampleMeta&) { status.Push(m); });
     auto r6 = p->CreateReader<msg::ServiceHealthPubSubType>("test/health", "health_reader", [&](const msg::ServiceHealth& m, const transport::SampleMeta&) { health.Push(m); });
 
-    test::ChildProcess pub({test::BuildPath("tests/transport/roamer_test_publisher"), std::to_string(kN)},
+    // Readiness from this side: each reader has matched the publisher's writer. Only then may
+    // the publisher start its (volatile) burst; it waits for this file.
+    const std::string ready_file = std::string(ROAMER_BINARY_DIR) + "/test_pubsub_ready." + std::to_string(::getpid());
+    std::remove(ready_file.c_str());
+    test::ChildProcess pub({test::BuildPath("tests/transport/roamer_test_publisher"), std::to_string(kN), ready_file},
                               {{"ROAMER_DOMAIN_ID", std::to_string(domain)}},
                               std::string(ROAMER_BINARY_DIR) + "/test_publisher.log");
+    const auto tm = std::chrono::steady_clock::now();
+    while (!(r1->MatchedWriters() >= 1 && r2->MatchedWriters() >= 1 && r3->MatchedWriters() >= 1 &&
+             r4->MatchedWriters() >= 1 && r5->MatchedWriters() >= 1 && r6->MatchedWriters() >= 1)) {
+      ASSERT_LT(std::chrono::steady_clock::now() - tm, std::chrono::seconds(20))
+          << "readers did not match the publisher's writers\n" << pub.ReadLog();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    { std::FILE* f = std::fopen(ready_file.c_str(), "w"); ASSERT_NE(f, nullptr); std::fclose(f); }
     const auto t0 = std::chrono::steady_clock::now();
     while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
       if (imu.size() >= kN && radar.size() >= kN && lidar.size() >= kN && state.size() >= kN &&
@@ -66,6 +80,7 @@ TEST(TransportPubSub, EveryTopicTypeCrossesProcesses) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     EXPECT_EQ(pub.Wait(20.0), 0) << pub.ReadLog();
+    std::remove(ready_file.c_str());
     std::printf("received imu %zu radar %zu lidar %zu state %zu status %zu health %zu\n", imu.size(),
                 radar.size(), lidar.size(), state.size(), status.size(), health.size());
     r1->Close(); r2->Close(); r3->Close(); r4->Close(); r5->Close(); r6->Close();

@@ -5,6 +5,8 @@
 
 #include <cerrno>
 #include <chrono>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 namespace roamer::transport {
@@ -22,6 +24,14 @@ int64_t HostNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
+}
+
+eprosima::fastrtps::Duration_t ToDuration(double seconds) {
+  if (!(seconds > 0.0)) return eprosima::fastrtps::Duration_t(0, 0);
+  seconds = std::min(seconds, 1e6);  // a bound, not a forever: Duration_t seconds are int32
+  const double whole = std::floor(seconds);
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(whole),
+                                        static_cast<uint32_t>((seconds - whole) * 1e9));
 }
 
 std::string ResolveProfilesFile(const std::string& configured) {
@@ -79,6 +89,10 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   p->subscriber_ = p->participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!p->publisher_ || !p->subscriber_) throw TransportError("cannot create publisher/subscriber");
   return p;
+}
+
+bool Participant::WaitForAcknowledgments(double timeout_s) {
+  return publisher_->wait_for_acknowledgments(ToDuration(timeout_s)) == ReturnCode_t::RETCODE_OK;
 }
 
 Participant::~Participant() {

@@ -67,6 +67,9 @@ struct ReaderEvents {
 
 class Participant;
 
+/// Seconds → a Fast DDS duration (negative → 0).
+eprosima::fastrtps::Duration_t ToDuration(double seconds);
+
 /// A typed writer; Write() fills nothing in the message (the caller owns the header).
 template <typename PubSubT>
 class Writer {
@@ -85,6 +88,11 @@ class Writer {
     eprosima::fastdds::dds::PublicationMatchedStatus st;
     writer_->get_publication_matched_status(st);
     return st.current_count;
+  }
+  /// Blocks until every matched reliable reader acknowledged every sample written so far, or
+  /// `timeout_s` passed; true if all were acknowledged (always true for a best-effort writer).
+  [[nodiscard]] bool WaitForAcknowledgments(double timeout_s) {
+    return writer_->wait_for_acknowledgments(ToDuration(timeout_s)) == ReturnCode_t::RETCODE_OK;
   }
 
  private:
@@ -117,6 +125,15 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
     }
   }
   uint64_t received() const { return received_.load(); }
+  /// Writers this reader has matched, seen from the reader's side: a sample from a writer the
+  /// reader has not yet matched is not delivered, so "the writer matched a reader" is not enough
+  /// before a volatile burst starts.
+  int32_t MatchedWriters() const {
+    if (!reader_) return 0;
+    eprosima::fastdds::dds::SubscriptionMatchedStatus st;
+    reader_->get_subscription_matched_status(st);
+    return st.current_count;
+  }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;
@@ -183,6 +200,11 @@ class Participant {
     reader->Attach(subscriber_, r);
     return reader;
   }
+
+  /// Blocks until every reliable writer of this participant is acknowledged by its matched
+  /// readers, or `timeout_s` passed; true if all were. A clean stop calls it so that the last
+  /// samples are not lost when the participant is deleted.
+  [[nodiscard]] bool WaitForAcknowledgments(double timeout_s);
 
   int domain_id() const { return domain_id_; }
   const std::string& profiles_file() const { return profiles_file_; }
