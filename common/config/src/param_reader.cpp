@@ -9,6 +9,11 @@
 
 namespace roamer::config {
 
+namespace {
+/// Bound on any translation read as a pose [m]: extrinsics are metres, scenario poses kilometres.
+constexpr double kMaxPoseTranslationM = 1e6;
+}  // namespace
+
 struct ParamReader::Shared {
   std::string origin;
   YAML::Node root;
@@ -44,6 +49,25 @@ void CollectLeaves(const YAML::Node& n, const std::string& prefix, std::vector<s
   }
 }
 
+// yaml-cpp keeps both pairs of a repeated key in a map and its lookups return the first, so a
+// file that sets a key twice would silently use one of them: walk the tree once at load.
+void RejectDuplicateKeys(const YAML::Node& n, const std::string& prefix, const std::string& origin) {
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      const std::string full = prefix.empty() ? k : prefix + "." + k;
+      if (!seen.insert(k).second)
+        throw ConfigError(origin + ": key '" + full + "': appears twice (line " +
+                          std::to_string(kv.first.Mark().line + 1) + ")");
+      RejectDuplicateKeys(kv.second, full, origin);
+    }
+  } else if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i)
+      RejectDuplicateKeys(n[i], prefix + "[" + std::to_string(i) + "]", origin);
+  }
+}
+
 }  // namespace
 
 ParamReader::ParamReader(std::shared_ptr<Shared> shared, std::string prefix)
@@ -64,6 +88,7 @@ ParamReader ParamReader::FromFile(const std::string& path) {
                       ": " + e.msg);
   }
   if (!shared->root.IsMap()) throw ConfigError(path + ": top level must be a map");
+  RejectDuplicateKeys(shared->root, "", path);
   return ParamReader(shared, "");
 }
 
@@ -77,6 +102,7 @@ ParamReader ParamReader::FromString(const std::string& yaml, const std::string& 
                       ": " + e.msg);
   }
   if (!shared->root.IsMap()) throw ConfigError(origin + ": top level must be a map");
+  RejectDuplicateKeys(shared->root, "", origin);
   return ParamReader(shared, "");
 }
 
@@ -117,6 +143,7 @@ void ParamReader::Override(const std::string& key, const std::string& yaml_value
   } catch (const YAML::Exception& e) {
     throw ConfigError(shared_->origin + ": override '" + Full(key) + "': bad value '" + yaml_value + "'");
   }
+  RejectDuplicateKeys(value, Full(key), shared_->origin + " (override)");
   const std::vector<std::string> parts = Split(Full(key));
   YAML::Node n;
   n.reset(shared_->root);
@@ -212,11 +239,14 @@ void ParamReader::Get(const std::string& key, std::vector<double>* out) const {
   if (!n.IsSequence()) Fail(key, "expected a sequence of numbers");
   std::vector<double> v;
   for (size_t i = 0; i < n.size(); ++i) {
+    double x = 0.0;
     try {
-      v.push_back(n[i].as<double>());
+      x = n[i].as<double>();
     } catch (const YAML::Exception&) {
       Fail(key, "element " + std::to_string(i) + " is not a number");
     }
+    if (!std::isfinite(x)) Fail(key, "element " + std::to_string(i) + " must be finite, got '" + n[i].Scalar() + "'");
+    v.push_back(x);
   }
   *out = v;
   Note(key, ToText(v));
@@ -254,11 +284,15 @@ void ParamReader::Get(const std::string& key, Pose3* out) const {
   ParamReader c = Child(key);
   Vec3 t;
   c.Get("translation_m", &t);
+  // Finite is checked by Get; a sensor mount or a scenario pose is still on this planet.
+  if (t.cwiseAbs().maxCoeff() > kMaxPoseTranslationM)
+    c.Fail("translation_m", "each component must be within ±" + ToText(kMaxPoseTranslationM) + " m");
   Pose3 T;
   T.p = t;
   if (c.Has("rotation_rpy_deg")) {
     Vec3 rpy;
     c.Get("rotation_rpy_deg", &rpy);
+    if (rpy.cwiseAbs().maxCoeff() > 360.0) c.Fail("rotation_rpy_deg", "each angle must be within ±360 deg");
     rpy *= M_PI / 180.0;
     T.R = FromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
   } else if (c.Has("rotation_quat_wxyz")) {
@@ -266,7 +300,8 @@ void ParamReader::Get(const std::string& key, Pose3* out) const {
     c.Get("rotation_quat_wxyz", &q);
     if (q.size() != 4) c.Fail("rotation_quat_wxyz", "expected 4 numbers");
     Quat qq(q[0], q[1], q[2], q[3]);
-    if (std::abs(qq.norm() - 1.0) > 1e-6) c.Fail("rotation_quat_wxyz", "quaternion is not unit");
+    if (std::abs(qq.norm() - 1.0) > 1e-6)
+      c.Fail("rotation_quat_wxyz", "quaternion is not unit (norm " + ToText(qq.norm()) + ")");
     T.R = qq.normalized().toRotationMatrix();
   } else {
     c.Fail("rotation_rpy_deg", "missing key (or rotation_quat_wxyz)");

@@ -17,6 +17,8 @@ VehicleParams LoadVehicle(const ParamReader& r) {
   imu.Get("accel_random_walk_mps3_rthz", &v.imu.accel_random_walk);
   imu.Get("accel_lsb_mps2", &v.imu.accel_lsb_mps2);
   imu.Get("gyro_lsb_radps", &v.imu.gyro_lsb_radps);
+  imu.GetOr("gyro_range_radps", &v.imu.gyro_range_radps);
+  imu.GetOr("accel_range_mps2", &v.imu.accel_range_mps2);
   const ParamReader wf = r.Child("radar.waveform");
   wf.Get("n_range", &v.radar_waveform.n_range);
   wf.Get("n_doppler", &v.radar_waveform.n_doppler);

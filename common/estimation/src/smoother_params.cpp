@@ -84,8 +84,11 @@ Status SmootherParams::Validate() const {
   if (!(min_node_gap_s >= 0.0) || min_node_gap_s > 0.5 * node_period_s) {
     return Bad("min_node_gap_s", "must be in [0, node_period_s / 2]");
   }
-  if (!Pos(solve_period_s)) return Bad("solve_period_s", "must be > 0");
+  if (!Pos(solve_period_s) || solve_period_s > 10.0) return Bad("solve_period_s", "must be in (0, 10]");
   if (!Pos(lag_s) || lag_s < 2.0 * node_period_s) return Bad("lag_s", "must be >= 2 node periods");
+  // The window's cost grows with lag_s / node_period_s nodes (plus one per LiDAR scan): beyond
+  // kMaxLagS no solve fits the real-time budget, and the lag is a smoother's, not a map's.
+  if (lag_s > kMaxLagS) return Bad("lag_s", "must be <= " + std::to_string(static_cast<int>(kMaxLagS)) + " s");
   if (!(initial_trust_region_radius >= 1.0 && initial_trust_region_radius <= 1e16))
     return Bad("initial_trust_region_radius", "must be in [1, 1e16]");
   if (!(accel_noise_scale > 0.0 && accel_noise_scale <= 1000.0)) return Bad("accel_noise_scale", "must be in (0, 1000]");

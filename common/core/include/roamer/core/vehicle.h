@@ -1,6 +1,7 @@
 #pragma once
 // The vehicle: sensor extrinsics and sensor specifications, read by the simulator and by every
 // service from one file (config/vehicle.yaml), so the two can never disagree.
+#include <cmath>
 #include <string>
 
 #include "roamer/core/lie.h"
@@ -20,6 +21,8 @@ struct ImuNoiseSpec {
   double accel_random_walk = 2.0e-5;        ///< bias random walk [m/s³/√Hz]
   double accel_lsb_mps2 = 1.0 / 256.0;      ///< CAN quantisation of acceleration [m/s²]
   double gyro_lsb_radps = 1.0 / 512.0;      ///< CAN quantisation of rate of turn [rad/s]
+  double gyro_range_radps = 2000.0 * M_PI / 180.0;  ///< measurement range, each axis [rad/s] (±2000 °/s)
+  double accel_range_mps2 = 10.0 * 9.80665;         ///< measurement range, each axis [m/s²] (±10 g)
   Status Validate() const;
 };
 

@@ -65,6 +65,9 @@ enum class RadarFactorType : uint8_t {
 };
 enum class LinearSolver : uint8_t { kDenseSchur = 0, kSparseNormalCholesky = 1, kDenseQr = 2 };
 
+/// Upper bound on SmootherParams::lag_s [s] (see Validate).
+inline constexpr double kMaxLagS = 30.0;
+
 struct SmootherParams {
   FusionMode mode = FusionMode::kLRI;
   RadarFactorType radar_factor = RadarFactorType::kRadial;
@@ -72,7 +75,7 @@ struct SmootherParams {
   double node_period_s = 0.1;           ///< grid node spacing [s]
   double min_node_gap_s = 0.05;         ///< a LiDAR node this close to a free grid node replaces it [s]
   double solve_period_s = 0.1;          ///< optimise at most this often (per-IMU policy) [s]
-  double lag_s = 1.5;                   ///< fixed lag: nodes older than newest − lag are marginalised [s]
+  double lag_s = 1.5;                   ///< fixed lag: nodes older than newest − lag are marginalised [s], <= kMaxLagS
 
   // Solver (deterministic: a fixed iteration cap, never a wall-clock limit).
   int max_iterations = 4;
