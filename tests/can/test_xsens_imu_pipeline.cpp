@@ -64,5 +64,39 @@ TEST(XsensImuPipeline, StreamShorterThanTheCheckIsCountedUnchecked) {
   EXPECT_EQ(p.counters().dropped_unchecked, 10u);
 }
 
+
+// GIVEN samples at the int16 limits of the CAN fields (0x7FFF / 0x8000: 64 rad/s, 128 m/s²) or
+// beyond the MTi-630's range (±2000 °/s, ±10 g) WHEN decoded THEN they are output with the clip
+// bits of their axes set and counted, and the good samples around them are not flagged.
+TEST(XsensImuPipeline, SaturatedAndOutOfRangeSamplesAreFlaggedClipped) {
+  const XsensCanConfig cfg;
+  const ImuNoiseSpec spec;  // datasheet ranges
+  XsensImuPipeline p(cfg, SensorClockParams{}, spec);
+  std::vector<ImuOutput> out;
+  for (int k = 0; k < 200; ++k) {
+    XsensSample s = MakeSample(k);
+    if (k == 100) s.gyro_radps.z() = 100.0;       // beyond int16: encoded 0x7FFF
+    if (k == 101) s.accel_mps2.x() = -200.0;      // beyond int16: encoded 0x8000
+    if (k == 102) s.gyro_radps.y() = 40.0;        // within int16, beyond ±2000 °/s
+    if (k == 103) s.accel_mps2.z() = 10.5 * 9.80665;  // beyond ±10 g
+    if (k == 104) s.gyro_radps.x() = 34.0;        // inside the range: not flagged
+    for (const auto& f : Timed(EncodeXsensSample(s, cfg), kT0 + k * 2'500'000LL + 300'000)) p.Push(f, &out);
+  }
+  ASSERT_EQ(out.size(), 200u);
+  for (const auto& o : out) {
+    const uint32_t clip = o.imu.status & kImuStatusClipMask;
+    switch (o.imu.seq) {
+      case 100: EXPECT_EQ(clip, 1u << 13) << "gyro z"; break;
+      case 101: EXPECT_EQ(clip, 1u << 8) << "accel x"; break;
+      case 102: EXPECT_EQ(clip, 1u << 12) << "gyro y"; break;
+      case 103: EXPECT_EQ(clip, 1u << 10) << "accel z"; break;
+      default: EXPECT_EQ(clip, 0u) << "sample " << o.imu.seq;
+    }
+    EXPECT_EQ(o.imu.status & ~kImuStatusClipMask, 0x3u);  // the sensor's own bits are kept
+  }
+  EXPECT_EQ(p.counters().flagged_clipped, 4u);
+  EXPECT_EQ(p.counters().published, 200u);
+}
+
 }  // namespace
 }  // namespace roamer::can

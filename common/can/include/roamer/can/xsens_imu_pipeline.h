@@ -10,6 +10,7 @@
 #include "roamer/can/sensor_clock.h"
 #include "roamer/can/xsens_assembler.h"
 #include "roamer/core/measurements.h"
+#include "roamer/core/vehicle.h"
 
 namespace roamer::can {
 
@@ -27,12 +28,15 @@ struct ImuPipelineCounters {
   uint64_t dropped_nonfinite = 0;    ///< samples with a non-finite value (cannot happen from int16)
   uint64_t dropped_out_of_order = 0;  ///< mapped stamp not after the previous output's
   uint64_t dropped_unchecked = 0;     ///< held samples when the stream ended before the check
+  uint64_t flagged_clipped = 0;       ///< output with kImuStatusClip* set (by the sensor or by range)
 };
 
 class XsensImuPipeline {
  public:
-  /// Both configs must be valid.
-  XsensImuPipeline(const XsensCanConfig& can, const SensorClockParams& clock);
+  /// Both configs must be valid. `spec` gives the measurement range: a sample at or beyond it on
+  /// an axis (or at an int16 limit of the CAN encoding) is output with that axis' clip bit set.
+  XsensImuPipeline(const XsensCanConfig& can, const SensorClockParams& clock,
+                   const ImuNoiseSpec& spec = ImuNoiseSpec{});
 
   /// Feeds one frame; appends the samples it releases (0, 1, or the held start-up samples).
   void Push(const TimedFrame& f, std::vector<ImuOutput>* out);
@@ -49,6 +53,8 @@ class XsensImuPipeline {
  private:
   void Release(const AssembledSample& a, std::vector<ImuOutput>* out);
 
+  XsensCanConfig can_;
+  ImuNoiseSpec spec_;
   XsensAssembler assembler_;
   SensorClockMapper clock_;
   ImuPipelineCounters counters_;

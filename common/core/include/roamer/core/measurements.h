@@ -15,14 +15,26 @@
 
 namespace roamer {
 
+/// Xsens StatusWord clipping flags (MT Low-Level Communication Protocol, "StatusWord"): bit 8..10
+/// accelerometer x/y/z, bit 11..13 gyroscope x/y/z. The sensor sets them when an axis exceeds
+/// its measurement range; the IMU pipeline also sets them for a sample at or beyond the range
+/// configured in vehicle.yaml (or at an int16 limit of the CAN encoding), so a consumer checks
+/// one place. A clipped sample is not a measurement of the motion.
+inline constexpr uint32_t kImuStatusClipAccelMask = 0x7u << 8;
+inline constexpr uint32_t kImuStatusClipGyroMask = 0x7u << 11;
+inline constexpr uint32_t kImuStatusClipMask = kImuStatusClipAccelMask | kImuStatusClipGyroMask;
+
 /// One IMU sample (specific force and angular rate), as decoded from the sensor.
 struct ImuSample {
   int64_t stamp_ns = 0;       ///< sample time on the host clock [ns]
   uint32_t seq = 0;           ///< sequence number (sensor group counter where available)
   Vec3 accel_mps2 = Vec3::Zero();  ///< specific force in IMU frame [m/s²]
   Vec3 gyro_radps = Vec3::Zero();  ///< angular rate of IMU w.r.t. inertial space, IMU frame [rad/s]
-  uint32_t status = 0;        ///< sensor status word bits (Xsens StatusWord)
+  uint32_t status = 0;        ///< sensor status word bits (Xsens StatusWord; kImuStatusClip*)
 };
+
+/// True if the sample is flagged as clipped on any axis (kImuStatusClipMask).
+inline bool ImuSampleClipped(const ImuSample& s) { return (s.status & kImuStatusClipMask) != 0; }
 
 /// Why a radar beam did not yield a velocity.
 enum class RadarRejectReason : uint8_t {
