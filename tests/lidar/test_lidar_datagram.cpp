@@ -136,6 +136,12 @@ TEST(LidarDatagram, ValuesAreChecked) {
   d = EncodeLidarDatagram(Example(false));
   Poke<float>(&d, 76, 1.5f);
   EXPECT_EQ(DecodeLidarDatagram(d.data(), d.size(), &out), DatagramError::kBadQuality);
+  d = EncodeLidarDatagram(Example(false));
+  Poke<int64_t>(&d, 12, -5);  // stamp
+  EXPECT_EQ(DecodeLidarDatagram(d.data(), d.size(), &out), DatagramError::kOutOfRange);
+  d = EncodeLidarDatagram(Example(false));
+  Poke<double>(&d, 20, 1e12);  // position x
+  EXPECT_EQ(DecodeLidarDatagram(d.data(), d.size(), &out), DatagramError::kOutOfRange);
   d = EncodeLidarDatagram(Example(true));
   Poke<double>(&d, 80 + 8 * (6 * 1 + 4), 9e-5);  // cov(1,4) ≠ cov(4,1)
   EXPECT_EQ(DecodeLidarDatagram(d.data(), d.size(), &out), DatagramError::kBadCovariance);

@@ -121,6 +121,60 @@ TEST(TumFileSource, StartAtUnixTimeAnchorsTheTimeLine) {
   EXPECT_EQ(clock.now, SecondsToNs(7.1));
 }
 
+// Replays a file as fast as possible; returns the x of every pose and counts the rejections.
+std::vector<double> ReplayXs(const std::string& name, const std::string& text, SourceStats* stats) {
+  FakeClock clock;
+  LidarFileSourceParams p;
+  p.path = WriteFile(name, text);
+  p.mode = ReplayMode::kAsFastAsPossible;
+  auto src = TumFileSource::Open(p, clock.Make());
+  EXPECT_TRUE(src) << src.reason;
+  std::vector<double> xs;
+  if (!src) return xs;
+  LidarPoseSample s;
+  PollStatus st;
+  for (int guard = 0; guard < 1000 && (st = (*src)->Next(&s, 0)) != PollStatus::kEnd; ++guard) {
+    EXPECT_NE(st, PollStatus::kError);
+    if (st == PollStatus::kPose) xs.push_back(s.p_odom_lidar_m.x());
+  }
+  *stats = (*src)->stats();
+  return xs;
+}
+
+// GIVEN a file whose first line is stamped an hour after the rest WHEN it is replayed THEN that
+// line alone is rejected (counted by reason, naming its line) and every later pose replays.
+TEST(TumFileSource, FirstLineInTheFutureCostsThatLineOnly) {
+  SourceStats stats;
+  const auto xs = ReplayXs("future.tum",
+                           "3700.0 9 0 0 0 0 0 1\n"
+                           "100.0 0 0 0 0 0 0 1\n"
+                           "100.1 1 0 0 0 0 0 1\n"
+                           "100.2 2 0 0 0 0 0 1\n",
+                           &stats);
+  EXPECT_EQ(xs, (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(stats.rejected.at("stamp_ahead_of_successor"), 1u);
+  EXPECT_EQ(stats.rejected_total(), 1u);
+  EXPECT_NE(stats.last_error.find("future.tum:1:"), std::string::npos) << stats.last_error;
+}
+
+// GIVEN a line that goes back in time (or repeats a stamp) WHEN replayed THEN it is rejected as
+// non-monotonic and the poses around it replay in order.
+TEST(TumFileSource, BackwardAndRepeatedStampsAreRejected) {
+  SourceStats stats;
+  const auto xs = ReplayXs("backward.tum",
+                           "100.0 0 0 0 0 0 0 1\n"
+                           "100.1 1 0 0 0 0 0 1\n"
+                           "50.0 8 0 0 0 0 0 1\n"
+                           "100.2 2 0 0 0 0 0 1\n"
+                           "100.2 7 0 0 0 0 0 1\n"
+                           "100.3 3 0 0 0 0 0 1\n"
+                           "1e300 6 0 0 0 0 0 1\n",
+                           &stats);
+  EXPECT_EQ(xs, (std::vector<double>{0, 1, 2, 3}));
+  EXPECT_EQ(stats.rejected.at("non_monotonic_stamp"), 2u);
+  EXPECT_EQ(stats.rejected.at("stamp_out_of_range"), 1u);  // beyond int64 nanoseconds
+}
+
 TEST(TumFileSource, MalformedLinesAreRejectedAndCounted) {
   FakeClock clock;
   LidarFileSourceParams p;
@@ -253,6 +307,20 @@ TEST(UdpPoseSource, BadAddressAndBusyPortAreClearErrors) {
   r = UdpPoseSource::Open(p);
   ASSERT_FALSE(r);
   EXPECT_NE(r.reason.find("bind"), std::string::npos);
+}
+
+// GIVEN a bridge bound to a UDP port WHEN a second one binds the same port THEN the second fails
+// with a clear error (no address reuse: two bridges never split the datagrams unnoticed).
+TEST(UdpPoseSource, SecondBridgeOnThePortIsRefused) {
+  LidarUdpSourceParams p;
+  p.port = 0;
+  auto first = UdpPoseSource::Open(p);
+  ASSERT_TRUE(first) << first.reason;
+  p.port = (*first)->bound_port();
+  auto second = UdpPoseSource::Open(p);
+  ASSERT_FALSE(second);
+  EXPECT_NE(second.reason.find("Address already in use"), std::string::npos) << second.reason;
+  EXPECT_NE(second.reason.find("another LiDAR bridge"), std::string::npos) << second.reason;
 }
 
 }  // namespace

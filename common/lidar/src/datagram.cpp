@@ -26,6 +26,8 @@ const char* ToString(DatagramError e) {
       return "bad_covariance";
     case DatagramError::kBadQuality:
       return "bad_quality";
+    case DatagramError::kOutOfRange:
+      return "out_of_range";
     case DatagramError::kCount:
       break;
   }
@@ -163,6 +165,9 @@ DatagramError DecodeLidarDatagram(const uint8_t* data, size_t size, LidarPoseSam
       !std::isfinite(s.quality) || (has_cov && !s.covariance_lidar.allFinite()))
     return DatagramError::kNonFinite;
   if (s.quality < 0.0f || s.quality > 1.0f) return DatagramError::kBadQuality;
+  // A stamp is host time in ns (positive; differences of two stamps must not overflow), and an
+  // odometry origin is where the vehicle started, not 10 000 km away.
+  if (s.stamp_ns <= 0 || s.p_odom_lidar_m.cwiseAbs().maxCoeff() > 1e7) return DatagramError::kOutOfRange;
   if (has_cov) {
     const double scale = s.covariance_lidar.cwiseAbs().maxCoeff();
     if ((s.covariance_lidar - s.covariance_lidar.transpose()).cwiseAbs().maxCoeff() >

@@ -50,7 +50,7 @@ int64_t TumFileSource::DueNs(int64_t stamp_ns) const {
   return anchor_wall_ns_ + SecondsToNs(since_s / rate);
 }
 
-PollStatus TumFileSource::ReadNext() {
+PollStatus TumFileSource::ReadLine(formats::TumPose* p) {
   std::string line;
   while (true) {
     if (!std::getline(in_, line)) {
@@ -58,13 +58,11 @@ PollStatus TumFileSource::ReadNext() {
         stats_.last_error = params_.path + ": read error";
         return PollStatus::kError;
       }
-      ended_ = true;
       return PollStatus::kEnd;
     }
     ++line_no_;
-    formats::TumPose p;
     bool is_data = false;
-    const Status s = formats::ParseTumLine(line, &p, &is_data, params_.quat_unit_tol);
+    const Status s = formats::ParseTumLine(line, p, &is_data, params_.quat_unit_tol);
     if (s.ok && !is_data) continue;  // blank or comment
     ++stats_.inputs;
     if (!s) {
@@ -72,13 +70,62 @@ PollStatus TumFileSource::ReadNext() {
       std::string reason = "malformed_line";
       if (s.reason.rfind("non-finite", 0) == 0) reason = "non_finite";
       if (s.reason.rfind("quaternion not unit", 0) == 0) reason = "non_unit_quaternion";
-      ++stats_.rejected[reason];
-      stats_.last_error = params_.path + ":" + std::to_string(line_no_) + ": " + s.reason;
-      return PollStatus::kRejected;
+      if (s.reason.rfind("time beyond", 0) == 0) reason = "stamp_out_of_range";
+      return Reject(reason, s.reason);
     }
-    if (!first_stamp_ns_) first_stamp_ns_ = p.stamp_ns;
-    if (p.stamp_ns < *first_stamp_ns_ + SecondsToNs(params_.start_offset_s)) continue;
-    pending_ = p;
+    return PollStatus::kPose;
+  }
+}
+
+PollStatus TumFileSource::Reject(const std::string& reason, const std::string& why) {
+  ++stats_.rejected[reason];
+  stats_.last_error = params_.path + ":" + std::to_string(line_no_) + ": " + why;
+  return PollStatus::kRejected;
+}
+
+PollStatus TumFileSource::ReadNext() {
+  // Stamps must increase. One pose is held back until the next one is read, so that when two
+  // consecutive stamps disagree the history decides which one is wrong: if the newer line still
+  // follows the last released pose, the held pose jumped ahead of its successor (e.g. a first
+  // line stamped an hour in the future) and is rejected; otherwise the newer line went back.
+  while (true) {
+    formats::TumPose p;
+    const PollStatus st = ReadLine(&p);
+    if (st == PollStatus::kRejected || st == PollStatus::kError) return st;
+    std::optional<formats::TumPose> release;
+    if (st == PollStatus::kEnd) {
+      if (!held_) {
+        ended_ = true;
+        return PollStatus::kEnd;
+      }
+      release = held_;
+      held_.reset();
+    } else if (!held_) {
+      if (last_released_ns_ && p.stamp_ns <= *last_released_ns_)
+        return Reject("non_monotonic_stamp", "stamp not after the previous pose's");
+      held_ = p;
+      continue;
+    } else if (p.stamp_ns > held_->stamp_ns) {
+      release = held_;
+      held_ = p;
+    } else if (p.stamp_ns == held_->stamp_ns) {
+      return Reject("non_monotonic_stamp", "stamp repeats the previous pose's");
+    } else if (!last_released_ns_ || p.stamp_ns > *last_released_ns_) {
+      const int64_t ahead_ns = held_->stamp_ns - p.stamp_ns;
+      held_ = p;
+      --line_no_;  // the rejected pose is the previous data line
+      const PollStatus r = Reject("stamp_ahead_of_successor",
+                                  "stamp " + std::to_string(NsToSeconds(ahead_ns)) +
+                                      " s after the next pose's (pose dropped)");
+      ++line_no_;
+      return r;
+    } else {
+      return Reject("non_monotonic_stamp", "stamp not after the previous pose's");
+    }
+    last_released_ns_ = release->stamp_ns;
+    if (!first_stamp_ns_) first_stamp_ns_ = release->stamp_ns;
+    if (release->stamp_ns < *first_stamp_ns_ + SecondsToNs(params_.start_offset_s)) continue;
+    pending_ = release;
     return PollStatus::kPose;
   }
 }

@@ -21,8 +21,9 @@ Result<std::unique_ptr<UdpPoseSource>> UdpPoseSource::Open(const LidarUdpSourceP
   if (Status s = params.Validate(); !s) return R::Error(s.reason);
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd < 0) return R::Error(std::string("udp: socket(): ") + std::strerror(errno));
-  const int one = 1;
-  ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  // No SO_REUSEADDR / SO_REUSEPORT: on Linux either lets a second UDP socket bind the same
+  // port, and two bridges would then split (or steal) the datagrams unnoticed. The second bind
+  // fails with EADDRINUSE instead (UDP has no TIME_WAIT, so a restart needs no reuse).
   const int rcvbuf = params.receive_buffer_bytes;
   ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   sockaddr_in addr{};
@@ -30,10 +31,11 @@ Result<std::unique_ptr<UdpPoseSource>> UdpPoseSource::Open(const LidarUdpSourceP
   addr.sin_port = htons(static_cast<uint16_t>(params.port));
   ::inet_pton(AF_INET, params.bind_address.c_str(), &addr.sin_addr);
   if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    const std::string why = std::strerror(errno);
+    const int err = errno;
     ::close(fd);
     return R::Error("udp: bind " + params.bind_address + ":" + std::to_string(params.port) + ": " +
-                    why);
+                    std::strerror(err) +
+                    (err == EADDRINUSE ? " (another LiDAR bridge, or another program, owns the port)" : ""));
   }
   socklen_t len = sizeof addr;
   ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);

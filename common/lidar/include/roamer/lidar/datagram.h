@@ -42,7 +42,8 @@ enum class DatagramError : uint8_t {
   kNonFinite = 6,      ///< NaN/Inf in position, quaternion, quality or covariance
   kBadCovariance = 7,  ///< not symmetric or a negative variance
   kBadQuality = 8,     ///< quality outside [0, 1]
-  kCount = 9,
+  kOutOfRange = 9,     ///< stamp not positive, or a position component beyond ±1e7 m
+  kCount = 10,
 };
 const char* ToString(DatagramError e);
 

@@ -1,6 +1,9 @@
 #pragma once
 // TumFileSource: replays a TUM pose stream ("t x y z qx qy qz qw", absolute T_{O L}) in real
 // time, at a rate factor, or as fast as possible. Lines are read lazily (files may be long).
+// Stamps must strictly increase: a line that goes back, or one stamped after its successor while
+// the successor follows the history (a lone line in the future), is rejected and counted
+// ("non_monotonic_stamp", "stamp_ahead_of_successor"); the lines around it still replay.
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -35,6 +38,8 @@ class TumFileSource : public PoseSource {
  private:
   TumFileSource(const LidarFileSourceParams& params, ReplayClock clock);
   PollStatus ReadNext();  // fills pending_ or reports a bad line / the end
+  PollStatus ReadLine(formats::TumPose* p);  // next parsed data line, or a bad line / the end
+  PollStatus Reject(const std::string& reason, const std::string& why);
 
   LidarFileSourceParams params_;
   ReplayClock clock_;
@@ -42,6 +47,8 @@ class TumFileSource : public PoseSource {
   SourceStats stats_;
   size_t line_no_ = 0;
   std::optional<formats::TumPose> pending_;
+  std::optional<formats::TumPose> held_;    // read, released once the next line agrees
+  std::optional<int64_t> last_released_ns_;
   std::optional<int64_t> first_stamp_ns_;   // first valid pose in the file
   std::optional<int64_t> anchor_stamp_ns_;  // first replayed pose (after start_offset_s)
   int64_t anchor_wall_ns_ = 0;
