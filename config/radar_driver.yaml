@@ -44,3 +44,4 @@ source:
   restamp_to_now: false     # stamp beams with host time at emission instead of their own
   tcp_bind_address: 127.0.0.1   # tcp: listen address (loopback by default)
   tcp_port: 5601            # tcp: listen port (0 = any free port, logged)
+  tcp_idle_timeout_s: 5.0   # optional: tcp: a client silent this long is disconnected [s]

@@ -115,6 +115,8 @@ PollResult FileBeamSource::Poll(RadarBeam* out, int timeout_ms, std::string* why
   return PollResult::kBeam;
 }
 
+RadarWaveform FileBeamSource::waveform() const { return impl_->reader.Waveform(); }
+
 std::string FileBeamSource::Describe() const {
   return "beam_file " + impl_->p.beam_file + " (" + std::to_string(impl_->reader.info().beam_count) +
          " beams, replaying " + std::to_string(impl_->next) + ".." + std::to_string(impl_->end) +
@@ -217,9 +219,12 @@ std::string SimBeamSource::Describe() const {
 
 struct TcpBeamSource::Impl {
   radar::RadarSourceParams p;
+  size_t expected_record_bytes = 0;  // one record of the configured waveform
   int listen_fd = -1;
   int client_fd = -1;
   int port = 0;
+  int64_t last_rx_ns = 0;    // steady time of the client's last bytes (or its connection)
+  TcpCounters counters;
   std::vector<uint8_t> buf;  // bytes received and not yet consumed
   size_t head = 0;           // consumed prefix of buf
   bool resyncing = false;    // inside a garbage run: report it once, not per byte
@@ -243,19 +248,35 @@ struct TcpBeamSource::Impl {
     head = std::min(i, buf.size());
     Compact();
   }
+  // Closes the client; returns the bytes of an unfinished record left behind (0 inside garbage,
+  // which was already reported).
+  size_t CloseClient() {
+    ::close(client_fd);
+    client_fd = -1;
+    const size_t partial = resyncing ? 0 : available();
+    buf.clear();
+    head = 0;
+    resyncing = false;
+    return partial;
+  }
 };
 
 TcpBeamSource::TcpBeamSource() : impl_(new Impl) {}
 TcpBeamSource::~TcpBeamSource() = default;
 int TcpBeamSource::port() const { return impl_->port; }
+const TcpCounters& TcpBeamSource::counters() const { return impl_->counters; }
 
-Result<std::unique_ptr<TcpBeamSource>> TcpBeamSource::Open(const radar::RadarSourceParams& p) {
+Result<std::unique_ptr<TcpBeamSource>> TcpBeamSource::Open(const radar::RadarSourceParams& p,
+                                                           const RadarWaveform& waveform) {
   using R = Result<std::unique_ptr<TcpBeamSource>>;
   std::unique_ptr<TcpBeamSource> s(new TcpBeamSource());
   Impl& m = *s->impl_;
   m.p = p;
+  m.expected_record_bytes = formats::BeamRecordBytes(waveform.n_range, waveform.n_doppler, waveform.pixels());
   m.listen_fd = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (m.listen_fd < 0) return R::Error(std::string("tcp: socket: ") + std::strerror(errno));
+  // SO_REUSEADDR only lets a restarted driver bind past TIME_WAIT; it does not let two live
+  // listeners share the port (that is SO_REUSEPORT, never set), so a second driver fails here.
   const int one = 1;
   ::setsockopt(m.listen_fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
   sockaddr_in addr{};
@@ -265,8 +286,8 @@ Result<std::unique_ptr<TcpBeamSource>> TcpBeamSource::Open(const radar::RadarSou
     return R::Error("tcp: bad bind address '" + p.tcp_bind_address + "'");
   if (::bind(m.listen_fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0)
     return R::Error("tcp: bind " + p.tcp_bind_address + ":" + std::to_string(p.tcp_port) + ": " +
-                    std::strerror(errno));
-  if (::listen(m.listen_fd, 1) != 0) return R::Error(std::string("tcp: listen: ") + std::strerror(errno));
+                    std::strerror(errno) + (errno == EADDRINUSE ? " (another radar driver running?)" : ""));
+  if (::listen(m.listen_fd, 4) != 0) return R::Error(std::string("tcp: listen: ") + std::strerror(errno));
   socklen_t len = sizeof(addr);
   ::getsockname(m.listen_fd, reinterpret_cast<sockaddr*>(&addr), &len);
   m.port = ntohs(addr.sin_port);
@@ -277,10 +298,16 @@ PollResult TcpBeamSource::Poll(RadarBeam* out, int timeout_ms, std::string* why)
   Impl& m = *impl_;
   const int64_t deadline = SteadyNowNs() + static_cast<int64_t>(timeout_ms) * 1000000;
   for (;;) {
-    // 1. A whole record buffered? Decode it.
+    // 1. A whole record buffered? Decode it. The length prefix is trusted only if it is the
+    //    size of one record of the configured waveform: any other value is a corrupt prefix,
+    //    which costs that record only (resynchronise on the next magic), never the stream.
     if (m.available() >= formats::kBeamRecordPrefixBytes) {
       size_t n = 0;
-      if (auto st = formats::PeekBeamRecordBytes(m.buf.data() + m.head, &n); !st) {
+      Status st = formats::PeekBeamRecordBytes(m.buf.data() + m.head, &n);
+      if (st && n != m.expected_record_bytes)
+        st = Status::Error("beam record: record_bytes " + std::to_string(n) + ", expected " +
+                           std::to_string(m.expected_record_bytes) + " for the configured waveform");
+      if (!st) {
         const bool first = !m.resyncing;
         m.resyncing = true;
         m.Resync();
@@ -291,47 +318,74 @@ PollResult TcpBeamSource::Poll(RadarBeam* out, int timeout_ms, std::string* why)
         continue;
       }
       if (m.available() >= n) {
-        const Status st = formats::DecodeBeamRecord(m.buf.data() + m.head, n, out);
+        const Status dst = formats::DecodeBeamRecord(m.buf.data() + m.head, n, out);
         m.head += n;
         m.resyncing = false;
         m.Compact();
-        if (!st) {
-          *why = "tcp: " + st.reason;
+        if (!dst) {
+          *why = "tcp: " + dst.reason;
           return PollResult::kDropped;
         }
         if (m.p.restamp_to_now) out->stamp_ns = HostNowNs();
         return PollResult::kBeam;
       }
     }
-    // 2. Wait for a client or for bytes.
-    const int64_t left_ms = (deadline - SteadyNowNs()) / 1000000;
-    if (left_ms <= 0) return PollResult::kWait;
-    pollfd pfd{};
-    pfd.fd = m.client_fd >= 0 ? m.client_fd : m.listen_fd;
-    pfd.events = POLLIN;
-    const int r = ::poll(&pfd, 1, static_cast<int>(left_ms));
-    if (r <= 0) return PollResult::kWait;  // timeout or EINTR: the node calls again
-    if (m.client_fd < 0) {
-      m.client_fd = ::accept4(m.listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-      m.buf.clear();
-      m.head = 0;
-      m.resyncing = false;
-      continue;
+    // 2. A client silent for longer than the idle timeout loses the connection.
+    const int64_t now_ns = SteadyNowNs();
+    if (m.client_fd >= 0 && now_ns - m.last_rx_ns > SecondsToNs(m.p.tcp_idle_timeout_s)) {
+      ++m.counters.idle_disconnects;
+      const size_t partial = m.CloseClient();
+      *why = "tcp: client idle for more than " + std::to_string(m.p.tcp_idle_timeout_s) +
+             " s, disconnected" +
+             (partial ? " (" + std::to_string(partial) + " bytes of a truncated beam dropped)" : "");
+      return partial ? PollResult::kDropped : PollResult::kNotice;
     }
+    // 3. Wait for a client, for bytes, or for a second client (refused at once).
+    int64_t left_ms = (deadline - now_ns) / 1000000;
+    if (left_ms <= 0) return PollResult::kWait;
+    if (m.client_fd >= 0)
+      left_ms = std::min<int64_t>(left_ms, (m.last_rx_ns + SecondsToNs(m.p.tcp_idle_timeout_s) - now_ns) / 1000000 + 1);
+    pollfd pfd[2]{};
+    pfd[0].fd = m.listen_fd;
+    pfd[0].events = POLLIN;
+    pfd[1].fd = m.client_fd;  // -1: ignored by poll
+    pfd[1].events = POLLIN;
+    const int r = ::poll(pfd, 2, static_cast<int>(std::max<int64_t>(left_ms, 0)));
+    if (r < 0) return PollResult::kWait;  // EINTR: the node calls again
+    if (r == 0) continue;                 // timeout: re-check idle and deadline
+    if (pfd[0].revents & POLLIN) {
+      const int fd = ::accept4(m.listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+      if (fd >= 0 && m.client_fd < 0) {
+        m.client_fd = fd;
+        m.last_rx_ns = SteadyNowNs();
+        m.buf.clear();
+        m.head = 0;
+        m.resyncing = false;
+        ++m.counters.clients_accepted;
+        continue;
+      }
+      if (fd >= 0) {
+        // One client at a time: tell the second one why, close, and carry on with the first.
+        static const char kBusy[] =
+            "roamer_radar_driver: busy, one client at a time (another adapter is connected)\n";
+        (void)::send(fd, kBusy, sizeof(kBusy) - 1, MSG_NOSIGNAL | MSG_DONTWAIT);
+        ::close(fd);
+        ++m.counters.clients_refused;
+        *why = "tcp: refused a second client while one is connected";
+        return PollResult::kNotice;
+      }
+    }
+    if (m.client_fd < 0 || !(pfd[1].revents & (POLLIN | POLLHUP | POLLERR))) continue;
     uint8_t tmp[1 << 16];
     const ssize_t got = ::recv(m.client_fd, tmp, sizeof(tmp), 0);
     if (got > 0) {
+      m.last_rx_ns = SteadyNowNs();
       m.buf.insert(m.buf.end(), tmp, tmp + got);
       continue;
     }
     if (got < 0 && (errno == EAGAIN || errno == EINTR)) continue;
     // Disconnect (or error): a partial record left behind is a truncated beam.
-    ::close(m.client_fd);
-    m.client_fd = -1;
-    const size_t partial = m.resyncing ? 0 : m.available();  // garbage already reported
-    m.buf.clear();
-    m.head = 0;
-    m.resyncing = false;
+    const size_t partial = m.CloseClient();
     if (partial > 0) {
       *why = "tcp: client disconnected inside a record (" + std::to_string(partial) +
              " bytes of a truncated beam dropped)";
@@ -342,10 +396,12 @@ PollResult TcpBeamSource::Poll(RadarBeam* out, int timeout_ms, std::string* why)
 
 std::string TcpBeamSource::Describe() const {
   return "tcp " + impl_->p.tcp_bind_address + ":" + std::to_string(impl_->port) +
-         " (beam records, one client at a time)";
+         " (beam records of " + std::to_string(impl_->expected_record_bytes) +
+         " bytes, one client at a time, idle timeout " + std::to_string(impl_->p.tcp_idle_timeout_s) + " s)";
 }
 
-Result<std::unique_ptr<BeamSource>> OpenBeamSource(const radar::RadarSourceParams& p) {
+Result<std::unique_ptr<BeamSource>> OpenBeamSource(const radar::RadarSourceParams& p,
+                                                   const RadarWaveform& waveform) {
   using R = Result<std::unique_ptr<BeamSource>>;
   switch (p.kind) {
     case radar::BeamSourceKind::kBeamFile: {
@@ -359,7 +415,7 @@ Result<std::unique_ptr<BeamSource>> OpenBeamSource(const radar::RadarSourceParam
       return R::Ok(std::move(*s));
     }
     case radar::BeamSourceKind::kTcp: {
-      auto s = TcpBeamSource::Open(p);
+      auto s = TcpBeamSource::Open(p, waveform);
       if (!s) return R::Error(s.reason);
       return R::Ok(std::move(*s));
     }

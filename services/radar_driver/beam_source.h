@@ -24,6 +24,7 @@ enum class PollResult {
   kWait,     ///< nothing yet (timeout or not yet due): call again
   kDropped,  ///< a record arrived but was malformed (why says what); counted as kMalformed
   kEnd,      ///< a finite source is exhausted
+  kNotice,   ///< no beam, but an event worth a log line (why says what): e.g. a refused client
 };
 
 class BeamSource {
@@ -62,6 +63,9 @@ class FileBeamSource : public BeamSource {
   PollResult Poll(RadarBeam* out, int timeout_ms, std::string* why) override;
   std::string Describe() const override;
   ~FileBeamSource() override;
+  /// The waveform the file's header declares (the node rejects a file that disagrees with
+  /// vehicle.yaml: its beams would be processed with the wrong bin sizes).
+  RadarWaveform waveform() const;
 
  private:
   FileBeamSource(const radar::RadarSourceParams& p);
@@ -93,17 +97,30 @@ class SimBeamSource : public BeamSource {
 };
 
 /// Listens on a TCP port and reads beam records (roamer/formats/beam_file.h record layout: magic
-/// "BEAM", uint32 record_bytes, …, CRC-32). One client at a time; a client that disconnects is
-/// replaced by the next. On a bad magic or implausible length the stream is resynchronised on the
-/// next "BEAM" (one kDropped per resync); a record with a bad CRC, size or NaN is dropped.
+/// "BEAM", uint32 record_bytes, …, CRC-32). One client at a time: a second client that connects
+/// while one is active is sent one line ("busy, one client at a time") and closed at once, so
+/// it never blocks; a client silent for tcp_idle_timeout_s is disconnected, so a stalled adapter
+/// cannot hold the port. A length prefix other than one record of the configured waveform, or a
+/// bad magic, resynchronises the stream on the next "BEAM" (one kDropped per resync): a corrupt
+/// prefix costs that record, not the ones after it. A record with a bad CRC, size or NaN is
+/// dropped.
+struct TcpCounters {
+  uint64_t clients_accepted = 0;
+  uint64_t clients_refused = 0;   ///< second clients turned away while one was connected
+  uint64_t idle_disconnects = 0;  ///< clients closed after tcp_idle_timeout_s without bytes
+};
+
 class TcpBeamSource : public BeamSource {
  public:
-  static Result<std::unique_ptr<TcpBeamSource>> Open(const radar::RadarSourceParams& p);
+  /// `waveform` fixes the one record size a length prefix may announce.
+  static Result<std::unique_ptr<TcpBeamSource>> Open(const radar::RadarSourceParams& p,
+                                                     const RadarWaveform& waveform);
   PollResult Poll(RadarBeam* out, int timeout_ms, std::string* why) override;
   std::string Describe() const override;
   ~TcpBeamSource() override;
   /// The port actually bound (differs from the configured one when that is 0).
   int port() const;
+  const TcpCounters& counters() const;
 
  private:
   TcpBeamSource();
@@ -111,7 +128,8 @@ class TcpBeamSource : public BeamSource {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The source the params name.
-Result<std::unique_ptr<BeamSource>> OpenBeamSource(const radar::RadarSourceParams& p);
+/// The source the params name; `waveform` is the vehicle's (bounds TCP record sizes).
+Result<std::unique_ptr<BeamSource>> OpenBeamSource(const radar::RadarSourceParams& p,
+                                                   const RadarWaveform& waveform);
 
 }  // namespace roamer::radar_driver

@@ -4,6 +4,9 @@
 
 int main(int argc, char** argv) {
   return roamer::service::RunService(
-      argc, argv, {"radar_driver", "Radar driver: range-Doppler beams -> CA-CFAR -> consensus radial speed"},
+      argc, argv, {"radar_driver", "Radar driver: range-Doppler beams -> CA-CFAR -> consensus radial speed",
+       [](const roamer::service::Context& ctx) {
+         (void)roamer::config::LoadRadarDriver(ctx.config(), ctx.config_dir());
+       }},
       [](roamer::service::Context& ctx) { return std::make_unique<roamer::RadarDriverNode>(ctx); });
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <thread>
 
@@ -29,9 +30,24 @@ const RadarRejectReason kReasons[] = {
 RadarDriverNode::RadarDriverNode(service::Context& ctx) : ctx_(ctx) {
   params_ = config::LoadRadarDriver(ctx.config(), DirOf(ctx.config_path()));
   const RadarWaveform& wf = ctx.vehicle().radar_waveform;
-  auto src = radar_driver::OpenBeamSource(params_.source);
+  auto src = radar_driver::OpenBeamSource(params_.source, wf);
   if (!src) throw std::runtime_error("radar beam source: " + src.reason);
   source_ = std::move(*src);
+  if (auto* file = dynamic_cast<radar_driver::FileBeamSource*>(source_.get())) {
+    // The header's bin sizes are what the radar measured with; processing its beams with the
+    // vehicle's would scale every speed (Doppler) or shift every gate (range) silently.
+    const RadarWaveform fwf = file->waveform();
+    auto same = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
+    if (fwf.n_range != wf.n_range || fwf.n_doppler != wf.n_doppler || fwf.pixels() != wf.pixels() ||
+        !same(fwf.range_res_m, wf.range_res_m) || !same(fwf.doppler_res_mps, wf.doppler_res_mps))
+      throw std::runtime_error(params_.source.beam_file + ": header waveform " + std::to_string(fwf.pixels()) +
+                               " pixels x " + std::to_string(fwf.n_range) + " x " + std::to_string(fwf.n_doppler) +
+                               ", range_res_m " + std::to_string(fwf.range_res_m) + ", doppler_res_mps " +
+                               std::to_string(fwf.doppler_res_mps) + " differs from " + ctx.vehicle_path() +
+                               "'s radar.waveform (" + std::to_string(wf.pixels()) + " x " +
+                               std::to_string(wf.n_range) + " x " + std::to_string(wf.n_doppler) + ", " +
+                               std::to_string(wf.range_res_m) + ", " + std::to_string(wf.doppler_res_mps) + ")");
+  }
   if (auto* sim = dynamic_cast<radar_driver::SimBeamSource*>(source_.get())) {
     const RadarWaveform& swf = sim->vehicle().radar_waveform;
     if (swf.n_range != wf.n_range || swf.n_doppler != wf.n_doppler ||
@@ -112,6 +128,9 @@ void RadarDriverNode::Spin() {
         service::LogWarn("beam record dropped: " + why);
         continue;
       }
+      case radar_driver::PollResult::kNotice:
+        service::LogWarn(why);
+        continue;
       case radar_driver::PollResult::kEnd:
         if (params_.source.stop_at_end) {
           service::LogInfo("source finished after " + std::to_string(ctx_.health().Get("beams")) +
@@ -130,6 +149,11 @@ void RadarDriverNode::Spin() {
 
 void RadarDriverNode::UpdateHealth(int64_t now_ns) {
   service::HealthReport& h = ctx_.health();
+  if (const auto* tcp = dynamic_cast<const radar_driver::TcpBeamSource*>(source_.get())) {
+    h.Set("tcp_clients_accepted", tcp->counters().clients_accepted);
+    h.Set("tcp_clients_refused", tcp->counters().clients_refused);
+    h.Set("tcp_idle_disconnects", tcp->counters().idle_disconnects);
+  }
   h.SetRate("beam_rate_hz", beam_rate_.Sample(now_ns));
   h.SetRate("accepted_rate_hz", accepted_rate_.Sample(now_ns));
   if (!period_ms_.empty()) {

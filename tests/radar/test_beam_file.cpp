@@ -151,6 +151,26 @@ TEST(BeamFile, HeaderCorruptionIsRejected) {
   EXPECT_NE(s.reason.find("checksum"), std::string::npos) << s.reason;
 }
 
+TEST(BeamRecord, ImpossibleStampAndAnglesAreRejected) {
+  const RadarBeam b = Beams(1)[0];
+  auto decode = [](const RadarBeam& c) {
+    std::vector<uint8_t> rec;
+    EXPECT_TRUE(EncodeBeamRecord(c, &rec));
+    RadarBeam out;
+    return DecodeBeamRecord(rec.data(), rec.size(), &out);
+  };
+  RadarBeam c = b;
+  c.stamp_ns = -1;
+  EXPECT_NE(decode(c).reason.find("stamp_ns not positive"), std::string::npos);
+  c = b;
+  c.azimuth_rad = 4.0;
+  EXPECT_NE(decode(c).reason.find("outside"), std::string::npos);
+  c = b;
+  c.elevation_rad = -1.6;
+  EXPECT_NE(decode(c).reason.find("outside"), std::string::npos);
+  EXPECT_TRUE(decode(b)) << decode(b).reason;  // the good beam still decodes
+}
+
 TEST(BeamRecord, NanAndNegativePowerAreRejectedNamingTheCell) {
   RadarBeam b = Beams(1)[0];
   for (float bad : {std::nanf(""), -2.0f, INFINITY}) {

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include "beam_source.h"
@@ -42,7 +43,7 @@ TEST(TcpBeamSource, DecodesGoodRecordsAndCountsBadOnes) {
   radar::RadarSourceParams p;
   p.kind = radar::BeamSourceKind::kTcp;
   p.tcp_port = 0;  // any free loopback port
-  auto src = TcpBeamSource::Open(p);
+  auto src = TcpBeamSource::Open(p, Wf());
   ASSERT_TRUE(src) << src.reason;
   const int port = (*src)->port();
   ASSERT_GT(port, 0);
@@ -93,11 +94,140 @@ TEST(TcpBeamSource, DecodesGoodRecordsAndCountsBadOnes) {
   EXPECT_NE(drops[2].find("truncated"), std::string::npos) << drops[2];
 }
 
+int Connect(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// Polls the source until `done` holds (bounded); collects beams and drops on the way.
+template <typename Done>
+bool PollUntil(TcpBeamSource& src, Done done, std::vector<uint32_t>* seqs, std::vector<std::string>* drops,
+               double timeout_s = 10.0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (done()) return true;
+    RadarBeam b;
+    std::string why;
+    const PollResult r = src.Poll(&b, 20, &why);
+    if (r == PollResult::kBeam && seqs) seqs->push_back(b.seq);
+    if (r == PollResult::kDropped && drops) drops->push_back(why);
+  }
+  return done();
+}
+
+// GIVEN a stream with a record whose length prefix says 160 MB WHEN it is read THEN that record
+// alone is dropped (the prefix is not the configured record size) and the beams after it arrive.
+TEST(TcpBeamSource, CorruptLengthPrefixCostsThatRecordOnly) {
+  radar::RadarSourceParams p;
+  p.kind = radar::BeamSourceKind::kTcp;
+  p.tcp_port = 0;
+  auto src = TcpBeamSource::Open(p, Wf());
+  ASSERT_TRUE(src) << src.reason;
+  const int fd = Connect((*src)->port());
+  ASSERT_GE(fd, 0);
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(formats::EncodeBeamRecord(Beam(1, 100), &bytes));
+  std::vector<uint8_t> bad;
+  ASSERT_TRUE(formats::EncodeBeamRecord(Beam(2, 200), &bad));
+  const uint32_t huge = 160u * 1000u * 1000u;  // a multiple of 4 within the format's own bound
+  std::memcpy(bad.data() + 4, &huge, 4);
+  bytes.insert(bytes.end(), bad.begin(), bad.end());
+  ASSERT_TRUE(formats::EncodeBeamRecord(Beam(3, 300), &bytes));
+  ASSERT_TRUE(formats::EncodeBeamRecord(Beam(4, 400), &bytes));
+  SendAll(fd, bytes);
+  std::vector<uint32_t> seqs;
+  std::vector<std::string> drops;
+  EXPECT_TRUE(PollUntil(**src, [&] { return seqs.size() >= 3; }, &seqs, &drops));
+  ::close(fd);
+  EXPECT_EQ(seqs, (std::vector<uint32_t>{1, 3, 4}));
+  ASSERT_EQ(drops.size(), 1u);
+  EXPECT_NE(drops[0].find("record_bytes 160000000, expected"), std::string::npos) << drops[0];
+}
+
+// GIVEN one connected client that sends nothing WHEN a second client connects THEN the second is
+// told "busy" and closed without waiting; the silent one is disconnected after the idle timeout,
+// and the next client is served.
+TEST(TcpBeamSource, RefusesASecondClientAndDropsAnIdleOne) {
+  radar::RadarSourceParams p;
+  p.kind = radar::BeamSourceKind::kTcp;
+  p.tcp_port = 0;
+  p.tcp_idle_timeout_s = 0.3;
+  auto src = TcpBeamSource::Open(p, Wf());
+  ASSERT_TRUE(src) << src.reason;
+  TcpBeamSource& s = **src;
+  const int idle = Connect(s.port());
+  ASSERT_GE(idle, 0);
+  ASSERT_TRUE(PollUntil(s, [&] { return s.counters().clients_accepted == 1; }, nullptr, nullptr));
+  const int second = Connect(s.port());
+  ASSERT_GE(second, 0);
+  ASSERT_TRUE(PollUntil(s, [&] { return s.counters().clients_refused == 1; }, nullptr, nullptr));
+  timeval tv{5, 0};
+  ::setsockopt(second, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
+  char reply[256] = {};
+  const ssize_t n = ::recv(second, reply, sizeof(reply) - 1, 0);
+  ASSERT_GT(n, 0);
+  EXPECT_NE(std::string(reply).find("busy, one client at a time"), std::string::npos) << reply;
+  ::close(second);
+  ASSERT_TRUE(PollUntil(s, [&] { return s.counters().idle_disconnects == 1; }, nullptr, nullptr));
+  ::close(idle);
+  const int next = Connect(s.port());
+  ASSERT_GE(next, 0);
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(formats::EncodeBeamRecord(Beam(7, 700), &bytes));
+  SendAll(next, bytes);
+  std::vector<uint32_t> seqs;
+  EXPECT_TRUE(PollUntil(s, [&] { return !seqs.empty(); }, &seqs, nullptr));
+  ::close(next);
+  EXPECT_EQ(seqs, (std::vector<uint32_t>{7}));
+  EXPECT_EQ(s.counters().clients_accepted, 2u);
+}
+
+// GIVEN a driver listening on a port WHEN a second one binds the same port THEN it fails with a
+// clear reason (SO_REUSEADDR does not share a live listener).
+TEST(TcpBeamSource, SecondListenerOnThePortIsRefused) {
+  radar::RadarSourceParams p;
+  p.kind = radar::BeamSourceKind::kTcp;
+  p.tcp_port = 0;
+  auto first = TcpBeamSource::Open(p, Wf());
+  ASSERT_TRUE(first) << first.reason;
+  p.tcp_port = (*first)->port();
+  auto second = TcpBeamSource::Open(p, Wf());
+  ASSERT_FALSE(second);
+  EXPECT_NE(second.reason.find("Address already in use"), std::string::npos) << second.reason;
+}
+
+TEST(FileBeamSource, ReportsTheHeaderWaveform) {
+  const std::string path = std::string(ROAMER_BINARY_DIR) + "/test_beam_sources_wf.rbeam";
+  RadarWaveform wf = Wf();
+  wf.doppler_res_mps = 0.2;
+  {
+    formats::BeamFileWriter w;
+    ASSERT_TRUE(w.Open(path, wf));
+    ASSERT_TRUE(w.Write(Beam(0, 1)));
+    ASSERT_TRUE(w.Close());
+  }
+  radar::RadarSourceParams p;
+  p.kind = radar::BeamSourceKind::kBeamFile;
+  p.beam_file = path;
+  auto src = FileBeamSource::Open(p);
+  ASSERT_TRUE(src) << src.reason;
+  EXPECT_DOUBLE_EQ((*src)->waveform().doppler_res_mps, 0.2);
+  EXPECT_EQ((*src)->waveform().n_range, wf.n_range);
+}
+
 TEST(TcpBeamSource, RefusesABadBindAddress) {
   radar::RadarSourceParams p;
   p.kind = radar::BeamSourceKind::kTcp;
   p.tcp_bind_address = "not-an-address";
-  EXPECT_FALSE(TcpBeamSource::Open(p));
+  EXPECT_FALSE(TcpBeamSource::Open(p, Wf()));
 }
 
 TEST(FileBeamSource, ReplaysTheRangeInOrderThenEnds) {
@@ -114,7 +244,7 @@ TEST(FileBeamSource, ReplaysTheRangeInOrderThenEnds) {
   p.start_beam = 1;
   p.max_beams = 4;
   p.rate_factor = 1.0;  // real time: 10 ms between beams
-  auto src = OpenBeamSource(p);
+  auto src = OpenBeamSource(p, Wf());
   ASSERT_TRUE(src) << src.reason;
   std::vector<uint32_t> seqs;
   int waits = 0;
@@ -133,7 +263,7 @@ TEST(FileBeamSource, ReplaysTheRangeInOrderThenEnds) {
   EXPECT_GT(waits, 0);            // it did pace
   EXPECT_GE(elapsed_ms, 29.0);    // 3 gaps of 10 ms at least (lower bound only)
   p.beam_file = path + ".missing";
-  const auto missing = OpenBeamSource(p);
+  const auto missing = OpenBeamSource(p, Wf());
   EXPECT_FALSE(missing);
   EXPECT_NE(missing.reason.find(".missing"), std::string::npos);
 }

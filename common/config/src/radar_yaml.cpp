@@ -87,6 +87,7 @@ radar::RadarSourceParams LoadRadarSource(const ParamReader& s, const std::string
   s.GetOr("restamp_to_now", &p.restamp_to_now);
   s.GetOr("tcp_bind_address", &p.tcp_bind_address);
   s.GetOr("tcp_port", &p.tcp_port);
+  s.GetOr("tcp_idle_timeout_s", &p.tcp_idle_timeout_s);
   p.dataset_dir = Resolve(base_dir, p.dataset_dir);
   p.beam_file = Resolve(base_dir, p.beam_file);
   if (auto st = p.Validate(); !st) s.Fail("", st.reason);

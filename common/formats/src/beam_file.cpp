@@ -147,6 +147,10 @@ Status DecodeBeamRecord(const uint8_t* p, size_t size, RadarBeam* out) {
   const double az = Get<double>(p, 24), el = Get<double>(p, 32);
   if (!std::isfinite(az) || !std::isfinite(el))
     return Status::Error(who + ": azimuth/elevation not finite");
+  if (std::abs(az) > M_PI || std::abs(el) > M_PI / 2)
+    return Status::Error(who + ": azimuth/elevation outside ±180°/±90°");
+  // Host time in ns: positive, so that differences of two stamps cannot overflow int64.
+  if (Get<int64_t>(p, 16) <= 0) return Status::Error(who + ": stamp_ns not positive");
   const size_t cells = static_cast<size_t>(nr) * nd * np;
   out->seq = seq;
   out->stamp_ns = Get<int64_t>(p, 16);

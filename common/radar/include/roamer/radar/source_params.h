@@ -34,6 +34,9 @@ struct RadarSourceParams {
   bool restamp_to_now = false;    ///< replace stamps by host time at emission (live demo)
   std::string tcp_bind_address = "127.0.0.1";  ///< tcp: listen address
   int tcp_port = 5601;            ///< tcp: listen port (0 = any free port, logged)
+  /// tcp: a client that sends nothing for this long is disconnected, so that a stalled adapter
+  /// cannot hold the (single) connection [s], in (0, 3600].
+  double tcp_idle_timeout_s = 5.0;
   Status Validate() const;
 };
 
