@@ -13,18 +13,26 @@ namespace roamer {
 using formats::InputEvent;
 using formats::SensorStatusEvent;
 
+FusionNodeParams FusionSmootherNode::LoadParams(const config::ParamReader& cfg,
+                                                estimation::SmootherParams* smoother) {
+  *smoother = config::LoadSmoother(cfg.Child("smoother"));
+  FusionNodeParams p;
+  const config::ParamReader node = cfg.Child("node");
+  node.GetOr("record_inputs", &p.record_inputs);
+  node.Get("use_prior_state", &p.use_prior_state);
+  node.Get("max_prior_age_s", &p.max_prior_age_s);
+  node.Get("follow_sensor_status", &p.follow_sensor_status);
+  node.GetOr("output_thread", &p.output_thread);
+  if (!(p.max_prior_age_s > 0.0 && p.max_prior_age_s <= 3600.0)) node.Fail("max_prior_age_s", "must be in (0, 3600]");
+  return p;
+}
+
 FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
   const auto& cfg = ctx.config();
-  const estimation::SmootherParams sp = config::LoadSmoother(cfg.Child("smoother"));
-  const config::ParamReader node = cfg.Child("node");
-  node.GetOr("record_inputs", &p_.record_inputs);
-  node.Get("use_prior_state", &p_.use_prior_state);
-  node.Get("max_prior_age_s", &p_.max_prior_age_s);
-  node.Get("follow_sensor_status", &p_.follow_sensor_status);
-  node.GetOr("output_thread", &p_.output_thread);
-  if (!(p_.max_prior_age_s > 0.0)) node.Fail("max_prior_age_s", "must be > 0");
+  estimation::SmootherParams sp;
+  p_ = LoadParams(cfg, &sp);
   if (!p_.record_inputs.empty()) {
-    if (auto s = input_log_.Open(p_.record_inputs); !s) node.Fail("record_inputs", s.reason);
+    if (auto s = input_log_.Open(p_.record_inputs); !s) cfg.Child("node").Fail("record_inputs", s.reason);
   }
 
   smoother_ = std::make_unique<estimation::FixedLagSmoother>(sp, ctx.vehicle());
@@ -247,6 +255,7 @@ void FusionSmootherNode::UpdateHealth(int64_t now_ns) {
   h.Set("imu_received", c.imu_received);
   h.Set("imu_dropped_invalid", c.imu_dropped_invalid);
   h.Set("imu_dropped_out_of_order", c.imu_dropped_out_of_order);
+  h.Set("imu_dropped_clipped", c.imu_dropped_clipped);
   h.Set("imu_gaps", c.imu_gaps);
   h.Set("lidar_received", c.lidar_received);
   h.Set("lidar_used", c.lidar_used);
@@ -254,6 +263,7 @@ void FusionSmootherNode::UpdateHealth(int64_t now_ns) {
   h.Set("lidar_too_old_dropped", c.lidar_too_old_dropped);
   h.Set("lidar_withheld", c.lidar_withheld);
   h.Set("lidar_invalid", c.lidar_invalid + dropped_bad_lidar_msg_);
+  h.Set("lidar_dropped_overlap", c.lidar_dropped_overlap);
   h.Set("radar_received", c.radar_received);
   h.Set("radar_used", c.radar_used);
   h.Set("radar_not_valid", c.radar_not_valid);

@@ -35,6 +35,8 @@ struct FusionNodeParams {
 class FusionSmootherNode : public service::Node {
  public:
   explicit FusionSmootherNode(service::Context& ctx);
+  /// Reads and validates the node's keys (no bus, no files): also what --print-config checks.
+  static FusionNodeParams LoadParams(const config::ParamReader& cfg, estimation::SmootherParams* smoother);
   ~FusionSmootherNode() override;
   void Spin() override;
   void UpdateHealth(int64_t now_ns) override;

@@ -20,7 +20,9 @@ constexpr int64_t kLingerAfterEndNs = 1'000'000'000;
 // No sample for this long while the source runs: degraded.
 constexpr int64_t kSilentNs = 200'000'000;
 
-void CheckAgainstVehicle(const can::XsensCanConfig& x, const ImuNoiseSpec& imu) {
+}  // namespace
+
+void ImuCanReaderNode::CheckAgainstVehicle(const can::XsensCanConfig& x, const ImuNoiseSpec& imu) {
   // vehicle.yaml describes the same sensor for the simulator and the estimator's noise model: a
   // different rate or scale there means one of the two files is wrong.
   auto differs = [](double a, double b) {
@@ -35,8 +37,6 @@ void CheckAgainstVehicle(const can::XsensCanConfig& x, const ImuNoiseSpec& imu) 
     throw std::runtime_error("xsens accel_lsb_mps2/gyro_lsb_radps differ from vehicle imu scales");
   }
 }
-
-}  // namespace
 
 ImuCanReaderNode::ImuCanReaderNode(service::Context& ctx) : ctx_(ctx) {
   params_ = config::LoadImuCanReader(ctx.config());
@@ -57,7 +57,7 @@ ImuCanReaderNode::ImuCanReaderNode(service::Context& ctx) : ctx_(ctx) {
     source_ = std::move(s);
     waiting_for_readers_ = params_.wait_for_subscribers_s > 0.0;
   }
-  pipeline_ = std::make_unique<can::XsensImuPipeline>(params_.xsens, params_.clock);
+  pipeline_ = std::make_unique<can::XsensImuPipeline>(params_.xsens, params_.clock, ctx.vehicle().imu);
   writer_ = ctx.participant().CreateWriter<msg::ImuPubSubType>(transport::kTopicImu,
                                                                transport::kImuWriter);
   start_ns_ = transport::HostNowNs();
@@ -165,6 +165,7 @@ void ImuCanReaderNode::UpdateHealth(int64_t now_ns) {
   h.Set("dropped_config_rejected", p.dropped_rejected);
   h.Set("dropped_clock_reset", p.dropped_clock_reset);
   h.Set("dropped_out_of_order", p.dropped_out_of_order);
+  h.Set("flagged_clipped", p.flagged_clipped);
   h.Set("write_failed", write_failed_);
   h.Set("clock_drift_ppb",
         static_cast<uint64_t>(std::llround(std::abs(pipeline_->drift_ppm()) * 1e3)));

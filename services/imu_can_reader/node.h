@@ -16,6 +16,8 @@ namespace roamer {
 class ImuCanReaderNode : public service::Node {
  public:
   explicit ImuCanReaderNode(service::Context& ctx);
+  /// vehicle.yaml and the Xsens config describe one sensor: throws if rate or scales differ.
+  static void CheckAgainstVehicle(const can::XsensCanConfig& x, const ImuNoiseSpec& imu);
   void Spin() override;
   void UpdateHealth(int64_t now_ns) override;
 

@@ -1,5 +1,6 @@
 #include "node.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -84,7 +85,7 @@ void LidarBridgeNode::Spin() {
     }
   }
   if (ended_ns_ != 0) {
-    if (params_.exit_at_end && now - ended_ns_ > kLingerAfterEndNs) ctx_.RequestStop(0);
+    if (params_.exit_at_end && now - ended_ns_ > kLingerAfterEndNs) ctx_.RequestStop(end_exit_code_);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return;
   }
@@ -96,8 +97,19 @@ void LidarBridgeNode::Spin() {
     if (st == lidar::PollStatus::kTimeout) break;
     if (st == lidar::PollStatus::kEnd) {
       ended_ns_ = transport::HostNowNs();
-      service::LogInfo("end of the pose file: " + std::to_string(source_->stats().poses) +
-                       " poses, " + std::to_string(chain_->counters().factors) + " factors");
+      const lidar::SourceStats& ss = source_->stats();
+      std::string rejected;
+      for (const auto& [reason, n] : ss.rejected) rejected += ", " + std::to_string(n) + " " + reason;
+      service::LogInfo("end of the pose file: " + std::to_string(ss.poses) + " poses, " +
+                       std::to_string(chain_->counters().factors) + " factors, " +
+                       std::to_string(ss.rejected_total()) + " lines rejected" + rejected);
+      // A file that is mostly unusable is a failed replay, not a short one: exit 2 at the end.
+      if (ss.rejected_total() > ss.poses) {
+        service::LogError("the pose file is mostly unusable: " + std::to_string(ss.rejected_total()) +
+                          " of " + std::to_string(ss.inputs) + " data lines rejected (last: " +
+                          ss.last_error + ")");
+        end_exit_code_ = 2;
+      }
       break;
     }
     if (st == lidar::PollStatus::kError)
@@ -119,6 +131,7 @@ void LidarBridgeNode::UpdateHealth(int64_t now_ns) {
   h.SetRate("input_hz", input_rate_.Sample(now_ns));
   h.SetRate("output_hz", output_rate_.Sample(now_ns));
   const lidar::ChainCounters& c = chain_->counters();
+  h.Set("readers_matched", static_cast<uint64_t>(std::max(0, writer_->MatchedReaders())));
   h.Set("poses_in", c.poses_in);
   h.Set("factors_out", c.factors);
   h.Set("withheld", c.withheld);

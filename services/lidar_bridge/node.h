@@ -33,6 +33,7 @@ class LidarBridgeNode : public service::Node {
   uint64_t write_failed_ = 0;
   int64_t start_ns_ = 0;
   int64_t last_input_ns_ = 0;  // host time of the last pose from the source
+  int end_exit_code_ = 0;  // exit code once a finite replay ended
   int64_t ended_ns_ = 0;       // host time the file source ended (0 = not yet)
   int64_t matched_ns_ = 0;     // host time a reader first matched (0 = not yet)
   bool waiting_for_readers_ = false;

@@ -18,6 +18,36 @@ void LoadMonitor(const config::ParamReader& r, supervision::SensorMonitorParams*
 }
 }  // namespace
 
+SupervisorParams SupervisorNode::LoadParams(const config::ParamReader& cfg) {
+  SupervisorParams p;
+  const config::ParamReader r = cfg.Child("supervisor");
+  r.Get("publish_period_s", &p.publish_period_s);
+  r.Get("replay_rate_factor", &p.replay_rate_factor);
+  r.Get("state_backup_period_s", &p.state_backup_period_s);
+  if (!(p.publish_period_s > 0.0 && p.publish_period_s <= 0.1)) r.Fail("publish_period_s", "must be in (0, 0.1] (>= 10 Hz)");
+  if (!(p.replay_rate_factor > 0.0)) r.Fail("replay_rate_factor", "must be > 0");
+  if (!(p.state_backup_period_s > 0.0)) r.Fail("state_backup_period_s", "must be > 0");
+  LoadMonitor(r.Child("lidar"), &p.lidar);
+  LoadMonitor(r.Child("radar"), &p.radar);
+  LoadMonitor(r.Child("imu"), &p.imu);
+  LoadMonitor(r.Child("state"), &p.state);
+  const config::ParamReader c = r.Child("lidar_consistency");
+  c.Get("enabled", &p.lidar_consistency_enabled);
+  c.Get("window_s", &p.lidar_consistency.window_s);
+  c.Get("abs_tol_mps", &p.lidar_consistency.abs_tol_mps);
+  c.Get("rel_tol", &p.lidar_consistency.rel_tol);
+  c.Get("hold_s", &p.lidar_consistency.hold_s);
+  c.Get("clear_s", &p.lidar_consistency.clear_s);
+  c.Get("min_samples", &p.lidar_consistency.min_samples);
+  if (auto s = p.lidar_consistency.Validate(); !s) c.Fail("window_s", s.reason);
+  const config::ParamReader rq = r.Child("radar_quality");
+  rq.Get("min_valid_fraction", &p.radar_min_valid_fraction);
+  rq.Get("window_s", &p.radar_valid_window_s);
+  rq.Get("min_speed_mps", &p.radar_min_speed_mps);
+
+  return p;
+}
+
 SupervisorNode::SupervisorNode(service::Context& ctx)
     : ctx_(ctx),
       lidar_("lidar", {}),
@@ -25,31 +55,7 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
       imu_("imu", {}),
       state_("state", {}),
       consistency_({}) {
-  const config::ParamReader r = ctx.config().Child("supervisor");
-  r.Get("publish_period_s", &p_.publish_period_s);
-  r.Get("replay_rate_factor", &p_.replay_rate_factor);
-  r.Get("state_backup_period_s", &p_.state_backup_period_s);
-  if (!(p_.publish_period_s > 0.0 && p_.publish_period_s <= 0.1)) r.Fail("publish_period_s", "must be in (0, 0.1] (>= 10 Hz)");
-  if (!(p_.replay_rate_factor > 0.0)) r.Fail("replay_rate_factor", "must be > 0");
-  if (!(p_.state_backup_period_s > 0.0)) r.Fail("state_backup_period_s", "must be > 0");
-  LoadMonitor(r.Child("lidar"), &p_.lidar);
-  LoadMonitor(r.Child("radar"), &p_.radar);
-  LoadMonitor(r.Child("imu"), &p_.imu);
-  LoadMonitor(r.Child("state"), &p_.state);
-  const config::ParamReader c = r.Child("lidar_consistency");
-  c.Get("enabled", &p_.lidar_consistency_enabled);
-  c.Get("window_s", &p_.lidar_consistency.window_s);
-  c.Get("abs_tol_mps", &p_.lidar_consistency.abs_tol_mps);
-  c.Get("rel_tol", &p_.lidar_consistency.rel_tol);
-  c.Get("hold_s", &p_.lidar_consistency.hold_s);
-  c.Get("clear_s", &p_.lidar_consistency.clear_s);
-  c.Get("min_samples", &p_.lidar_consistency.min_samples);
-  if (auto s = p_.lidar_consistency.Validate(); !s) c.Fail("window_s", s.reason);
-  const config::ParamReader rq = r.Child("radar_quality");
-  rq.Get("min_valid_fraction", &p_.radar_min_valid_fraction);
-  rq.Get("window_s", &p_.radar_valid_window_s);
-  rq.Get("min_speed_mps", &p_.radar_min_speed_mps);
-
+  p_ = LoadParams(ctx.config());
   lidar_ = supervision::SensorMonitor("lidar", p_.lidar);
   radar_ = supervision::SensorMonitor("radar", p_.radar);
   imu_ = supervision::SensorMonitor("imu", p_.imu);
@@ -82,6 +88,7 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
   imu_reader_ = part.CreateReader<msg::ImuPubSubType>(transport::kTopicImu, transport::kSupervisorImuReader,
       [this](const msg::Imu& m, const transport::SampleMeta& meta) {
         std::lock_guard<std::mutex> l(mu_);
+        writers_.Seen(transport::kTopicImu, meta.writer_id, meta.reception_ns);
         if (m.header().stamp_ns() > last_imu_stamp_ns_) {
           last_imu_stamp_ns_ = m.header().stamp_ns();
           last_imu_host_ns_ = meta.reception_ns;
@@ -92,6 +99,7 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
       [this](const msg::RadarVelocity& m, const transport::SampleMeta& meta) {
         std::lock_guard<std::mutex> l(mu_);
         const int64_t now = SampleNow(meta.reception_ns);
+        writers_.Seen(transport::kTopicRadarVelocity, meta.writer_id, meta.reception_ns);
         radar_.OnMessage(now);
         radar_tally_.push_back({now, m.valid()});
         if (m.valid()) consistency_.AddRadarForwardSpeed(m.header().stamp_ns(), m.forward_speed_mps());
@@ -99,6 +107,7 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
   lidar_reader_ = part.CreateReader<msg::LidarOdometryPubSubType>(transport::kTopicLidarOdometry, transport::kSupervisorLidarReader,
       [this](const msg::LidarOdometry& m, const transport::SampleMeta& meta) {
         std::lock_guard<std::mutex> l(mu_);
+        writers_.Seen(transport::kTopicLidarOdometry, meta.writer_id, meta.reception_ns);
         lidar_.OnMessage(SampleNow(meta.reception_ns));
         const auto& p = m.p_prev_curr_m();
         consistency_.AddLidarStep(m.stamp_prev_ns(), m.header().stamp_ns(), std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]));
@@ -106,6 +115,7 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
   state_reader_ = part.CreateReader<msg::StatePubSubType>(transport::kTopicState, transport::kSupervisorStateReader,
       [this](const msg::State& m, const transport::SampleMeta& meta) {
         std::lock_guard<std::mutex> l(mu_);
+        writers_.Seen(transport::kTopicState, meta.writer_id, meta.reception_ns);
         state_.OnMessage(SampleNow(meta.reception_ns));
         if (m.mode() != msg::MODE_INITIALISING) {
           latest_state_ = m;
@@ -117,6 +127,9 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
       [this](const msg::ServiceHealth& m, const transport::SampleMeta& meta) {
         std::lock_guard<std::mutex> l(mu_);
         services_[m.service().to_string()] = {meta.reception_ns, m.state()};
+        if (m.state() == msg::SERVICE_STOPPING) instances_.Gone(m.service().to_string(), meta.writer_id);
+        else instances_.Seen(m.service().to_string(), meta.writer_id, meta.reception_ns,
+                             "pid " + std::to_string(m.pid()));
       });
 }
 
@@ -227,7 +240,31 @@ void SupervisorNode::UpdateHealth(int64_t now_ns) {
   for (const auto& [name, v] : services_)
     if (now_ns - v.first > 3'000'000'000LL) stale += (stale.empty() ? "" : ", ") + name;
   h.Set("services_seen", services_.size());
-  if (!stale.empty()) h.SetDegraded("no health from: " + stale);
+  // Two live writers of one service's health, or of one sensor topic, mean two instances or two
+  // sources side by side: the smoother would see duplicated or conflicting measurements.
+  instances_.Prune(now_ns);
+  writers_.Prune(now_ns);
+  std::string dup;
+  for (const std::string& name : instances_.Duplicated(now_ns)) {
+    std::string who;
+    for (const auto& d : instances_.LiveDetails(name, now_ns)) who += (who.empty() ? "" : ", ") + d;
+    dup += (dup.empty() ? "" : "; ") + name + " x" + std::to_string(instances_.Concurrent(name, now_ns)) + " (" + who + ")";
+  }
+  h.Set("duplicate_services", instances_.Duplicated(now_ns).size());
+  for (const char* topic : {transport::kTopicImu, transport::kTopicRadarVelocity, transport::kTopicLidarOdometry,
+                            transport::kTopicState}) {
+    const int n = std::max(writers_.Live(topic, now_ns) > 0 ? 1 : 0, writers_.Concurrent(topic, now_ns));
+    const std::string name = std::string(topic).substr(std::string(topic).find('/') + 1);
+    h.Set("writers_" + name, static_cast<uint64_t>(n));
+    if (n > 1) dup += (dup.empty() ? "" : "; ") + std::to_string(n) + " writers on " + topic;
+  }
+  if (dup != logged_duplicates_) {
+    if (!dup.empty()) service::LogWarn("duplicates on the domain: " + dup);
+    else service::LogInfo("no duplicate services or sensor writers any more");
+    logged_duplicates_ = dup;
+  }
+  if (!dup.empty()) h.SetDegraded("duplicates: " + dup);
+  else if (!stale.empty()) h.SetDegraded("no health from: " + stale);
   else h.SetRunning(std::string("lidar ") + supervision::ToString(lidar_.state()) + ", radar " +
                     supervision::ToString(radar_.state()) + ", imu " + supervision::ToString(imu_.state()));
 }

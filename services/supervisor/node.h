@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "roamer/service/service.h"
+#include "roamer/service/writer_tracker.h"
 #include "roamer/supervision/lidar_consistency.h"
 #include "roamer/supervision/sensor_monitor.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
@@ -44,6 +45,8 @@ struct SupervisorParams {
 class SupervisorNode : public service::Node {
  public:
   explicit SupervisorNode(service::Context& ctx);
+  /// Reads and validates the node's keys (no bus, no files): also what --print-config checks.
+  static SupervisorParams LoadParams(const config::ParamReader& cfg);
   ~SupervisorNode() override;
   void Spin() override;
   void UpdateHealth(int64_t now_ns) override;
@@ -64,6 +67,11 @@ class SupervisorNode : public service::Node {
   std::deque<RadarTally> radar_tally_;
   bool radar_degraded_ = false;
   std::map<std::string, std::pair<int64_t, uint8_t>> services_;  // name → (host ns, state)
+  // Live writers (host time of the last sample): per service name on roamer/health, and per
+  // sensor topic. A writer silent for 3 s is no longer counted.
+  service::WriterTracker instances_{3'000'000'000LL};
+  service::WriterTracker writers_{3'000'000'000LL};
+  std::string logged_duplicates_;
   uint64_t deadline_misses_lidar_ = 0, deadline_misses_radar_ = 0, deadline_misses_imu_ = 0,
            deadline_misses_state_ = 0, liveliness_losses_ = 0, status_published_ = 0, changes_ = 0;
   int64_t next_publish_host_ns_ = 0, next_backup_host_ns_ = 0;

@@ -19,6 +19,11 @@ class TestNode : public roamer::service::Node {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return roamer::service::RunService(argc, argv, {"test_service", "skeleton test service"},
+  return roamer::service::RunService(argc, argv,
+                                     {"test_service", "skeleton test service",
+                                      [](const roamer::service::Context& ctx) {
+                                        int v = 0;
+                                        ctx.config().Get("test.value", &v);
+                                      }},
                                      [](roamer::service::Context& ctx) { return std::make_unique<TestNode>(ctx); });
 }

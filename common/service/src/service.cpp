@@ -12,6 +12,7 @@
 #include "roamer/config/vehicle_yaml.h"
 #include "roamer/service/log.h"
 #include "roamer/service/systemd_notify.h"
+#include "roamer/service/writer_tracker.h"
 #include "roamer/transport/topics.h"
 #include "roamer_msgs/Health.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
@@ -74,6 +75,9 @@ void Context::RequestStop(int exit_code) {
 namespace {
 
 std::atomic<bool> g_stop{false};
+
+/// Bound on the wait for acknowledgments at a clean stop [s].
+constexpr double kStopAckTimeoutS = 1.0;
 
 void OnSignal(int) { g_stop.store(true); }
 
@@ -200,6 +204,13 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
   ctx.stop_ = &g_stop;
   double health_period_s = 1.0;
   std::unique_ptr<transport::Writer<msg::ServiceHealthPubSubType>> health_writer;
+  // Another live instance of this service on the domain shows as a second health writer with
+  // our service name (a second unit, a manual start beside systemd's): it is logged and reported
+  // ("duplicate_instances", state degraded), because both would publish the same topics.
+  std::unique_ptr<transport::Reader<msg::ServiceHealthPubSubType>> health_reader;
+  std::mutex peers_mu;
+  std::unique_ptr<WriterTracker> peers;
+  uint64_t own_health_id = 0;
   std::unique_ptr<Node> node;
   try {
     ctx.config_path_ = args.config.empty() ? DefaultConfigPath(info.name) : args.config;
@@ -222,6 +233,9 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
 
     if (args.print_config) {
       // Validate the node's keys too: construct nothing on the bus, just read them.
+      if (!info.check_config) throw config::ConfigError("--print-config: this service has no config check");
+      info.check_config(ctx);
+      ctx.config_->Finish();
       std::printf("# %s: effective configuration from %s\n%s", info.name.c_str(), ctx.config_path_.c_str(),
                   config::FormatEffective(*ctx.config_).c_str());
       return 0;
@@ -235,11 +249,24 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
     ctx.participant_ = transport::Participant::Create(po);
     health_writer = ctx.participant_->CreateWriter<msg::ServiceHealthPubSubType>(transport::kTopicHealth,
                                                                                  transport::kHealthWriter);
+    own_health_id = health_writer->Id();
+    // Live = heard within three of our heartbeat periods (+1 s): instances share the config.
+    peers = std::make_unique<WriterTracker>(static_cast<int64_t>((3.0 * health_period_s + 1.0) * 1e9));
+    health_reader = ctx.participant_->CreateReader<msg::ServiceHealthPubSubType>(
+        transport::kTopicHealth, transport::kHealthReader,
+        [&, own_health_id](const msg::ServiceHealth& m, const transport::SampleMeta& meta) {
+          if (m.service() != info.name || meta.writer_id == own_health_id) return;
+          std::lock_guard<std::mutex> l(peers_mu);
+          if (m.state() == msg::SERVICE_STOPPING) peers->Gone(info.name, meta.writer_id);
+          else peers->Seen(info.name, meta.writer_id, meta.reception_ns, "pid " + std::to_string(m.pid()));
+        });
     node = factory(ctx);
     ctx.config_->Finish();
   } catch (const std::exception& e) {
     LogError(std::string("start-up failed: ") + e.what());
     node.reset();
+    if (health_reader) health_reader->Close();
+    health_reader.reset();
     health_writer.reset();
     ctx.participant_.reset();
     return 1;
@@ -255,6 +282,7 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
   const auto t_start = std::chrono::steady_clock::now();
   auto next_health = t_start;
   uint32_t health_seq = 0;
+  int reported_others = 0;
   int exit_code = 0;
   try {
     while (!g_stop.load()) {
@@ -269,8 +297,30 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
       node->Spin();
       notifier.MaybePingWatchdog(transport::HostNowNs());
       if (now >= next_health) {
-        node->UpdateHealth(transport::HostNowNs());
-        const HealthReport::Snapshot snap = ctx.health_.Take();
+        const int64_t now_ns = transport::HostNowNs();
+        node->UpdateHealth(now_ns);
+        int others = 0;
+        std::string who;
+        {
+          std::lock_guard<std::mutex> l(peers_mu);
+          peers->Prune(now_ns);
+          others = peers->Live(info.name, now_ns);
+          for (const auto& d : peers->LiveDetails(info.name, now_ns)) who += (who.empty() ? "" : ", ") + d;
+        }
+        if (others != reported_others) {
+          if (others > 0)
+            LogWarn("another instance of " + info.name + " is running on domain " +
+                    std::to_string(ctx.participant_->domain_id()) + " (" + who + "): both publish the same topics");
+          else
+            LogInfo("no other instance of " + info.name + " on the domain any more");
+          reported_others = others;
+        }
+        ctx.health_.Set("duplicate_instances", static_cast<uint64_t>(others));
+        HealthReport::Snapshot snap = ctx.health_.Take();
+        if (others > 0) {
+          snap.state = msg::SERVICE_DEGRADED;
+          snap.detail = "another instance on the domain (" + who + ")";
+        }
         PublishHealth(*health_writer, info.name, snap, snap.state, uptime_s, health_seq++);
         next_health = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                 std::chrono::duration<double>(health_period_s));
@@ -285,7 +335,14 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
   LogInfo("stopping");
   PublishHealth(*health_writer, info.name, ctx.health_.Take(), msg::SERVICE_STOPPING,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(), health_seq++);
+  // A clean stop loses nothing: the node's writers and the health writer still exist, so wait
+  // (bounded: a reader that died without unmatching must not hold the stop) until every matched
+  // reliable reader acknowledged what was written.
+  if (!ctx.participant_->WaitForAcknowledgments(kStopAckTimeoutS))
+    LogWarn("stopping: not every reliable sample was acknowledged within " + std::to_string(kStopAckTimeoutS) + " s");
   node.reset();
+  health_reader->Close();
+  health_reader.reset();
   health_writer.reset();
   ctx.participant_.reset();
   LogInfo("stopped, exit code " + std::to_string(exit_code));

@@ -26,6 +26,19 @@ int64_t HostNowNs() {
       .count();
 }
 
+uint64_t GuidDigest(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a 64
+  auto mix = [&h](const uint8_t* p, size_t n) {
+    for (size_t i = 0; i < n; ++i) {
+      h ^= p[i];
+      h *= 1099511628211ull;
+    }
+  };
+  mix(guid.guidPrefix.value, sizeof(guid.guidPrefix.value));
+  mix(guid.entityId.value, sizeof(guid.entityId.value));
+  return h;
+}
+
 eprosima::fastrtps::Duration_t ToDuration(double seconds) {
   if (!(seconds > 0.0)) return eprosima::fastrtps::Duration_t(0, 0);
   seconds = std::min(seconds, 1e6);  // a bound, not a forever: Duration_t seconds are int32

@@ -15,7 +15,8 @@
 //   --profiles FILE   Fast DDS XML profiles (default: $ROAMER_PROFILES, installed, or source tree)
 //   --domain N        DDS domain (ROAMER_DOMAIN_ID overrides config; --domain overrides both)
 //   --set key=value   override one config value (YAML syntax), repeatable
-//   --print-config    load and validate the config, print every effective value, exit
+//   --print-config    load and validate the whole config (the node's keys too), print every
+//                     effective value, exit (1 on the first bad or unknown key)
 //   --fault-hang-after S   fault injection: stop spinning (and pinging the watchdog) after S seconds
 //
 // Config: the service YAML has a `service:` map read here (domain_id, health_period_s, log_level)
@@ -82,6 +83,11 @@ class Context {
   /// The service's config file (its `service:` map already read).
   const config::ParamReader& config() const { return *config_; }
   const std::string& config_path() const { return config_path_; }
+  /// Directory of the config file: relative paths in it are resolved against this.
+  std::string config_dir() const {
+    const size_t s = config_path_.rfind('/');
+    return s == std::string::npos ? "." : config_path_.substr(0, s);
+  }
   const VehicleParams& vehicle() const { return vehicle_; }
   const std::string& vehicle_path() const { return vehicle_path_; }
   transport::Participant& participant() { return *participant_; }
@@ -116,9 +122,14 @@ class Node {
   virtual void UpdateHealth(int64_t now_ns) {}
 };
 
+/// Reads and validates every key of the node (throws config::ConfigError naming the key) without
+/// touching the bus, sockets or devices: --print-config runs it instead of the node.
+using ConfigCheck = std::function<void(const Context&)>;
+
 struct ServiceInfo {
   std::string name;         ///< "radar_driver", "imu_can_reader", "lidar_bridge", "fusion_smoother", "supervisor"
   std::string description;  ///< one line for --help
+  ConfigCheck check_config; ///< required: --print-config refuses to print what it did not check
 };
 
 using NodeFactory = std::function<std::unique_ptr<Node>(Context&)>;

@@ -56,7 +56,11 @@ int64_t HostNowNs();
 struct SampleMeta {
   int64_t source_timestamp_ns = 0;   ///< writer's time of write
   int64_t reception_ns = 0;          ///< host time the callback ran
+  uint64_t writer_id = 0;            ///< GuidDigest of the writer's GUID: one value per writer
 };
+
+/// A 64-bit digest (FNV-1a) of a GUID's 16 bytes: tells writers apart without carrying GUIDs.
+uint64_t GuidDigest(const eprosima::fastrtps::rtps::GUID_t& guid);
 
 /// QoS events a reader reports (deadline misses, liveliness changes, matches).
 struct ReaderEvents {
@@ -89,6 +93,8 @@ class Writer {
     writer_->get_publication_matched_status(st);
     return st.current_count;
   }
+  /// GuidDigest of this writer (what readers see as SampleMeta::writer_id).
+  uint64_t Id() const { return GuidDigest(writer_->guid()); }
   /// Blocks until every matched reliable reader acknowledged every sample written so far, or
   /// `timeout_s` passed; true if all were acknowledged (always true for a best-effort writer).
   [[nodiscard]] bool WaitForAcknowledgments(double timeout_s) {
@@ -143,6 +149,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
       meta.source_timestamp_ns = static_cast<int64_t>(info.source_timestamp.seconds()) * 1000000000LL +
                                  info.source_timestamp.nanosec();
       meta.reception_ns = HostNowNs();
+      meta.writer_id = GuidDigest(info.sample_identity.writer_guid());
       received_.fetch_add(1);
       if (cb_) cb_(sample_, meta);
     }
