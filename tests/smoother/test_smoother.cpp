@@ -127,6 +127,53 @@ TEST(FixedLagSmoother, StandstillKeepsTheEstimateStill) {
   }
 }
 
+// GIVEN an LI drive in which 40 IMU samples arrive clipped (flagged, at the int16 limits) and
+// every LiDAR scan arrives twice, from a second source, once conflicting (twice the motion)
+// WHEN fed THEN the clipped samples stay out of the preintegration and each interval is fused
+// once (counted by reason), and the estimate matches the clean run's.
+TEST(FixedLagSmoother, ClippedImuAndDuplicatedLidarAreKeptOut) {
+  const SmootherParams p = ParamsFor(FusionMode::kLI);
+  auto clean = RunDrive(p, 20.0, 27);
+  Fixture f;
+  auto d = Generate(AnalyticDrive(f.spec), f.vehicle, f.noise, 20.0, 27);
+  FixedLagSmoother s(p, f.vehicle);
+  int ki = 0;
+  RunOptions opt;
+  opt.hook = [&](const StreamItem& it) {
+    if (it.kind == StreamItem::kImu && ++ki % 50 == 0 && ki <= 2000 && ki > 1000) {
+      ImuSample clipped = it.imu;
+      clipped.gyro_radps.z() = 32767.0 / 512.0;  // 0x7FFF: 64 rad/s
+      clipped.accel_mps2.x() = -32768.0 / 256.0;
+      clipped.status |= (1u << 13) | (1u << 8);
+      s.AddImu(clipped);
+      return false;
+    }
+    if (it.kind == StreamItem::kLidar) {
+      s.AddLidar(it.lidar);
+      LidarOdometryMeasurement other = it.lidar;
+      other.T_prev_curr.p *= 2.0;
+      other.seq += 100000;
+      s.AddLidar(other);
+      return false;
+    }
+    return true;
+  };
+  auto r = RunStream(s, MakeStream(d, 0.08, 0.02), opt);
+  const auto& c = s.counters();
+  EXPECT_EQ(c.imu_dropped_clipped, 20u);
+  EXPECT_EQ(c.lidar_dropped_overlap, clean.counters.lidar_used);
+  EXPECT_EQ(c.lidar_used, clean.counters.lidar_used);
+  ASSERT_FALSE(r.states.empty());
+  const Alignment a = AlignAt(r.states.front(), TruthAt(d, r.states.front().stamp_ns));
+  const ErrorStats e = Score(r.states, d, a, 8.0, 20.0);
+  Print("LI clean", clean.err);
+  Print("LI clipped IMU + duplicated LiDAR", e);
+  // 20 dropped samples of 8000 change the preintegration by a sample's worth each: the error
+  // stays that of the clean run within 20 % + 5 mm/s.
+  EXPECT_LT(e.v_body_rmse, 1.2 * clean.err.v_body_rmse + 0.005);
+  EXPECT_LT(e.pos_max, 1.2 * clean.err.pos_max + 0.05);
+}
+
 TEST(FixedLagSmoother, DriveLRI) {
   auto r = RunDrive(ParamsFor(FusionMode::kLRI), 40.0, 21);
   Print("LRI", r.err);

@@ -317,6 +317,15 @@ struct FixedLagSmoother::Impl {
       ++counters.lidar_withheld;
       return;
     }
+    // One odometry source relates each interval once: a factor overlapping one already in the
+    // window (a second LiDAR bridge, or a replayed duplicate) would count the same motion twice
+    // or contradict it. The first one fused is kept; consecutive scans only share an end point.
+    for (const auto& l : lidar) {
+      if (m.stamp_prev_ns < l->m.stamp_ns && l->m.stamp_prev_ns < m.stamp_ns) {
+        ++counters.lidar_dropped_overlap;
+        return;
+      }
+    }
     if (m.stamp_ns < NewestNs()) ++counters.lidar_late_inserted;
     Node* n0 = EnsureNodeAt(m.stamp_prev_ns);
     Node* n1 = EnsureNodeAt(m.stamp_ns);
@@ -929,6 +938,12 @@ struct FixedLagSmoother::Impl {
     }
     if (last_imu_ns != kNoNode && s.stamp_ns <= last_imu_ns) {
       ++counters.imu_dropped_out_of_order;
+      return;
+    }
+    // A clipped axis reads the range limit, not the motion: kept out of the preintegration (the
+    // next good sample then spans the interval, as across any missing sample).
+    if (ImuSampleClipped(s)) {
+      ++counters.imu_dropped_clipped;
       return;
     }
     if (last_imu_ns != kNoNode && s.stamp_ns - last_imu_ns > 5 * imu_period_ns) ++counters.imu_gaps;

@@ -66,6 +66,7 @@ struct SmootherCounters {
   uint64_t imu_received = 0;
   uint64_t imu_dropped_invalid = 0;       ///< NaN/inf values
   uint64_t imu_dropped_out_of_order = 0;  ///< stamp not after the previous sample
+  uint64_t imu_dropped_clipped = 0;       ///< flagged clipped (kImuStatusClipMask): not a measurement
   uint64_t imu_gaps = 0;                  ///< consecutive samples more than 5 periods apart
   uint64_t lidar_received = 0;
   uint64_t lidar_used = 0;                ///< LiDAR factors added
@@ -73,6 +74,7 @@ struct SmootherCounters {
   uint64_t lidar_too_old_dropped = 0;     ///< scan start before the oldest node of the window
   uint64_t lidar_withheld = 0;            ///< in a degraded interval (or LiDAR not in the mode)
   uint64_t lidar_invalid = 0;             ///< NaN, non-positive interval, bad covariance
+  uint64_t lidar_dropped_overlap = 0;     ///< interval overlaps a LiDAR factor already in the window
   uint64_t radar_received = 0;
   uint64_t radar_used = 0;                ///< radar factors added
   uint64_t radar_not_valid = 0;           ///< beams flagged invalid by the DSP (no velocity)
