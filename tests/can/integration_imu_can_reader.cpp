@@ -126,7 +126,16 @@ TEST(ImuCanReaderIntegration, ReplayedCanLogMatchesTheSimulatorWithinQuantisatio
     log = svc.ReadLog();
   }  // the ChildProcess destructor kills the service if it is still running (also on failure)
   ASSERT_EQ(exit_code, 0) << log;
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // A clean stop waited for every sample to be acknowledged; the listener may still be handing
+  // the last ones over: wait for the count (bounded), not for a fixed time.
+  for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+       std::chrono::steady_clock::now() < until;) {
+    {
+      std::lock_guard<std::mutex> l(mu);
+      if (got.size() >= expected.size()) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   reader->Close();
 
   std::lock_guard<std::mutex> l(mu);

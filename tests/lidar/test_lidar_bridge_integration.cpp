@@ -28,6 +28,7 @@
 #include "roamer/testing/child_process.h"
 #include "roamer/transport/dds.h"
 #include "roamer/transport/topics.h"
+#include "roamer_msgs/HealthPubSubTypes.h"
 #include "roamer_msgs/LidarOdometryPubSubTypes.h"
 
 namespace roamer {
@@ -79,7 +80,16 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
     log = bridge.ReadLog();
   }  // the ChildProcess destructor kills the bridge if it is still running (also on failure)
   ASSERT_EQ(exit_code, 0) << log;
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // A clean stop waited for every sample to be acknowledged; the listener may still be handing
+  // the last ones over: wait for the count (bounded), not for a fixed time.
+  for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+       std::chrono::steady_clock::now() < until;) {
+    {
+      std::lock_guard<std::mutex> l(mu);
+      if (got.size() + 1 >= lidar->size()) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   reader->Close();
 
   std::lock_guard<std::mutex> l(mu);
@@ -145,6 +155,36 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
   EXPECT_GT(std::abs(expect(3, 1)), 0.0);  // lever arm 0.9 m up: pitch couples into x translation
 }
 
+// GIVEN a TUM file whose first line is stamped an hour in the future WHEN the bridge replays it
+// THEN that line alone is rejected (counted by reason in the end-of-file line) and the rest makes
+// factors (exit 0); GIVEN a file that is mostly unusable THEN the bridge says so and exits 2.
+TEST(LidarBridgeIntegration, BadTumStampsAreCountedAndAMostlyBadFileFails) {
+  const int domain = test::TestDomainId(64);
+  auto run = [&](const std::string& name, const std::string& text, std::string* log) {
+    const std::string path = std::string(ROAMER_BINARY_DIR) + "/" + name;
+    std::ofstream(path) << text;
+    test::ChildProcess bridge(
+        {test::BuildPath("services/lidar_bridge/roamer_lidar_bridge"), "--config",
+         std::string(ROAMER_CONFIG_DIR) + "/lidar_bridge.yaml", "--set", "source.file.path=" + path,
+         "--set", "source.file.mode=as_fast_as_possible"},
+        {{"ROAMER_DOMAIN_ID", std::to_string(domain)}}, path + ".log");
+    const int code = bridge.Wait(30.0);
+    *log = bridge.ReadLog();
+    return code;
+  };
+  std::string text = "1700003600.0 9 0 0 0 0 0 1\n";
+  for (int k = 0; k < 10; ++k)
+    text += std::to_string(1700000000 + k) + ".0 " + std::to_string(k) + " 0 0 0 0 0 1\n";
+  std::string log;
+  EXPECT_EQ(run("future_first_line.tum", text, &log), 0) << log;
+  EXPECT_NE(log.find("10 poses, 9 factors, 1 lines rejected, 1 stamp_ahead_of_successor"), std::string::npos)
+      << log;
+  std::string bad = "1700000000.0 0 0 0 0 0 0 1\n";
+  for (int k = 0; k < 5; ++k) bad += "1600000000.0 0 0 0 0 0 0 1\n";  // back in time
+  EXPECT_EQ(run("mostly_bad.tum", bad, &log), 2) << log;
+  EXPECT_NE(log.find("the pose file is mostly unusable: 5 of 6 data lines rejected"), std::string::npos) << log;
+}
+
 // GIVEN the bridge listening for UDP datagrams on loopback WHEN a fake odometry sends a straight
 // drive, one corrupt datagram, and restarts (sequence back to 0) THEN factors arrive in the IMU
 // frame (LiDAR x is IMU y), the corrupt datagram is dropped, and no factor spans the restart.
@@ -187,7 +227,25 @@ TEST(LidarBridgeIntegration, UdpInputThroughTheService) {
   for (int i = 0; i < 300 && matched.load() == 0 && bridge.Running(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_GT(matched.load(), 0) << bridge.ReadLog();
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let discovery settle both ways
+  // Reader-side matching is not enough: the bridge's writer must have matched this reader too,
+  // or its first factors go to nobody. The bridge reports its matched readers on health.
+  bool writer_matched = false;
+  {
+    std::atomic<bool> seen{false};
+    auto health = participant->CreateReader<msg::ServiceHealthPubSubType>(
+        transport::kTopicHealth, transport::kHealthReader,
+        [&](const msg::ServiceHealth& h, const transport::SampleMeta&) {
+          if (h.service() != "lidar_bridge") return;
+          for (const auto& c : h.counters())
+            if (c.name() == "readers_matched" && c.value() > 0) seen = true;
+        });
+    for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+         !seen.load() && std::chrono::steady_clock::now() < until && bridge.Running();)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    writer_matched = seen.load();
+    health->Close();
+  }
+  ASSERT_TRUE(writer_matched) << bridge.ReadLog();
 
   const int tx = ::socket(AF_INET, SOCK_DGRAM, 0);
   auto send = [&](const std::vector<uint8_t>& d) {

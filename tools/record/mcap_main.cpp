@@ -190,8 +190,11 @@ int Replay(const std::string& path, int domain, double rate, const std::string& 
                      infos[m.channel_id]->topic.c_str(), m.file_offset, s.reason.c_str());
     }
   }
-  // Let reliable writers deliver their last samples before the participant goes away.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Reliable writers deliver their last samples before the participant goes away (bounded).
+  for (const auto& [id, p] : pubs)
+    if (!p->WaitForAcknowledgments(5.0))
+      std::fprintf(stderr, "roamer_mcap: %s: not every message was acknowledged within 5 s\n",
+                   infos[id]->topic.c_str());
   for (const auto& [id, info] : infos)
     std::fprintf(stderr, "  %-24s %8" PRIu64 " sent %8" PRIu64 " dropped\n", info->topic.c_str(),
                  sent[id], dropped[id]);

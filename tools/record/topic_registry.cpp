@@ -108,6 +108,7 @@ class TypedPublisher : public RawPublisher {
     return Status::Ok();
   }
   int32_t MatchedReaders() const override { return writer_->MatchedReaders(); }
+  bool WaitForAcknowledgments(double timeout_s) override { return writer_->WaitForAcknowledgments(timeout_s); }
 
  private:
   std::unique_ptr<transport::Writer<PubSubT>> writer_;

@@ -36,6 +36,8 @@ class RawPublisher {
   virtual ~RawPublisher() = default;
   virtual Status Publish(const uint8_t* cdr, size_t size) = 0;
   virtual int32_t MatchedReaders() const = 0;
+  /// Bounded wait until every matched reliable reader acknowledged what was published.
+  [[nodiscard]] virtual bool WaitForAcknowledgments(double timeout_s) = 0;
 };
 
 /// An open subscription; destroying it stops the callbacks.
