@@ -97,7 +97,10 @@ TEST(ImuCanReaderIntegration, ReplayedCanLogMatchesTheSimulatorWithinQuantisatio
 
   const int domain = test::TestDomainId(61);
   ::setenv("ROAMER_DOMAIN_ID", std::to_string(domain).c_str(), 1);
-  ::setenv("ROAMER_PROFILES", ROAMER_DEPLOY_DIR "/profiles/roamer_profiles.xml", 1);
+  // Every sample must arrive: KEEP_ALL histories (see ProfilesWithKeepAll).
+  const std::string profiles = test::ProfilesWithKeepAll(
+      std::string(ROAMER_BINARY_DIR) + "/test_imu_can_reader_profiles.xml", {"imu_writer", "imu_reader"});
+  ::setenv("ROAMER_PROFILES", profiles.c_str(), 1);
   std::mutex mu;
   std::vector<msg::Imu> got;
   transport::ParticipantOptions po;

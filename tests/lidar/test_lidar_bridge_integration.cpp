@@ -50,7 +50,10 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
 
   const int domain = test::TestDomainId(62);
   ::setenv("ROAMER_DOMAIN_ID", std::to_string(domain).c_str(), 1);
-  ::setenv("ROAMER_PROFILES", ROAMER_DEPLOY_DIR "/profiles/roamer_profiles.xml", 1);
+  // Every factor must arrive: KEEP_ALL histories (see ProfilesWithKeepAll).
+  const std::string profiles = test::ProfilesWithKeepAll(
+      std::string(ROAMER_BINARY_DIR) + "/test_lidar_bridge_profiles.xml", {"lidar_writer", "lidar_reader"});
+  ::setenv("ROAMER_PROFILES", profiles.c_str(), 1);
 
   std::mutex mu;
   std::vector<LidarOdometryMeasurement> got;
@@ -191,7 +194,12 @@ TEST(LidarBridgeIntegration, BadTumStampsAreCountedAndAMostlyBadFileFails) {
 TEST(LidarBridgeIntegration, UdpInputThroughTheService) {
   const int domain = test::TestDomainId(63);
   ::setenv("ROAMER_DOMAIN_ID", std::to_string(domain).c_str(), 1);
-  ::setenv("ROAMER_PROFILES", ROAMER_DEPLOY_DIR "/profiles/roamer_profiles.xml", 1);
+  // The same profiles file as the first test: a process loads one profiles file (dds.cpp).
+  ::setenv("ROAMER_PROFILES",
+           test::ProfilesWithKeepAll(std::string(ROAMER_BINARY_DIR) + "/test_lidar_bridge_profiles.xml",
+                                     {"lidar_writer", "lidar_reader"})
+               .c_str(),
+           1);
   // A free port: bind an ephemeral one, note it, release it for the bridge.
   const int probe = ::socket(AF_INET, SOCK_DGRAM, 0);
   sockaddr_in addr{};

@@ -97,3 +97,23 @@ std::string BuildPath(const std::string& relative) {
 }
 
 }  // namespace roamer::test
+
+namespace roamer::test {
+
+std::string ProfilesWithKeepAll(const std::string& out_path, const std::vector<std::string>& profiles) {
+  std::ifstream in(std::string(ROAMER_DEPLOY_DIR) + "/profiles/roamer_profiles.xml");
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const std::string& name : profiles) {
+    const size_t at = xml.find("profile_name=\"" + name + "\"");
+    if (at == std::string::npos) throw std::runtime_error("profile " + name + " not in roamer_profiles.xml");
+    const std::string open_tag = "<historyQos>", close_tag = "</historyQos>";
+    const size_t open = xml.find(open_tag, at), close = xml.find(close_tag, at);
+    if (open == std::string::npos || close == std::string::npos || close < open)
+      throw std::runtime_error("profile " + name + " has no historyQos");
+    xml.replace(open, close + close_tag.size() - open, "<historyQos><kind>KEEP_ALL</kind></historyQos>");
+  }
+  std::ofstream(out_path) << xml;
+  return out_path;
+}
+
+}  // namespace roamer::test

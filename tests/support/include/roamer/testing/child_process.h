@@ -39,6 +39,14 @@ class ChildProcess {
 /// A DDS domain id for a test: base + (pid % 50), so parallel test binaries do not collide.
 int TestDomainId(int base);
 
+/// Writes a copy of the project's Fast DDS profiles to `out_path` in which each named profile
+/// keeps all samples (KEEP_ALL), and returns the path (throws if a profile is missing). The
+/// shipped KEEP_LAST depths are real-time choices: a reliable KEEP_LAST writer overwrites
+/// unacknowledged samples once its history is full, so a reader starved by a loaded machine loses
+/// the oldest. A test that asserts every sample of a fast replay arrives gives the replay's writer
+/// and its own reader KEEP_ALL, so the outcome does not depend on the machine's load.
+std::string ProfilesWithKeepAll(const std::string& out_path, const std::vector<std::string>& profiles);
+
 /// Path of a built executable under the build tree (e.g. "services/radar_driver/roamer_radar_driver").
 std::string BuildPath(const std::string& relative);
 
