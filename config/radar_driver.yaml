@@ -32,7 +32,7 @@ radar:
     consensus_tie: abstain        # tie between candidates with different supporters
 
 source:
-  kind: simulation          # simulation | beam_file | tcp
+  kind: tcp                 # simulation | beam_file | tcp (the vehicle: an adapter in front of the radar; replays set simulation + dataset_dir)
   rate_factor: 1.0          # 1 = real time, 0 = as fast as possible (simulation, beam_file)
   dataset_dir: ""           # simulation: dataset folder (relative to this file's folder)
   beam_file: ""             # beam_file: .rbeam path (relative to this file's folder)

@@ -89,8 +89,8 @@ TEST(RadarYaml, RoundTripOfEveryField) {
 
 TEST(RadarYaml, ShippedFileLoadsAndMatchesInClassDefaults) {
   const std::string path = std::string(ROAMER_CONFIG_DIR) + "/radar_driver.yaml";
-  // The shipped file has an empty dataset_dir (set per run), which Validate refuses for the
-  // simulation source; the DSP part must load and equal the in-class defaults.
+  // The shipped file's source is the vehicle's (tcp; replays set simulation and dataset_dir per
+  // run); the DSP part must load and equal the in-class defaults.
   const ParamReader r = ParamReader::FromFile(path);
   const radar::RadarProcessorParams p = LoadRadarProcessor(r.Child("radar"));
   const radar::RadarProcessorParams d;

@@ -68,12 +68,10 @@ TEST(PrintConfig, EveryServiceChecksItsOwnKeys) {
       {"lidar_bridge", "bridge.wait_for_subscribers_s"}, {"imu_can_reader", "xsens.output_rate_hz"},
       {"fusion_smoother", "node.max_prior_age_s"}};
   for (const auto& [service, key] : node_key) {
-    // The shipped radar config names no dataset (a real start needs one, so does the check).
-    const std::vector<std::string> needed =
-        service == "radar_driver" ? std::vector<std::string>{"--set", "source.dataset_dir=/nonexistent"}
-                                  : std::vector<std::string>{};
-    Outcome none = PrintConfig(service, {});
+    const std::vector<std::string> needed;
     if (service == "radar_driver") {
+      // A replay source without its dataset fails the check, as it would fail the start.
+      Outcome none = PrintConfig(service, {"--set", "source.kind=simulation"});
       EXPECT_EQ(none.code, 1) << none.log;
       EXPECT_NE(none.log.find("source.dataset_dir is required"), std::string::npos) << none.log;
     }
