@@ -20,8 +20,8 @@ imu:                           # Xsens MTi-630 (datasheet values)
   accel_random_walk_mps3_rthz: 2.0e-5
   accel_lsb_mps2: 0.00390625                  # 2^-8 m/s² (CAN Acceleration)
   gyro_lsb_radps: 0.001953125                 # 2^-9 rad/s (CAN RateOfTurn)
-  gyro_range_radps: 34.906585                 # ±2000 °/s measurement range (beyond: flagged clipped)
-  accel_range_mps2: 98.0665                   # ±10 g measurement range
+  gyro_range_radps: 34.906585                 # optional: ±2000 °/s measurement range (beyond: flagged clipped)
+  accel_range_mps2: 98.0665                   # optional: ±10 g measurement range
 
 radar:                         # Echodyne EchoDrive, S21a chirp (ROAMER paper, Table 1)
   waveform:

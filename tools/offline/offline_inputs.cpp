@@ -93,7 +93,7 @@ std::vector<formats::InputEvent> BuildInputs(const InputOptions& o, InputReport*
   // IMU: candump log → Xsens pipeline (the IMU/CAN reader's decoder and clock mapper).
   {
     const config::ImuCanReaderParams ip = config::LoadImuCanReaderFile(o.imu_config);
-    can::XsensImuPipeline pipe(ip.xsens, ip.clock);
+    can::XsensImuPipeline pipe(ip.xsens, ip.clock, vehicle.imu);
     std::ifstream in(ds->paths().imu_candump);
     if (!in) throw std::runtime_error(ds->paths().imu_candump + ": cannot open");
     std::string line;
