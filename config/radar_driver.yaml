@@ -46,7 +46,7 @@ radar:
     seed: 1                       # RANSAC sampler seed (runs are reproducible)
 
 source:
-  kind: simulation          # simulation | beam_file | tcp | pointcloud (point-cloud scans of a dataset, radar.pointcloud)
+  kind: tcp                 # simulation | beam_file | tcp | pointcloud (the vehicle: tcp, an adapter in front of the radar; replays set simulation or pointcloud + dataset_dir)
   rate_factor: 1.0          # 1 = real time, 0 = as fast as possible (simulation, beam_file)
   dataset_dir: ""           # simulation, pointcloud: dataset folder (relative to this file's folder)
   beam_file: ""             # beam_file: .rbeam path (relative to this file's folder)
@@ -58,3 +58,4 @@ source:
   restamp_to_now: false     # stamp beams with host time at emission instead of their own
   tcp_bind_address: 127.0.0.1   # tcp: listen address (loopback by default)
   tcp_port: 5601            # tcp: listen port (0 = any free port, logged)
+  tcp_idle_timeout_s: 5.0   # optional: tcp: a client silent this long is disconnected [s]

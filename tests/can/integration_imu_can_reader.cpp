@@ -97,7 +97,10 @@ TEST(ImuCanReaderIntegration, ReplayedCanLogMatchesTheSimulatorWithinQuantisatio
 
   const int domain = test::TestDomainId(61);
   ::setenv("ROAMER_DOMAIN_ID", std::to_string(domain).c_str(), 1);
-  ::setenv("ROAMER_PROFILES", ROAMER_DEPLOY_DIR "/profiles/roamer_profiles.xml", 1);
+  // Every sample must arrive: KEEP_ALL histories (see ProfilesWithKeepAll).
+  const std::string profiles = test::ProfilesWithKeepAll(
+      std::string(ROAMER_BINARY_DIR) + "/test_imu_can_reader_profiles.xml", {"imu_writer", "imu_reader"});
+  ::setenv("ROAMER_PROFILES", profiles.c_str(), 1);
   std::mutex mu;
   std::vector<msg::Imu> got;
   transport::ParticipantOptions po;
@@ -126,7 +129,16 @@ TEST(ImuCanReaderIntegration, ReplayedCanLogMatchesTheSimulatorWithinQuantisatio
     log = svc.ReadLog();
   }  // the ChildProcess destructor kills the service if it is still running (also on failure)
   ASSERT_EQ(exit_code, 0) << log;
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // A clean stop waited for every sample to be acknowledged; the listener may still be handing
+  // the last ones over: wait for the count (bounded), not for a fixed time.
+  for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+       std::chrono::steady_clock::now() < until;) {
+    {
+      std::lock_guard<std::mutex> l(mu);
+      if (got.size() >= expected.size()) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   reader->Close();
 
   std::lock_guard<std::mutex> l(mu);

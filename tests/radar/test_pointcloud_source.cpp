@@ -64,7 +64,7 @@ TEST(PointCloudSource, MissingDatasetIsAnError) {
   auto s = PointCloudSource::Open(p);
   ASSERT_FALSE(s);
   EXPECT_NE(s.reason.find("manifest"), std::string::npos) << s.reason;
-  EXPECT_FALSE(OpenBeamSource(p));  // not a beam source
+  EXPECT_FALSE(OpenBeamSource(p, RadarWaveform{}));  // not a beam source
 }
 
 }  // namespace

@@ -98,7 +98,8 @@ std::vector<ImuSample> DatasetImu(const dataset::Dataset& ds, const std::string&
   }
   // candump log → Xsens pipeline (the IMU/CAN reader's decoder and clock mapper).
   const config::ImuCanReaderParams ip = config::LoadImuCanReaderFile(imu_config);
-  can::XsensImuPipeline pipe(ip.xsens, ip.clock);
+  // The vehicle's IMU spec gives the measurement range: clipped samples are flagged.
+  can::XsensImuPipeline pipe(ip.xsens, ip.clock, config::LoadVehicleFile(ds.vehicle_path()).imu);
   std::ifstream in(ds.paths().imu_candump);
   if (!in) throw std::runtime_error(ds.paths().imu_candump + ": cannot open");
   std::string line;

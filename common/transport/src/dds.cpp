@@ -7,6 +7,8 @@
 
 #include <cerrno>
 #include <chrono>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <optional>
 #include <set>
@@ -55,6 +57,27 @@ int64_t HostNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
+}
+
+uint64_t GuidDigest(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a 64
+  auto mix = [&h](const uint8_t* p, size_t n) {
+    for (size_t i = 0; i < n; ++i) {
+      h ^= p[i];
+      h *= 1099511628211ull;
+    }
+  };
+  mix(guid.guidPrefix.value, sizeof(guid.guidPrefix.value));
+  mix(guid.entityId.value, sizeof(guid.entityId.value));
+  return h;
+}
+
+eprosima::fastrtps::Duration_t ToDuration(double seconds) {
+  if (!(seconds > 0.0)) return eprosima::fastrtps::Duration_t(0, 0);
+  seconds = std::min(seconds, 1e6);  // a bound, not a forever: Duration_t seconds are int32
+  const double whole = std::floor(seconds);
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(whole),
+                                        static_cast<uint32_t>((seconds - whole) * 1e9));
 }
 
 std::string ResolveProfilesFile(const std::string& configured) {
@@ -144,6 +167,10 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
   p->subscriber_ = p->participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!p->publisher_ || !p->subscriber_) throw TransportError("cannot create publisher/subscriber");
   return p;
+}
+
+bool Participant::WaitForAcknowledgments(double timeout_s) {
+  return publisher_->wait_for_acknowledgments(ToDuration(timeout_s)) == ReturnCode_t::RETCODE_OK;
 }
 
 Participant::~Participant() {

@@ -64,7 +64,11 @@ int64_t HostNowNs();
 struct SampleMeta {
   int64_t source_timestamp_ns = 0;   ///< writer's time of write
   int64_t reception_ns = 0;          ///< host time the callback ran
+  uint64_t writer_id = 0;            ///< GuidDigest of the writer's GUID: one value per writer
 };
+
+/// A 64-bit digest (FNV-1a) of a GUID's 16 bytes: tells writers apart without carrying GUIDs.
+uint64_t GuidDigest(const eprosima::fastrtps::rtps::GUID_t& guid);
 
 /// QoS events a reader reports (deadline misses, liveliness changes, matches).
 struct ReaderEvents {
@@ -74,6 +78,9 @@ struct ReaderEvents {
 };
 
 class Participant;
+
+/// Seconds → a Fast DDS duration (negative → 0).
+eprosima::fastrtps::Duration_t ToDuration(double seconds);
 
 /// A typed writer; Write() fills nothing in the message (the caller owns the header).
 template <typename PubSubT>
@@ -93,6 +100,13 @@ class Writer {
     eprosima::fastdds::dds::PublicationMatchedStatus st;
     writer_->get_publication_matched_status(st);
     return st.current_count;
+  }
+  /// GuidDigest of this writer (what readers see as SampleMeta::writer_id).
+  uint64_t Id() const { return GuidDigest(writer_->guid()); }
+  /// Blocks until every matched reliable reader acknowledged every sample written so far, or
+  /// `timeout_s` passed; true if all were acknowledged (always true for a best-effort writer).
+  [[nodiscard]] bool WaitForAcknowledgments(double timeout_s) {
+    return writer_->wait_for_acknowledgments(ToDuration(timeout_s)) == ReturnCode_t::RETCODE_OK;
   }
 
  private:
@@ -125,6 +139,15 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
     }
   }
   uint64_t received() const { return received_.load(); }
+  /// Writers this reader has matched, seen from the reader's side: a sample from a writer the
+  /// reader has not yet matched is not delivered, so "the writer matched a reader" is not enough
+  /// before a volatile burst starts.
+  int32_t MatchedWriters() const {
+    if (!reader_) return 0;
+    eprosima::fastdds::dds::SubscriptionMatchedStatus st;
+    reader_->get_subscription_matched_status(st);
+    return st.current_count;
+  }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;
@@ -134,6 +157,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
       meta.source_timestamp_ns = static_cast<int64_t>(info.source_timestamp.seconds()) * 1000000000LL +
                                  info.source_timestamp.nanosec();
       meta.reception_ns = HostNowNs();
+      meta.writer_id = GuidDigest(info.sample_identity.writer_guid());
       received_.fetch_add(1);
       if (cb_) cb_(sample_, meta);
     }
@@ -191,6 +215,11 @@ class Participant {
     reader->Attach(subscriber_, r);
     return reader;
   }
+
+  /// Blocks until every reliable writer of this participant is acknowledged by its matched
+  /// readers, or `timeout_s` passed; true if all were. A clean stop calls it so that the last
+  /// samples are not lost when the participant is deleted.
+  [[nodiscard]] bool WaitForAcknowledgments(double timeout_s);
 
   int domain_id() const { return domain_id_; }
   /// True if the participant runs with the DDS-Security plugins.
