@@ -16,7 +16,24 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(ROAMER_BUILD_TESTS "Build unit and integration tests" ON)
 option(ROAMER_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
-option(ROAMER_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(ROAMER_BUILD_FUZZERS "Build libFuzzer targets (needs clang; instruments the whole build dir)" OFF)
+option(ROAMER_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+# Sanitizer build dirs (tools/roamer test makes build-asan and build-fuzz). The flags go on every
+# target of the dir, so the libraries under test are instrumented, not only the test mains.
+# -fno-sanitize-recover makes any undefined behaviour fail the test instead of printing a line.
+set(ROAMER_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+if(ROAMER_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ROAMER_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  # Coverage feedback in every library; only the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link ${ROAMER_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+elseif(ROAMER_SANITIZE)
+  add_compile_options(${ROAMER_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/RoamerHelpers.cmake)
@@ -30,6 +47,9 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_package(Threads REQUIRED)
+# Header-only: tool command lines (Debian libcli11-dev) and JSON (nlohmann-json3-dev).
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
 if(ROAMER_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

@@ -1,6 +1,8 @@
 // Evaluation metrics on hand-made trajectories with known errors.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <fstream>
 
@@ -221,13 +223,17 @@ TEST(EvalEvaluate, WindowJsonAndTable) {
   auto all = Evaluate(in, o);
   ASSERT_TRUE(all);
   EXPECT_NEAR(all->ape.trans_stats.max, 0.3, 1e-12);
-  const std::string json = ToJson(*all, o);
+  const std::string text = ToJson(*all, o);
+  const nlohmann::json json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(json.is_object()) << text;
   for (const char* key : {"rpe10_full_rmse", "rpe10_full_std", "rpe10_trans_rmse_m",
                           "rpe10_trans_std_m", "ape_trans_rmse_m", "vel_fwd_rmse_mps",
                           "vel_fwd_std_mps", "vel_lat_rmse_mps", "vel_vert_rmse_mps"})
-    EXPECT_NE(json.find(std::string("\"") + key + "\": "), std::string::npos) << key;
+    EXPECT_TRUE(json.contains(key)) << key;
+  EXPECT_NEAR(json["ape_trans_rmse_m"].get<double>(), all->ape.trans_stats.rmse, 1e-12) << text;
+  EXPECT_EQ(json["alignment"], "none") << text;
   // No velocity given: null, and a warning.
-  EXPECT_NE(json.find("\"vel_fwd_rmse_mps\": null"), std::string::npos) << json;
+  EXPECT_TRUE(json["vel_fwd_rmse_mps"].is_null()) << text;
   EXPECT_NE(FormatTable(*all, o).find("RPE 10 m full"), std::string::npos);
   // A window with no estimate is an error, as is a reversed window.
   o.t0_s = 20.0;

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace {
 
 const std::string kTool = std::string(ROAMER_BINARY_DIR) + "/tools/eval/roamer_eval";
@@ -26,10 +28,11 @@ int RunTool(const std::string& args, std::string* out = nullptr) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+// The value of `key` in a metrics.json; NaN if the file does not parse or lacks a number there.
 double JsonNumber(const std::string& json, const std::string& key) {
-  const size_t i = json.find("\"" + key + "\": ");
-  if (i == std::string::npos) return std::nan("");
-  return std::strtod(json.c_str() + i + key.size() + 4, nullptr);
+  const nlohmann::json j = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return std::nan("");
+  return j[key].get<double>();
 }
 
 // Truth: 100 s straight at 12.5 m/s, 100 Hz (0.125 m steps: exact in binary, so the 10 m marks
@@ -93,7 +96,7 @@ TEST(RoamerEvalTool, KnownErrorsInJsonAndTable) {
 TEST(RoamerEvalTool, UsageAndInputErrors) {
   std::string out;
   EXPECT_EQ(RunTool("", &out), 1);
-  EXPECT_NE(out.find("usage"), std::string::npos);
+  EXPECT_NE(out.find("roamer_eval: --truth is required"), std::string::npos) << out;
   EXPECT_EQ(RunTool("--truth /nonexistent.tum --est /nonexistent.tum", &out), 2);
   EXPECT_NE(out.find("cannot open"), std::string::npos) << out;
   EXPECT_EQ(RunTool("--truth a --est b --align sideways", &out), 1);

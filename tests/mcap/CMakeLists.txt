@@ -4,7 +4,7 @@ roamer_test(test_mcap SOURCES test_mcap_layout.cpp test_mcap_roundtrip.cpp test_
 roamer_test(test_record_topics SOURCES test_cdr_codec.cpp LIBS roamer_record_topics LABELS unit)
 
 # Cross-check with Foxglove's MCAP/omgidl libraries (npm; skipped when not installed).
-roamer_executable(mcap_fixture SOURCES mcap_fixture.cpp LIBS roamer_record_topics NO_INSTALL)
+roamer_executable(mcap_fixture SOURCES mcap_fixture.cpp LIBS roamer_record_topics nlohmann_json::nlohmann_json NO_INSTALL)
 set(ROAMER_MCAP_JS_DIR ${CMAKE_BINARY_DIR}/mcap_js CACHE PATH
     "Where mcap_js_deps installs the npm packages of tests/mcap/js")
 add_custom_target(mcap_js_deps

@@ -5,10 +5,13 @@
 // own libraries (@mcap/core, @foxglove/omgidl-parser, @foxglove/omgidl-serialization) and
 // compares; the DDS round-trip test replays it and compares the recording with it.
 #include <cinttypes>
+#include <fstream>
 #include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "roamer/mcap/writer.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
@@ -33,15 +36,6 @@ std::string Flt(double v) {
   char b[40];
   std::snprintf(b, sizeof(b), "%.17g", v);
   return b;
-}
-
-std::string JsonStr(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
 }
 
 void SetHeader(MessageHeader* h, int64_t stamp, uint32_t seq, const char* frame,
@@ -82,10 +76,8 @@ int main(int argc, char** argv) {
     }
     channel_ids[t.topic] = *(*w)->AddChannel(schema_ids[t.type_name], t.topic, "cdr");
   }
-  std::FILE* js = std::fopen(argv[2], "w");
-  if (!js) return 1;
-  std::fprintf(js, "[\n");
-  bool first = true;
+  // The expected decodings; 64-bit times as strings (JavaScript numbers hold 53 bits).
+  nlohmann::json expected = nlohmann::json::array();
   const int64_t t0 = 1765700000000000000LL;
   auto emit = [&](const std::string& topic, const void* msg, int64_t stamp, uint32_t seq,
                   int64_t log_time, const std::vector<Field>& fields) {
@@ -99,15 +91,13 @@ int main(int argc, char** argv) {
         channel_ids[topic],           seq,         static_cast<uint64_t>(log_time),
         static_cast<uint64_t>(stamp), cdr->data(), cdr->size()};
     if (!(*w)->WriteMessage(m)) std::exit(1);
-    std::fprintf(js,
-                 "%s  {\"topic\": %s, \"log_time\": \"%" PRId64 "\", \"publish_time\": \"%" PRId64
-                 "\", \"sequence\": %u, \"fields\": [",
-                 first ? "" : ",\n", JsonStr(topic).c_str(), log_time, stamp, seq);
-    first = false;
-    for (size_t k = 0; k < fields.size(); ++k)
-      std::fprintf(js, "%s[%s, %s, %s]", k ? ", " : "", JsonStr(fields[k].path).c_str(),
-                   JsonStr(fields[k].kind).c_str(), JsonStr(fields[k].value).c_str());
-    std::fprintf(js, "]}");
+    nlohmann::json entry = {{"topic", topic},
+                            {"log_time", std::to_string(log_time)},
+                            {"publish_time", std::to_string(stamp)},
+                            {"sequence", seq},
+                            {"fields", nlohmann::json::array()}};
+    for (const Field& field : fields) entry["fields"].push_back({field.path, field.kind, field.value});
+    expected.push_back(std::move(entry));
   };
 
   for (uint32_t i = 0; i < 6; ++i) {
@@ -247,8 +237,12 @@ int main(int argc, char** argv) {
       emit("roamer/health", &m, stamp + 5, i, log_time + 5, f);
     }
   }
-  std::fprintf(js, "\n]\n");
-  std::fclose(js);
+  std::ofstream js(argv[2]);
+  js << expected.dump(2) << "\n";
+  if (!js) {
+    std::fprintf(stderr, "%s: cannot write\n", argv[2]);
+    return 1;
+  }
   if (Status s = (*w)->Close(); !s) {
     std::fprintf(stderr, "%s\n", s.reason.c_str());
     return 1;

@@ -4,9 +4,9 @@
 //
 //   roamer_beam_render --beam-file beams.rbeam --index 12 --out beam12.png
 //   roamer_beam_render --dataset datasets/default_s1 --index 500 --out beam500.png
-// Options: --config radar_driver.yaml (DSP params; default: the source tree's), --vehicle FILE
-// (waveform for --beam-file if you want to override the file header's), --margin BINS shown
-// around the envelope (default 12), --scale N pixel replication (default 2), --full (whole map).
+// Options: --config radar_driver.yaml (DSP params; default: the source tree's), --margin BINS
+// shown around the envelope (default 12), --scale N pixel replication (default 2), --full (whole
+// map). A --beam-file is drawn with the waveform of its own header.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "beam_source.h"
+#include "roamer/cli/cli.h"
 #include "roamer/config/radar_yaml.h"
 #include "roamer/formats/beam_file.h"
 #include "roamer/radar/beam_processor.h"
@@ -36,32 +37,16 @@ struct Args {
   bool full = false;
 };
 
-void Usage() {
-  std::cerr << "usage: roamer_beam_render (--beam-file F | --dataset DIR) --index I --out X.png "
-               "[--config radar_driver.yaml] [--margin BINS] [--scale N] [--full]\n";
-}
-
-bool Parse(int argc, char** argv, Args* a) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto val = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error(k + " needs a value");
-      return argv[++i];
-    };
-    if (k == "--beam-file") a->beam_file = val();
-    else if (k == "--dataset") a->dataset = val();
-    else if (k == "--index") a->index = std::stol(val());
-    else if (k == "--out") a->out = val();
-    else if (k == "--config") a->config = val();
-    else if (k == "--margin") a->margin = std::stoi(val());
-    else if (k == "--scale") a->scale = std::stoi(val());
-    else if (k == "--full") a->full = true;
-    else if (k == "--help" || k == "-h") return false;
-    else throw std::runtime_error("unknown option " + k);
-  }
-  if (a->out.empty() || (a->beam_file.empty() == a->dataset.empty()) || a->index < 0) return false;
-  if (a->scale < 1 || a->scale > 8 || a->margin < 0) throw std::runtime_error("bad --scale/--margin");
-  return true;
+void AddOptions(CLI::App& app, Args* a) {
+  auto* file = app.add_option("--beam-file", a->beam_file, "beam file (.rbeam)");
+  auto* dataset = app.add_option("--dataset", a->dataset, "simulated dataset: the beam is synthesised");
+  file->excludes(dataset);
+  app.add_option("--index", a->index, "beam index (0-based)")->required()->check(cli::kNonNegative);
+  app.add_option("--out", a->out, "PNG to write")->required();
+  app.add_option("--config", a->config, "radar driver YAML (DSP params; default: the source tree's)");
+  app.add_option("--margin", a->margin, "bins shown around the envelope")->capture_default_str()->check(CLI::Range(0, 4096));
+  app.add_option("--scale", a->scale, "pixel replication")->capture_default_str()->check(CLI::Range(1, 8));
+  app.add_flag("--full", a->full, "show the whole map");
 }
 
 cv::Scalar Bgr(int r, int g, int b) { return cv::Scalar(b, g, r); }
@@ -210,11 +195,14 @@ int Run(const Args& a) {
 
 int main(int argc, char** argv) {
   Args a;
+  CLI::App app{"Renders one radar beam's range-Doppler maps before and after CA-CFAR.", "roamer_beam_render"};
+  AddOptions(app, &a);
+  if (auto code = cli::Parse(app, argc, argv, 2)) return *code;
+  if (a.beam_file.empty() == a.dataset.empty()) {
+    std::cerr << "roamer_beam_render: give one of --beam-file or --dataset (see --help)\n";
+    return 2;
+  }
   try {
-    if (!Parse(argc, argv, &a)) {
-      Usage();
-      return 2;
-    }
     return Run(a);
   } catch (const std::exception& e) {
     std::cerr << "roamer_beam_render: " << e.what() << "\n";

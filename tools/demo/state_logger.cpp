@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "roamer/cli/cli.h"
 #include "roamer/transport/dds.h"
 #include "roamer/transport/topics.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
@@ -25,22 +26,23 @@
 namespace {
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop.store(true); }
-}  // namespace
 
-int main(int argc, char** argv) {
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+struct Options {
   std::string prefix;
-  double seconds = -1.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--prefix")) prefix = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--domain")) ::setenv("ROAMER_DOMAIN_ID", argv[i + 1], 1);
-  }
-  if (prefix.empty()) {
-    std::fprintf(stderr, "usage: roamer_state_logger --prefix PATH [--domain N] [--seconds S]\n");
-    return 1;
-  }
+  int domain = -1;        ///< -1: ROAMER_DOMAIN_ID or 0
+  double seconds = -1.0;  ///< -1: until SIGINT/SIGTERM
+};
+
+void AddOptions(CLI::App& app, Options* o) {
+  app.add_option("--prefix", o->prefix, "path prefix of the files written")->required();
+  app.add_option("--domain", o->domain, "DDS domain (default: ROAMER_DOMAIN_ID or 0)")->check(roamer::cli::kDomainId);
+  app.add_option("--seconds", o->seconds, "stop after S seconds")->check(roamer::cli::kPositive);
+}
+
+int Run(const Options& o) {
+  const std::string& prefix = o.prefix;
+  const double seconds = o.seconds;
+  if (o.domain >= 0) ::setenv("ROAMER_DOMAIN_ID", std::to_string(o.domain).c_str(), 1);
   FILE* tum = std::fopen((prefix + ".tum").c_str(), "w");
   FILE* vel = std::fopen((prefix + "_velocity.csv").c_str(), "w");
   FILE* arr = std::fopen((prefix + "_arrivals.csv").c_str(), "w");
@@ -118,4 +120,16 @@ int main(int argc, char** argv) {
   for (FILE* f : {tum, vel, arr, st, sm}) std::fclose(f);
   std::fprintf(stderr, "roamer_state_logger: %zu states\n", n_states);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Writes roamer/state, roamer/state_smoothed and roamer/sensor_status to files.", "roamer_state_logger"};
+  AddOptions(app, &o);
+  if (auto code = roamer::cli::Parse(app, argc, argv, 1)) return *code;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  return Run(o);
 }

@@ -4,120 +4,64 @@
 //   roamer_eval --truth truth.tum --truth-vel truth_velocity.csv
 //               --est trajectory.tum --est-vel velocity.csv [--t0 s --t1 s] [--json out.json]
 //
-// Exit codes: 0 ok, 1 usage, 2 input error (file missing/empty, nothing associated).
+// Exit codes: 0 ok, 1 usage (a bad option or value), 2 input error (file missing/empty, nothing associated).
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
 
+#include "roamer/cli/cli.h"
 #include "roamer/eval/evaluate.h"
 #include "roamer/eval/velocity_csv.h"
 #include "roamer/formats/tum.h"
 
 namespace {
 
-void Usage() {
-  std::fprintf(
-      stderr,
-      "usage: roamer_eval --truth truth.tum --est trajectory.tum\n"
-      "                   [--truth-vel truth_velocity.csv --est-vel velocity.csv]\n"
-      "                   [--t0 S] [--t1 S] [--abs-time] [--json out.json]\n"
-      "                   [--delta M] [--max-dt S] [--interpolate] [--align none|se3|yaw]\n"
-      "                   [--pairs-from-truth]\n"
-      "  --t0/--t1       evaluation window, seconds after the first truth pose\n"
-      "                  (absolute TUM stamps with --abs-time)\n"
-      "  --delta         RPE delta along the path [m] (default 10)\n"
-      "  --max-dt        association: nearest truth within this [s] (default 0.005)\n"
-      "  --interpolate   interpolate the truth (linear/slerp) instead of nearest sample\n"
-      "  --align         APE alignment (default none: frames coincide at the start)\n"
-      "  --pairs-from-truth  RPE pairs from the truth path (evo --pairs_from_reference)\n");
-}
+using namespace roamer;
 
-bool ParseNumber(const char* s, double* v) {
-  char* end = nullptr;
-  *v = std::strtod(s, &end);
-  return end != s && *end == '\0';
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace roamer;
+struct Options {
   std::string truth_path, truth_vel_path, est_path, est_vel_path, json_path;
-  eval::EvalOptions opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "roamer_eval: %s needs a value\n", name);
-        std::exit(1);
-      }
-      return argv[++i];
-    };
-    auto number = [&](const char* name) {
-      double v;
-      const char* s = value(name);
-      if (!ParseNumber(s, &v)) {
-        std::fprintf(stderr, "roamer_eval: %s: not a number: '%s'\n", name, s);
-        std::exit(1);
-      }
-      return v;
-    };
-    if (a == "--truth")
-      truth_path = value("--truth");
-    else if (a == "--truth-vel")
-      truth_vel_path = value("--truth-vel");
-    else if (a == "--est")
-      est_path = value("--est");
-    else if (a == "--est-vel")
-      est_vel_path = value("--est-vel");
-    else if (a == "--json")
-      json_path = value("--json");
-    else if (a == "--t0")
-      opt.t0_s = number("--t0");
-    else if (a == "--t1")
-      opt.t1_s = number("--t1");
-    else if (a == "--abs-time")
-      opt.absolute_time = true;
-    else if (a == "--delta")
-      opt.rpe_delta_m = number("--delta");
-    else if (a == "--max-dt")
-      opt.association.max_dt_s = number("--max-dt");
-    else if (a == "--interpolate")
-      opt.association.method = eval::AssociationMethod::kInterpolate;
-    else if (a == "--pairs-from-truth")
-      opt.pairs_from = eval::PairsFrom::kTruth;
-    else if (a == "--align") {
-      const std::string m = value("--align");
-      if (m == "none")
-        opt.alignment = eval::Alignment::kNone;
-      else if (m == "se3")
-        opt.alignment = eval::Alignment::kSe3;
-      else if (m == "yaw")
-        opt.alignment = eval::Alignment::kYaw;
-      else {
-        std::fprintf(stderr, "roamer_eval: --align: expected none, se3 or yaw, got '%s'\n",
-                     m.c_str());
-        return 1;
-      }
-    } else if (a == "-h" || a == "--help") {
-      Usage();
-      return 0;
-    } else {
-      std::fprintf(stderr, "roamer_eval: unknown argument '%s'\n", a.c_str());
-      Usage();
-      return 1;
-    }
-  }
-  if (truth_path.empty() || est_path.empty()) {
-    Usage();
-    return 1;
-  }
-  if (truth_vel_path.empty() != est_vel_path.empty()) {
-    std::fprintf(stderr, "roamer_eval: give both --truth-vel and --est-vel, or neither\n");
-    return 1;
-  }
+  eval::EvalOptions eval;
+};
+
+void AddOptions(CLI::App& app, Options* o) {
+  eval::EvalOptions& opt = o->eval;
+  app.add_option("--truth", o->truth_path, "truth trajectory (TUM)")->required();
+  app.add_option("--est", o->est_path, "estimated trajectory (TUM)")->required();
+  auto* tv = app.add_option("--truth-vel", o->truth_vel_path, "truth velocity CSV (roamer_sim)");
+  auto* ev = app.add_option("--est-vel", o->est_vel_path, "estimated velocity CSV (roamer_offline)");
+  tv->needs(ev);
+  ev->needs(tv);
+  app.add_option("--json", o->json_path, "also write the metrics to this JSON file");
+  app.add_option_function<double>("--t0", [&opt](double v) { opt.t0_s = v; },
+                                  "window start, s after the first truth pose (absolute with --abs-time)")
+      ->check(cli::kFinite);
+  app.add_option_function<double>("--t1", [&opt](double v) { opt.t1_s = v; }, "window end [s]")->check(cli::kFinite);
+  app.add_flag("--abs-time", opt.absolute_time, "--t0/--t1 are absolute TUM stamps");
+  app.add_option("--delta", opt.rpe_delta_m, "RPE delta along the path [m]")
+      ->capture_default_str()
+      ->check(cli::kPositive);
+  app.add_option("--max-dt", opt.association.max_dt_s, "association: nearest truth within this [s]")
+      ->capture_default_str()
+      ->check(cli::kPositive);
+  app.add_flag_callback("--interpolate", [&opt] { opt.association.method = eval::AssociationMethod::kInterpolate; },
+                        "interpolate the truth (linear/slerp) instead of the nearest sample");
+  app.add_option_function<std::string>(
+         "--align",
+         [&opt](const std::string& m) {
+           opt.alignment = m == "se3" ? eval::Alignment::kSe3 : m == "yaw" ? eval::Alignment::kYaw : eval::Alignment::kNone;
+         },
+         "APE alignment (default none: frames coincide at the start)")
+      ->check(CLI::IsMember({"none", "se3", "yaw"}));
+  app.add_flag_callback("--pairs-from-truth", [&opt] { opt.pairs_from = eval::PairsFrom::kTruth; },
+                        "RPE pairs from the truth path (evo --pairs_from_reference)");
+}
+
+int Run(const Options& o) {
+  const eval::EvalOptions& opt = o.eval;
+  const std::string &truth_path = o.truth_path, &truth_vel_path = o.truth_vel_path, &est_path = o.est_path,
+                    &est_vel_path = o.est_vel_path, &json_path = o.json_path;
   if (Status s = opt.Validate(); !s) {
     std::fprintf(stderr, "roamer_eval: %s\n", s.reason.c_str());
     return 1;
@@ -169,4 +113,14 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Truth vs estimate: APE, RPE (evo's definitions) and body-frame velocity errors.", "roamer_eval"};
+  AddOptions(app, &o);
+  if (auto code = cli::Parse(app, argc, argv, 1)) return *code;
+  return Run(o);
 }

@@ -18,6 +18,7 @@
 #include <optional>
 #include <thread>
 
+#include "roamer/cli/cli.h"
 #include "roamer/transport/dds.h"
 #include "roamer/transport/topics.h"
 #include "roamer_msgs/StatePubSubTypes.h"
@@ -29,14 +30,13 @@ const char* Mode(uint8_t m) {
   static const char* kNames[] = {"INITIALISING", "IMU_ONLY", "LI", "RI", "LRI"};
   return m < 5 ? kNames[m] : "?";
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  double seconds = -1.0;
-  for (int i = 1; i + 1 < argc; ++i)
-    if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[++i]);
+struct Options {
+  double seconds = -1.0;  ///< -1: until SIGINT/SIGTERM
+};
+
+int Run(const Options& o) {
+  const double seconds = o.seconds;
 
   using roamer::msg::State;
   std::mutex mu;
@@ -89,4 +89,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Example: a controller's view of roamer/state (domain from ROAMER_DOMAIN_ID).",
+               "roamer_example_state_listener"};
+  app.add_option("--seconds", o.seconds, "stop after S seconds")->check(roamer::cli::kPositive);
+  if (auto code = roamer::cli::Parse(app, argc, argv, 1)) return *code;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  return Run(o);
 }

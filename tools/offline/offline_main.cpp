@@ -30,7 +30,10 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "offline_inputs.h"
+#include "roamer/cli/cli.h"
 #include "roamer/config/estimation_yaml.h"
 #include "roamer/core/time.h"
 #include "roamer/config/vehicle_yaml.h"
@@ -43,14 +46,52 @@ using namespace roamer;
 
 namespace {
 
-[[noreturn]] void Usage(int code) {
-  std::fprintf(code ? stderr : stdout,
-               "usage: roamer_offline --dataset DIR --out DIR [--mode LI|RI|LRI] [--radar-factor forward|radial]\n"
-               "                      [--dropout START_S END_S] [--radar-log FILE] [--config-dir DIR]\n"
-               "                      [--set smoother.key=value ...] [--record-inputs FILE] [--replay-inputs FILE]\n"
-               "                      [--radar-threads N] [--restart-at T_S [--restart-gap G_S] [--restart-no-prior]]\n"
-               "                      [--quiet]\n");
-  std::exit(code);
+struct Options {
+  offline::InputOptions in;
+  std::string out_dir, mode, radar_factor, config_dir = ROAMER_DEFAULT_CONFIG_DIR, record, replay;
+  std::vector<double> dropout_s;                            ///< [start, end] if given
+  std::vector<std::pair<std::string, std::string>> sets;  ///< --set key=value, in order
+  bool quiet = false;
+  double restart_at_s = -1.0, restart_gap_s = 0.6;
+  bool restart_no_prior = false;
+};
+
+void AddOptions(CLI::App& app, Options* o) {
+  app.add_option("--dataset", o->in.dataset_dir, "dataset folder written by roamer_sim");
+  app.add_option("--out", o->out_dir, "output folder (created)")->required();
+  app.add_option("--mode", o->mode, "factors: overrides smoother.mode")->check(CLI::IsMember({"LI", "RI", "LRI"}));
+  app.add_option("--radar-factor", o->radar_factor, "overrides smoother.radar_factor")
+      ->check(CLI::IsMember({"forward", "radial"}));
+  app.add_option("--dropout", o->dropout_s, "withhold LiDAR factors in [START_S, END_S] (dataset time)")
+      ->expected(2)
+      ->type_name("START_S END_S")
+      ->check(cli::kNonNegative);
+  app.add_option("--radar-log", o->in.radar_log, "precomputed radar measurements (roamer_radar_offline)");
+  app.add_option("--radar-threads", o->in.radar_threads, "threads for the radar pass without --radar-log")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--config-dir", o->config_dir, "folder of the service YAML files");
+  app.add_option_function<std::vector<std::string>>(
+         "--set",
+         [o](const std::vector<std::string>& kvs) {
+           for (const auto& kv : kvs) {
+             const size_t eq = kv.find('=');
+             if (eq == std::string::npos || eq == 0)
+               throw CLI::ValidationError("--set", "expected smoother.key=value, got '" + kv + "'");
+             o->sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+           }
+         },
+         "override one key of fusion_smoother.yaml (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  app.add_option("--record-inputs", o->record, "write the smoother's input log");
+  app.add_option("--replay-inputs", o->replay, "feed an input log instead of the dataset");
+  auto* restart = app.add_option("--restart-at", o->restart_at_s, "kill and restart the smoother T_S after the first IMU sample")
+                      ->check(cli::kNonNegative);
+  app.add_option("--restart-gap", o->restart_gap_s, "inputs lost across the restart [s]")
+      ->check(cli::kNonNegative)
+      ->needs(restart);
+  app.add_flag("--restart-no-prior", o->restart_no_prior, "restart without the backed-up state")->needs(restart);
+  app.add_flag("--quiet", o->quiet, "no progress lines");
 }
 
 double Percentile(std::vector<double> v, double q) {
@@ -60,50 +101,28 @@ double Percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  offline::InputOptions in;
-  std::string out_dir, mode, radar_factor, config_dir = ROAMER_DEFAULT_CONFIG_DIR, record, replay;
-  std::vector<std::pair<std::string, std::string>> sets;
-  bool quiet = false;
-  double restart_at_s = -1.0, restart_gap_s = 0.6;
-  bool restart_no_prior = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto v = [&]() -> std::string {
-      if (i + 1 >= argc) Usage(1);
-      return argv[++i];
-    };
-    if (k == "--dataset") in.dataset_dir = v();
-    else if (k == "--out") out_dir = v();
-    else if (k == "--mode") mode = v();
-    else if (k == "--radar-factor") radar_factor = v();
-    else if (k == "--dropout") {
-      in.lidar_dropout = true;
-      in.dropout_start_s = std::atof(v().c_str());
-      in.dropout_end_s = std::atof(v().c_str());
-    } else if (k == "--radar-log") in.radar_log = v();
-    else if (k == "--radar-threads") in.radar_threads = std::atoi(v().c_str());
-    else if (k == "--config-dir") config_dir = v();
-    else if (k == "--record-inputs") record = v();
-    else if (k == "--replay-inputs") replay = v();
-    else if (k == "--quiet") quiet = true;
-    else if (k == "--restart-at") restart_at_s = std::atof(v().c_str());
-    else if (k == "--restart-gap") restart_gap_s = std::atof(v().c_str());
-    else if (k == "--restart-no-prior") restart_no_prior = true;
-    else if (k == "--set") {
-      const std::string kv = v();
-      const size_t eq = kv.find('=');
-      if (eq == std::string::npos) Usage(1);
-      sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else if (k == "--help" || k == "-h") Usage(0);
-    else {
-      std::fprintf(stderr, "roamer_offline: unknown argument '%s'\n", k.c_str());
-      Usage(1);
-    }
+int Run(Options o) {
+  offline::InputOptions& in = o.in;
+  const std::string& out_dir = o.out_dir;
+  const std::string& config_dir = o.config_dir;
+  const std::string& record = o.record;
+  const std::string& replay = o.replay;
+  const bool quiet = o.quiet;
+  const double restart_at_s = o.restart_at_s, restart_gap_s = o.restart_gap_s;
+  const bool restart_no_prior = o.restart_no_prior;
+  if (in.dataset_dir.empty() && replay.empty()) {
+    std::fprintf(stderr, "roamer_offline: give --dataset or --replay-inputs (see --help)\n");
+    return 1;
   }
-  if (out_dir.empty() || (in.dataset_dir.empty() && replay.empty())) Usage(1);
+  if (!o.dropout_s.empty()) {
+    if (o.dropout_s[1] < o.dropout_s[0]) {
+      std::fprintf(stderr, "roamer_offline: --dropout: end %g s is before start %g s\n", o.dropout_s[1], o.dropout_s[0]);
+      return 1;
+    }
+    in.lidar_dropout = true;
+    in.dropout_start_s = o.dropout_s[0];
+    in.dropout_end_s = o.dropout_s[1];
+  }
   if (restart_at_s >= 0.0 && !record.empty()) {
     // A replay of such a log would feed the restart prior to the smoother that is still running.
     std::fprintf(stderr, "roamer_offline: --record-inputs cannot record a --restart-at run (one log, two smoothers)\n");
@@ -115,9 +134,9 @@ int main(int argc, char** argv) {
   try {
     ::mkdir(out_dir.c_str(), 0755);
     auto cfg = config::ParamReader::FromFile(config_dir + "/fusion_smoother.yaml");
-    for (const auto& [k, val] : sets) cfg.Override(k, val);
-    if (!mode.empty()) cfg.Override("smoother.mode", mode);
-    if (!radar_factor.empty()) cfg.Override("smoother.radar_factor", radar_factor);
+    for (const auto& [k, val] : o.sets) cfg.Override(k, val);
+    if (!o.mode.empty()) cfg.Override("smoother.mode", o.mode);
+    if (!o.radar_factor.empty()) cfg.Override("smoother.radar_factor", o.radar_factor);
     const estimation::SmootherParams sp = config::LoadSmoother(cfg.Child("smoother"));
     const std::string vehicle_path = in.dataset_dir.empty() ? config_dir + "/vehicle.yaml"
                                                             : in.dataset_dir + "/vehicle.yaml";
@@ -220,19 +239,28 @@ int main(int argc, char** argv) {
     if (auto st = formats::WriteTumFile(out_dir + "/smoothed.tum", smoothed); !st) throw std::runtime_error(st.reason);
     const double data_s = (last_ns - first_ns) * 1e-9;
     const auto& c = smoother->counters();
+    nlohmann::ordered_json run;
+    run["mode"] = estimation::ToString(sp.mode);
+    run["radar_factor"] = sp.radar_factor == estimation::RadarFactorType::kRadial ? "radial" : "forward";
+    run["lidar_dropout"] = in.lidar_dropout;
+    run["states"] = states;
+    run["data_s"] = data_s;
+    run["wall_s"] = wall_s;
+    run["realtime_factor"] = wall_s > 0 ? data_s / wall_s : 0.0;
+    run["solves"] = solve_ms.size();
+    run["solve_ms_p50"] = Percentile(solve_ms, 0.5);
+    run["solve_ms_p99"] = Percentile(solve_ms, 0.99);
+    run["solve_ms_max"] = Percentile(solve_ms, 1.0);
+    run["lidar_used"] = c.lidar_used;
+    run["lidar_late_inserted"] = c.lidar_late_inserted;
+    run["lidar_too_old_dropped"] = c.lidar_too_old_dropped;
+    run["radar_used"] = c.radar_used;
+    run["radar_too_old_dropped"] = c.radar_too_old_dropped;
+    run["nodes_created"] = c.nodes_created;
+    run["solve_failures"] = c.solve_failures;
     std::ofstream js(out_dir + "/run.json");
-    js << "{\n  \"mode\": \"" << estimation::ToString(sp.mode) << "\",\n"
-       << "  \"radar_factor\": \"" << (sp.radar_factor == estimation::RadarFactorType::kRadial ? "radial" : "forward") << "\",\n"
-       << "  \"lidar_dropout\": " << (in.lidar_dropout ? "true" : "false") << ",\n"
-       << "  \"states\": " << states << ",\n  \"data_s\": " << data_s << ",\n  \"wall_s\": " << wall_s << ",\n"
-       << "  \"realtime_factor\": " << (wall_s > 0 ? data_s / wall_s : 0.0) << ",\n"
-       << "  \"solves\": " << solve_ms.size() << ",\n"
-       << "  \"solve_ms_p50\": " << Percentile(solve_ms, 0.5) << ",\n  \"solve_ms_p99\": " << Percentile(solve_ms, 0.99)
-       << ",\n  \"solve_ms_max\": " << Percentile(solve_ms, 1.0) << ",\n"
-       << "  \"lidar_used\": " << c.lidar_used << ",\n  \"lidar_late_inserted\": " << c.lidar_late_inserted
-       << ",\n  \"lidar_too_old_dropped\": " << c.lidar_too_old_dropped << ",\n  \"radar_used\": " << c.radar_used
-       << ",\n  \"radar_too_old_dropped\": " << c.radar_too_old_dropped << ",\n  \"nodes_created\": " << c.nodes_created
-       << ",\n  \"solve_failures\": " << c.solve_failures << "\n}\n";
+    js << run.dump(2) << "\n";
+    if (!js) throw std::runtime_error(out_dir + "/run.json: cannot write");
     if (!quiet)
       std::fprintf(stderr, "roamer_offline: %s %s: %zu states, %.1f s of data in %.2f s (%.1fx real time), solve p50 %.2f ms p99 %.2f ms max %.2f ms\n",
                    estimation::ToString(sp.mode), out_dir.c_str(), states, data_s, wall_s, wall_s > 0 ? data_s / wall_s : 0.0,
@@ -246,4 +274,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Runs the fixed-lag smoother on a simulated dataset (or an input log) without DDS.", "roamer_offline"};
+  AddOptions(app, &o);
+  if (auto code = cli::Parse(app, argc, argv, 1)) return *code;
+  return Run(std::move(o));
 }

@@ -9,29 +9,39 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "beam_source.h"
 #include "offline_inputs.h"
+#include "roamer/cli/cli.h"
 #include "roamer/config/radar_yaml.h"
 
 using namespace roamer;
 
-int main(int argc, char** argv) {
+namespace {
+
+struct Options {
   std::string dataset, log, json, config = std::string(ROAMER_DEFAULT_CONFIG_DIR) + "/radar_driver.yaml";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--dataset")) dataset = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--radar-log")) log = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--json")) json = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--config")) config = argv[i + 1];
-  }
-  if (dataset.empty() || log.empty()) {
-    std::fprintf(stderr, "usage: roamer_radar_eval --dataset DIR --radar-log FILE [--json OUT]\n");
-    return 1;
-  }
+};
+
+void AddOptions(CLI::App& app, Options* o) {
+  app.add_option("--dataset", o->dataset, "dataset folder written by roamer_sim (the truth)")->required();
+  app.add_option("--radar-log", o->log, "radar measurements (roamer_radar_offline --out)")->required();
+  app.add_option("--json", o->json, "also write the figures to this JSON file");
+  app.add_option("--config", o->config, "radar driver YAML")->capture_default_str();
+}
+
+/// JSON numbers cannot be NaN: a figure without data (no beam accepted) is written as null.
+nlohmann::ordered_json Figure(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
+
+int Run(const Options& o) {
+  const std::string& log = o.log;
+  const std::string& json = o.json;
   try {
     const auto radar = offline::ReadRadarLog(log);
     radar::RadarSourceParams sp;
     sp.kind = radar::BeamSourceKind::kSimulation;
-    sp.dataset_dir = dataset;
+    sp.dataset_dir = o.dataset;
     auto src = radar_driver::SimBeamSource::Open(sp);
     if (!src) throw std::runtime_error(src.reason);
     const double bin = (*src)->vehicle().radar_waveform.doppler_res_mps;
@@ -59,14 +69,31 @@ int main(int argc, char** argv) {
                 "(%.3f m/s without the outliers); outliers (> 3 bins) %.2f%%\n", radar.size(), accepted, moving, 100 * share, rms,
                 rms_in, 100 * outlier_rate);
     if (!json.empty()) {
-      std::ofstream o(json);
-      o << "{\"beams\": " << radar.size() << ", \"accepted\": " << accepted << ", \"moving_beams\": " << moving
-        << ", \"accepted_share_moving\": " << share << ", \"accepted_rms_error_mps\": " << rms << ", \"accepted_rms_error_inliers_mps\": " << rms_in
-        << ", \"outlier_rate\": " << outlier_rate << "}\n";
+      nlohmann::ordered_json j;
+      j["beams"] = radar.size();
+      j["accepted"] = accepted;
+      j["moving_beams"] = moving;
+      j["accepted_share_moving"] = Figure(share);
+      j["accepted_rms_error_mps"] = Figure(rms);
+      j["accepted_rms_error_inliers_mps"] = Figure(rms_in);
+      j["outlier_rate"] = Figure(outlier_rate);
+      std::ofstream out(json);
+      out << j.dump(2) << "\n";
+      if (!out) throw std::runtime_error(json + ": cannot write");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "roamer_radar_eval: %s\n", e.what());
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Radar figures of a radar pass against the simulator's truth.", "roamer_radar_eval"};
+  AddOptions(app, &o);
+  if (auto code = cli::Parse(app, argc, argv, 1)) return *code;
+  return Run(o);
 }

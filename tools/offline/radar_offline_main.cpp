@@ -4,6 +4,7 @@
 // demo share one radar pass. Also prints the radar figures against the truth.
 //
 //   roamer_radar_offline --dataset DIR --out FILE [--config config/radar_driver.yaml] [--threads N]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,33 +13,31 @@
 #include <thread>
 
 #include "offline_inputs.h"
+#include "roamer/cli/cli.h"
 
 using namespace roamer;
 
-int main(int argc, char** argv) {
+namespace {
+
+struct Options {
   std::string dataset, out, config = std::string(ROAMER_DEFAULT_CONFIG_DIR) + "/radar_driver.yaml";
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i];
-    if (k == "--dataset") dataset = argv[i + 1];
-    else if (k == "--out") out = argv[i + 1];
-    else if (k == "--config") config = argv[i + 1];
-    else if (k == "--threads") threads = std::atoi(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "roamer_radar_offline: unknown argument '%s'\n", k.c_str());
-      return 1;
-    }
-  }
-  if (dataset.empty() || out.empty()) {
-    std::fprintf(stderr, "usage: roamer_radar_offline --dataset DIR --out FILE [--config FILE] [--threads N]\n");
-    return 1;
-  }
+};
+
+void AddOptions(CLI::App& app, Options* o) {
+  app.add_option("--dataset", o->dataset, "dataset folder written by roamer_sim")->required();
+  app.add_option("--out", o->out, "input log to write (R lines)")->required();
+  app.add_option("--config", o->config, "radar driver YAML (DSP parameters)")->capture_default_str();
+  app.add_option("--threads", o->threads, "threads for synthesis and processing")->capture_default_str()->check(CLI::Range(1, 256));
+}
+
+int Run(const Options& o) {
   try {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto radar = offline::ComputeRadar(dataset, config, threads);
+    const auto radar = offline::ComputeRadar(o.dataset, o.config, o.threads);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     formats::InputLogWriter w;
-    if (auto s = w.Open(out); !s) throw std::runtime_error(s.reason);
+    if (auto s = w.Open(o.out); !s) throw std::runtime_error(s.reason);
     size_t valid = 0;
     for (const auto& r : radar) {
       w.Write(r);
@@ -46,11 +45,22 @@ int main(int argc, char** argv) {
     }
     w.Close();
     std::fprintf(stderr, "roamer_radar_offline: %zu beams (%zu valid, %.1f%%) in %.1f s on %d threads (%.2f ms/beam/thread)\n",
-                 radar.size(), valid, radar.empty() ? 0.0 : 100.0 * valid / radar.size(), wall, threads,
-                 radar.empty() ? 0.0 : wall * 1e3 * threads / radar.size());
+                 radar.size(), valid, radar.empty() ? 0.0 : 100.0 * valid / radar.size(), wall, o.threads,
+                 radar.empty() ? 0.0 : wall * 1e3 * o.threads / radar.size());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "roamer_radar_offline: %s\n", e.what());
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Runs the radar driver's beam processing over every beam of a simulated dataset.",
+               "roamer_radar_offline"};
+  AddOptions(app, &o);
+  if (auto code = cli::Parse(app, argc, argv, 1)) return *code;
+  return Run(o);
 }

@@ -17,7 +17,7 @@ roamer_library(roamer_record_topics
   PUBLIC_LIBS roamer_mcap roamer_transport)
 target_include_directories(roamer_record_topics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-roamer_executable(roamer_record SOURCES record_main.cpp LIBS roamer_record_topics)
+roamer_executable(roamer_record SOURCES record_main.cpp LIBS roamer_record_topics roamer_cli)
 # The library target is already called roamer_mcap; the binary keeps the name users type.
-roamer_executable(roamer_mcap_tool SOURCES mcap_main.cpp LIBS roamer_record_topics)
+roamer_executable(roamer_mcap_tool SOURCES mcap_main.cpp LIBS roamer_record_topics roamer_cli)
 set_target_properties(roamer_mcap_tool PROPERTIES OUTPUT_NAME roamer_mcap)

@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "roamer/cli/cli.h"
 #include "roamer/mcap/reader.h"
 #include "topic_registry.h"
 
@@ -26,20 +27,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop.store(true); }
-
-[[noreturn]] void Usage(int code) {
-  std::fprintf(code ? stderr : stdout,
-               "usage: roamer_mcap info FILE [--recover]\n"
-               "       roamer_mcap replay FILE [--domain N] [--rate X] [--topics a,b,...] "
-               "[--wait-subscribers S] [--profiles XML]\n");
-  std::exit(code);
-}
-
-bool ParseDouble(const char* s, double* v) {
-  char* end = nullptr;
-  *v = std::strtod(s, &end);
-  return end != s && *end == '\0';
-}
 
 std::string FormatTime(uint64_t ns) {
   const time_t secs = static_cast<time_t>(ns / 1000000000ull);
@@ -200,59 +187,42 @@ int Replay(const std::string& path, int domain, double rate, const std::string& 
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc < 2) Usage(2);
-  const std::string cmd = argv[1];
-  if (cmd == "-h" || cmd == "--help") Usage(0);
-  if (argc < 3) Usage(2);
-  const std::string file = argv[2];
+struct Options {
+  std::string cmd, file, topics, profiles;
   bool recover = false;
   int domain = -1;
   double rate = 1.0, wait_s = 2.0;
-  std::string topics, profiles;
-  for (int i = 3; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "roamer_mcap: %s needs a value\n", a.c_str());
-        Usage(2);
-      }
-      return argv[++i];
-    };
-    double d = 0;
-    if (a == "--recover" && cmd == "info") {
-      recover = true;
-    } else if (a == "--domain" && cmd == "replay") {
-      if (!ParseDouble(value(), &d) || d < 0 || d > 232 || d != static_cast<int>(d)) {
-        std::fprintf(stderr, "roamer_mcap: --domain must be an integer 0..232\n");
-        return 2;
-      }
-      domain = static_cast<int>(d);
-    } else if (a == "--rate" && cmd == "replay") {
-      if (!ParseDouble(value(), &rate) || !(rate >= 0)) {
-        std::fprintf(stderr, "roamer_mcap: --rate must be >= 0 (0 = as fast as possible)\n");
-        return 2;
-      }
-    } else if (a == "--wait-subscribers" && cmd == "replay") {
-      if (!ParseDouble(value(), &wait_s) || !(wait_s >= 0)) {
-        std::fprintf(stderr, "roamer_mcap: --wait-subscribers must be >= 0 seconds\n");
-        return 2;
-      }
-    } else if (a == "--topics" && cmd == "replay") {
-      topics = value();
-    } else if (a == "--profiles" && cmd == "replay") {
-      profiles = value();
-    } else {
-      std::fprintf(stderr, "roamer_mcap: unknown argument '%s' for '%s'\n", a.c_str(), cmd.c_str());
-      Usage(2);
-    }
-  }
+};
+
+void AddOptions(CLI::App& app, Options* o) {
+  app.require_subcommand(1);
+  auto* info = app.add_subcommand("info", "profile, library, chunks, time range and per topic: type, encoding, count, rate");
+  info->add_option("file", o->file, "MCAP file")->required();
+  info->add_flag("--recover", o->recover, "read the complete part of a file that ends early");
+  info->callback([o] { o->cmd = "info"; });
+  auto* replay = app.add_subcommand("replay", "publish the recorded messages back onto a DDS domain");
+  replay->add_option("file", o->file, "MCAP file")->required();
+  replay->add_option("--domain", o->domain, "DDS domain (wins over ROAMER_DOMAIN_ID)")->check(cli::kDomainId);
+  replay->add_option("--rate", o->rate, "speed factor on the log times (0 = as fast as possible)")
+      ->capture_default_str()
+      ->check(cli::kNonNegative);
+  replay->add_option("--topics", o->topics, "comma-separated topics to replay (default: all of ours)");
+  replay->add_option("--wait-subscribers", o->wait_s, "wait this long for each writer's first reader [s]")
+      ->capture_default_str()
+      ->check(cli::kNonNegative);
+  replay->add_option("--profiles", o->profiles, "Fast DDS XML profiles file");
+  replay->callback([o] { o->cmd = "replay"; });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Look into and replay MCAP recordings.", "roamer_mcap"};
+  AddOptions(app, &o);
+  if (auto code = cli::Parse(app, argc, argv, 2)) return *code;
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  if (cmd == "info") return Info(file, recover);
-  if (cmd == "replay") return Replay(file, domain, rate, topics, wait_s, profiles);
-  std::fprintf(stderr, "roamer_mcap: unknown command '%s'\n", cmd.c_str());
-  Usage(2);
+  if (o.cmd == "info") return Info(o.file, o.recover);
+  return Replay(o.file, o.domain, o.rate, o.topics, o.wait_s, o.profiles);
 }

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "roamer/cli/cli.h"
 #include "roamer/mcap/writer.h"
 #include "topic_registry.h"
 
@@ -26,16 +27,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop.store(true); }
-
-[[noreturn]] void Usage(int code) {
-  std::fprintf(code ? stderr : stdout,
-               "usage: roamer_record --out FILE.mcap [--domain N] [--topics a,b,...|all] "
-               "[--duration S] [--profiles XML]\n  topics:");
-  for (const auto& t : record::KnownTopics())
-    std::fprintf(code ? stderr : stdout, " %s", t.topic.c_str());
-  std::fprintf(code ? stderr : stdout, "\n");
-  std::exit(code);
-}
 
 std::vector<std::string> Split(const std::string& s) {
   std::vector<std::string> out;
@@ -51,12 +42,6 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
-bool ParseDouble(const char* s, double* v) {
-  char* end = nullptr;
-  *v = std::strtod(s, &end);
-  return end != s && *end == '\0';
-}
-
 // Per-topic counters, printed at the end.
 struct TopicStats {
   uint64_t written = 0;
@@ -64,50 +49,26 @@ struct TopicStats {
   uint64_t negative_stamps = 0;
 };
 
-}  // namespace
+struct Options {
+  std::string out, topics = "all", profiles;
+  int domain = -1;          ///< -1: ROAMER_DOMAIN_ID or 0
+  double duration_s = -1.0; ///< -1: until SIGINT/SIGTERM
+};
 
-int main(int argc, char** argv) {
-  std::string out, topics_arg = "all", profiles;
-  int domain = -1;
-  double duration_s = -1.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "roamer_record: %s needs a value\n", a.c_str());
-        Usage(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--out") {
-      out = value();
-    } else if (a == "--topics") {
-      topics_arg = value();
-    } else if (a == "--domain") {
-      double d = 0;
-      if (!ParseDouble(value(), &d) || d < 0 || d > 232 || d != static_cast<int>(d)) {
-        std::fprintf(stderr, "roamer_record: --domain must be an integer 0..232\n");
-        return 2;
-      }
-      domain = static_cast<int>(d);
-    } else if (a == "--duration") {
-      if (!ParseDouble(value(), &duration_s) || !(duration_s > 0)) {
-        std::fprintf(stderr, "roamer_record: --duration must be a positive number of seconds\n");
-        return 2;
-      }
-    } else if (a == "--profiles") {
-      profiles = value();
-    } else if (a == "-h" || a == "--help") {
-      Usage(0);
-    } else {
-      std::fprintf(stderr, "roamer_record: unknown argument '%s'\n", a.c_str());
-      Usage(2);
-    }
-  }
-  if (out.empty()) {
-    std::fprintf(stderr, "roamer_record: --out is required\n");
-    Usage(2);
-  }
+void AddOptions(CLI::App& app, Options* o) {
+  std::string known;
+  for (const auto& t : record::KnownTopics()) known += (known.empty() ? "" : ", ") + t.topic;
+  app.add_option("--out", o->out, "MCAP file to write")->required();
+  app.add_option("--domain", o->domain, "DDS domain (wins over ROAMER_DOMAIN_ID)")->check(cli::kDomainId);
+  app.add_option("--topics", o->topics, "comma-separated topics, or all (" + known + ")")->capture_default_str();
+  app.add_option("--duration", o->duration_s, "stop after S seconds")->check(cli::kPositive);
+  app.add_option("--profiles", o->profiles, "Fast DDS XML profiles file");
+}
+
+int Run(const Options& o) {
+  const std::string &out = o.out, &topics_arg = o.topics, &profiles = o.profiles;
+  const int domain = o.domain;
+  const double duration_s = o.duration_s;
   std::vector<const record::TopicInfo*> topics;
   if (topics_arg == "all") {
     for (const auto& t : record::KnownTopics()) topics.push_back(&t);
@@ -115,8 +76,8 @@ int main(int argc, char** argv) {
     for (const auto& name : Split(topics_arg)) {
       const record::TopicInfo* t = record::FindTopic(name);
       if (!t) {
-        std::fprintf(stderr, "roamer_record: unknown topic '%s'\n", name.c_str());
-        Usage(2);
+        std::fprintf(stderr, "roamer_record: unknown topic '%s' (see --help)\n", name.c_str());
+        return 2;
       }
       bool dup = false;
       for (auto* have : topics) dup |= have == t;
@@ -248,4 +209,14 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "roamer_record: wrote %llu messages to %s\n",
                static_cast<unsigned long long>(total), out.c_str());
   return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Subscribes to ROAMER topics and writes them to an MCAP file.", "roamer_record"};
+  AddOptions(app, &o);
+  if (auto code = cli::Parse(app, argc, argv, 2)) return *code;
+  return Run(o);
 }

@@ -11,6 +11,7 @@
 #include <exception>
 #include <string>
 
+#include "roamer/cli/cli.h"
 #include "roamer/config/scenario_yaml.h"
 #include "roamer/config/vehicle_yaml.h"
 #include "roamer/dataset/writer.h"
@@ -18,9 +19,19 @@
 
 namespace {
 
-void Usage() {
-  std::fprintf(stderr,
-               "usage: roamer_sim --scenario FILE --vehicle FILE [--seed N] (--out DIR | --stats-only)\n");
+struct Options {
+  std::string scenario_file, vehicle_file, out_dir;
+  uint64_t seed = 1;
+  bool stats_only = false;
+};
+
+void AddOptions(CLI::App& app, Options* o) {
+  app.add_option("--scenario", o->scenario_file, "scenario YAML (config/scenarios/)")->required();
+  app.add_option("--vehicle", o->vehicle_file, "vehicle YAML (config/vehicle.yaml)")->required();
+  app.add_option("--seed", o->seed, "random seed (non-negative integer)")->capture_default_str();
+  auto* out = app.add_option("--out", o->out_dir, "dataset folder to write");
+  auto* stats = app.add_flag("--stats-only", o->stats_only, "print the drive's statistics, write nothing");
+  out->excludes(stats);
 }
 
 void PrintStats(const roamer::sim::ScenarioParams& sc, uint64_t seed, const roamer::sim::DriveStats& s) {
@@ -38,46 +49,12 @@ void PrintStats(const roamer::sim::ScenarioParams& sc, uint64_t seed, const roam
   std::printf("  end to start    %.1f m\n", s.end_to_start_m);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::string scenario_file, vehicle_file, out_dir;
-  uint64_t seed = 1;
-  bool stats_only = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string* out) {
-      if (i + 1 >= argc) return false;
-      *out = argv[++i];
-      return true;
-    };
-    std::string v;
-    if (a == "--scenario" && value(&scenario_file)) continue;
-    if (a == "--vehicle" && value(&vehicle_file)) continue;
-    if (a == "--out" && value(&out_dir)) continue;
-    if (a == "--seed" && value(&v)) {
-      char* end = nullptr;
-      seed = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || *end || v[0] == '-') {
-        std::fprintf(stderr, "roamer_sim: --seed expects a non-negative integer, got '%s'\n", v.c_str());
-        return 2;
-      }
-      continue;
-    }
-    if (a == "--stats-only") {
-      stats_only = true;
-      continue;
-    }
-    if (a == "--help" || a == "-h") {
-      Usage();
-      return 0;
-    }
-    std::fprintf(stderr, "roamer_sim: unknown or incomplete argument '%s'\n", a.c_str());
-    Usage();
-    return 2;
-  }
-  if (scenario_file.empty() || vehicle_file.empty() || (out_dir.empty() && !stats_only)) {
-    Usage();
+int Run(const Options& o) {
+  const std::string &scenario_file = o.scenario_file, &vehicle_file = o.vehicle_file, &out_dir = o.out_dir;
+  const uint64_t seed = o.seed;
+  const bool stats_only = o.stats_only;
+  if (out_dir.empty() && !stats_only) {
+    std::fprintf(stderr, "roamer_sim: give --out DIR or --stats-only (see --help)\n");
     return 2;
   }
   try {
@@ -115,4 +92,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Writes the dataset folder of one simulated drive, or prints its statistics.", "roamer_sim"};
+  AddOptions(app, &o);
+  if (auto code = roamer::cli::Parse(app, argc, argv, 2)) return *code;
+  return Run(o);
 }

@@ -1,1 +1,1 @@
-roamer_executable(roamer_topic SOURCES main.cpp printers.cpp LIBS roamer_transport)
+roamer_executable(roamer_topic SOURCES main.cpp printers.cpp LIBS roamer_transport roamer_cli)

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "printers.h"
+#include "roamer/cli/cli.h"
 #include "roamer/transport/dds.h"
 #include "roamer/transport/topics.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
@@ -44,12 +45,28 @@ struct Options {
   double window_s = 2.0;
 };
 
-[[noreturn]] void Usage(int code) {
-  std::fprintf(code ? stderr : stdout,
-               "usage: roamer_topic list [--domain N] [--wait S]\n"
-               "       roamer_topic echo TOPIC [--domain N] [--count K] [--timeout S]\n"
-               "       roamer_topic hz TOPIC [--domain N] [--window S] [--timeout S]\n");
-  std::exit(code);
+void AddOptions(CLI::App& app, Options* o) {
+  app.require_subcommand(1);
+  auto domain = [o](CLI::App* sub) {
+    sub->add_option("--domain", o->domain, "DDS domain (default: ROAMER_DOMAIN_ID or 0)")->check(cli::kDomainId);
+  };
+  auto* list = app.add_subcommand("list", "topics seen on the domain (writers and readers)");
+  domain(list);
+  list->add_option("--wait", o->wait_s, "discovery time [s]")->capture_default_str()->check(cli::kPositive);
+  list->callback([o] { o->cmd = "list"; });
+  auto* echo = app.add_subcommand("echo", "print messages, one per line");
+  echo->add_option("topic", o->topic, "topic name, e.g. roamer/state")->required();
+  domain(echo);
+  echo->add_option("--count", o->count, "stop after K messages")->check(cli::kPositive);
+  echo->add_option("--timeout", o->timeout_s, "give up after S seconds (exit 3 if nothing came)")
+      ->check(cli::kPositive);
+  echo->callback([o] { o->cmd = "echo"; });
+  auto* hz = app.add_subcommand("hz", "print the message rate");
+  hz->add_option("topic", o->topic, "topic name")->required();
+  domain(hz);
+  hz->add_option("--window", o->window_s, "rate window [s]")->capture_default_str()->check(cli::kPositive);
+  hz->add_option("--timeout", o->timeout_s, "stop after S seconds")->check(cli::kPositive);
+  hz->callback([o] { o->cmd = "hz"; });
 }
 
 class DiscoveryListener : public fdds::DomainParticipantListener {
@@ -123,34 +140,7 @@ int Subscribe(transport::Participant& p, const Options& o, const char* profile) 
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  Options o;
-  if (argc < 2) Usage(1);
-  o.cmd = argv[1];
-  if (o.cmd == "--help" || o.cmd == "-h") Usage(0);
-  int i = 2;
-  if (o.cmd == "echo" || o.cmd == "hz") {
-    if (argc < 3) Usage(1);
-    o.topic = argv[2];
-    i = 3;
-  } else if (o.cmd != "list") {
-    Usage(1);
-  }
-  for (; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (i + 1 >= argc) Usage(1);
-    const char* v = argv[++i];
-    if (k == "--domain") o.domain = std::atoi(v);
-    else if (k == "--count") o.count = std::atol(v);
-    else if (k == "--timeout") o.timeout_s = std::atof(v);
-    else if (k == "--wait") o.wait_s = std::atof(v);
-    else if (k == "--window") o.window_s = std::atof(v);
-    else Usage(1);
-  }
+int Run(const Options& o) {
   try {
     if (o.domain >= 0) ::setenv("ROAMER_DOMAIN_ID", std::to_string(o.domain).c_str(), 1);
     transport::ParticipantOptions po;
@@ -193,4 +183,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "roamer_topic: %s\n", e.what());
     return 1;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"The `ros2 topic` of this system: list, echo, hz.", "roamer_topic"};
+  AddOptions(app, &o);
+  if (auto code = cli::Parse(app, argc, argv, 1)) return *code;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  return Run(o);
 }

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "roamer/core/time.h"
 
 namespace roamer::eval {
@@ -87,13 +89,6 @@ Result<EvalReport> Evaluate(const EvalInputs& in, const EvalOptions& o) {
 
 namespace {
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-
 const char* Name(Alignment a) {
   switch (a) {
     case Alignment::kNone:
@@ -109,49 +104,43 @@ const char* Name(Alignment a) {
 }  // namespace
 
 std::string ToJson(const EvalReport& r, const EvalOptions& o) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // JSON has no NaN: a metric without data (no RPE pair, no velocity file) is null.
+  auto num = [](bool have, double v) { return have && std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
   const bool rpe = !r.rpe.pairs.empty();
   const bool vel = r.has_velocity;
-  std::vector<std::pair<std::string, std::string>> kv = {
-      {"rpe10_full_rmse", Num(rpe ? r.rpe.full_stats.rmse : nan)},
-      {"rpe10_full_std", Num(rpe ? r.rpe.full_stats.std : nan)},
-      {"rpe10_full_mean", Num(rpe ? r.rpe.full_stats.mean : nan)},
-      {"rpe10_full_max", Num(rpe ? r.rpe.full_stats.max : nan)},
-      {"rpe10_trans_rmse_m", Num(rpe ? r.rpe.trans_stats.rmse : nan)},
-      {"rpe10_trans_std_m", Num(rpe ? r.rpe.trans_stats.std : nan)},
-      {"rpe10_trans_mean_m", Num(rpe ? r.rpe.trans_stats.mean : nan)},
-      {"rpe10_trans_max_m", Num(rpe ? r.rpe.trans_stats.max : nan)},
-      {"rpe10_rot_rmse_deg", Num(rpe ? r.rpe.rot_stats.rmse : nan)},
-      {"rpe10_pairs", std::to_string(r.rpe.pairs.size())},
-      {"ape_trans_rmse_m", Num(r.ape.trans_stats.rmse)},
-      {"ape_trans_mean_m", Num(r.ape.trans_stats.mean)},
-      {"ape_trans_std_m", Num(r.ape.trans_stats.std)},
-      {"ape_trans_max_m", Num(r.ape.trans_stats.max)},
-      {"vel_fwd_rmse_mps", Num(vel ? r.vel.fwd.rmse : nan)},
-      {"vel_fwd_std_mps", Num(vel ? r.vel.fwd.std : nan)},
-      {"vel_fwd_mean_mps", Num(vel ? r.vel.fwd.mean : nan)},
-      {"vel_lat_rmse_mps", Num(vel ? r.vel.lat.rmse : nan)},
-      {"vel_lat_std_mps", Num(vel ? r.vel.lat.std : nan)},
-      {"vel_vert_rmse_mps", Num(vel ? r.vel.vert.rmse : nan)},
-      {"vel_vert_std_mps", Num(vel ? r.vel.vert.std : nan)},
-      {"vel_samples", std::to_string(r.vel_matched)},
-      {"poses_matched", std::to_string(r.poses_matched)},
-      {"poses_unmatched", std::to_string(r.poses_unmatched)},
-      {"path_length_m", Num(r.path_length_m)},
-      {"duration_s", Num(r.duration_s)},
-      {"rpe_delta_m", Num(o.rpe_delta_m)},
-      {"rpe_pairs_from", o.pairs_from == PairsFrom::kEstimate ? "\"estimate\"" : "\"truth\""},
-      {"association",
-       o.association.method == AssociationMethod::kNearest ? "\"nearest\"" : "\"interpolate\""},
-      {"association_max_dt_s", Num(o.association.max_dt_s)},
-      {"alignment", std::string("\"") + Name(o.alignment) + "\""},
-  };
-  std::ostringstream s;
-  s << "{";
-  for (size_t k = 0; k < kv.size(); ++k)
-    s << (k ? ",\n  " : "\n  ") << '"' << kv[k].first << "\": " << kv[k].second;
-  s << "\n}\n";
-  return s.str();
+  nlohmann::ordered_json j;
+  j["rpe10_full_rmse"] = num(rpe, r.rpe.full_stats.rmse);
+  j["rpe10_full_std"] = num(rpe, r.rpe.full_stats.std);
+  j["rpe10_full_mean"] = num(rpe, r.rpe.full_stats.mean);
+  j["rpe10_full_max"] = num(rpe, r.rpe.full_stats.max);
+  j["rpe10_trans_rmse_m"] = num(rpe, r.rpe.trans_stats.rmse);
+  j["rpe10_trans_std_m"] = num(rpe, r.rpe.trans_stats.std);
+  j["rpe10_trans_mean_m"] = num(rpe, r.rpe.trans_stats.mean);
+  j["rpe10_trans_max_m"] = num(rpe, r.rpe.trans_stats.max);
+  j["rpe10_rot_rmse_deg"] = num(rpe, r.rpe.rot_stats.rmse);
+  j["rpe10_pairs"] = r.rpe.pairs.size();
+  j["ape_trans_rmse_m"] = num(true, r.ape.trans_stats.rmse);
+  j["ape_trans_mean_m"] = num(true, r.ape.trans_stats.mean);
+  j["ape_trans_std_m"] = num(true, r.ape.trans_stats.std);
+  j["ape_trans_max_m"] = num(true, r.ape.trans_stats.max);
+  j["vel_fwd_rmse_mps"] = num(vel, r.vel.fwd.rmse);
+  j["vel_fwd_std_mps"] = num(vel, r.vel.fwd.std);
+  j["vel_fwd_mean_mps"] = num(vel, r.vel.fwd.mean);
+  j["vel_lat_rmse_mps"] = num(vel, r.vel.lat.rmse);
+  j["vel_lat_std_mps"] = num(vel, r.vel.lat.std);
+  j["vel_vert_rmse_mps"] = num(vel, r.vel.vert.rmse);
+  j["vel_vert_std_mps"] = num(vel, r.vel.vert.std);
+  j["vel_samples"] = r.vel_matched;
+  j["poses_matched"] = r.poses_matched;
+  j["poses_unmatched"] = r.poses_unmatched;
+  j["path_length_m"] = num(true, r.path_length_m);
+  j["duration_s"] = num(true, r.duration_s);
+  j["rpe_delta_m"] = num(true, o.rpe_delta_m);
+  j["rpe_pairs_from"] = o.pairs_from == PairsFrom::kEstimate ? "estimate" : "truth";
+  j["association"] = o.association.method == AssociationMethod::kNearest ? "nearest" : "interpolate";
+  j["association_max_dt_s"] = num(true, o.association.max_dt_s);
+  j["alignment"] = Name(o.alignment);
+  return j.dump(2) + "\n";
 }
 
 std::string FormatTable(const EvalReport& r, const EvalOptions& o) {

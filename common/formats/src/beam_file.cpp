@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace roamer::formats {
 
@@ -263,8 +264,13 @@ Status BeamFileReader::Open(const std::string& path) {
   record_bytes_ = BeamRecordBytes(info_.n_range, info_.n_doppler, info_.n_pixels);
   if (record_bytes_ == 0)
     return Status::Error(path + ": header dimensions out of range");
-  if (!(info_.range_res_m > 0.0) || !(info_.doppler_res_mps > 0.0))
-    return Status::Error(path + ": header resolutions must be > 0");
+  if (!(info_.range_res_m > 0.0) || !(info_.doppler_res_mps > 0.0) || !std::isfinite(info_.range_res_m) ||
+      !std::isfinite(info_.doppler_res_mps))
+    return Status::Error(path + ": header resolutions must be finite and > 0");
+  // Bound the count before multiplying: a corrupt count must not wrap the expected size.
+  if (info_.beam_count > (static_cast<uint64_t>(std::numeric_limits<long long>::max()) - kBeamFileHeaderBytes) /
+                             record_bytes_)
+    return Status::Error(path + ": header beam_count " + std::to_string(info_.beam_count) + " is impossible");
   if (std::fseek(f_, 0, SEEK_END) != 0) return Status::Error(path + ": cannot seek");
   const long size = std::ftell(f_);
   const unsigned long long want =

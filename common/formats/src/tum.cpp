@@ -33,6 +33,8 @@ Status ParseTumLine(const std::string& line, TumPose* out, bool* is_data, double
   for (int k = 0; k < 8; ++k)
     if (!std::isfinite(v[k])) return Status::Error("non-finite value in field " + std::to_string(k + 1));
   if (v[0] < 0.0) return Status::Error("negative time");
+  // Stamps are int64 nanoseconds: 9.2e9 s (year 2262) is the last one that fits.
+  if (v[0] >= 9.2e9) return Status::Error("time beyond the int64 nanosecond range (year 2262)");
   Quat q(v[7], v[4], v[5], v[6]);
   const double norm = q.norm();
   if (std::abs(norm - 1.0) > unit_tol) return Status::Error("quaternion not unit (norm " + std::to_string(norm) + ")");

@@ -1,0 +1,75 @@
+# roamer_fusion_smoother configuration. Every key is required unless marked optional; unknown keys are errors.
+service:
+  domain_id: 0              # DDS domain (ROAMER_DOMAIN_ID or --domain override it)
+  health_period_s: 1.0      # ServiceHealth heartbeat period on roamer/health
+  log_level: info           # optional: debug | info | warn | error
+
+# The fixed-lag smoother (roamer/estimation/smoother_params.h documents each value).
+smoother:
+  mode: LRI                   # LI | RI | LRI: which factors are active
+  radar_factor: radial        # forward (paper, v_fwd = -v_d/cos az) | radial (3-D, along the beam)
+  node_policy: grid           # grid (node_period_s + a node per LiDAR scan) | per_imu (paper)
+  node_period_s: 0.1          # grid node spacing [s]
+  min_node_gap_s: 0.05        # a LiDAR-scan node this close to a free grid node replaces it [s]
+  solve_period_s: 0.1         # per_imu policy: optimise this often [s]
+  lag_s: 1.5                  # fixed lag; older nodes are marginalised into a prior [s]
+  max_iterations: 4           # Ceres LM iterations per solve (fixed cap: deterministic)
+  initial_trust_region_radius: 1.0e10  # LM start (Ceres default 1e4 throttled the solves: ~20 iterations to converge)
+  accel_noise_scale: 40.0     # x datasheet accel noise density: vehicle vibration and shocks (see smoother_params.h)
+  gyro_noise_scale: 10.0      # x datasheet gyro noise density
+  imu_bias_walk_scale: 10.0   # x datasheet bias random walks
+  linear_solver: sparse_normal_cholesky  # | dense_schur | dense_qr (bench_smoother: 3.8 vs 4.5 vs 26 ms)
+  compute_covariance: true    # pose/velocity covariance of the newest node after each solve
+  lidar_huber_scale: 3.55     # Huber threshold on the whitened 6-d LiDAR residual norm [sigma]: sqrt(chi2_6(0.95)); 1.0 made LI diverge
+  radar_huber_scale: 1.0      # Huber scale on the whitened radar residual [sigma]
+  radar_sigma_mps: 0.1        # radar speed noise [m/s]
+  lidar_cov_scale: 1.0        # multiplies the covariance the LiDAR odometry reports
+  radar_max_abs_speed_mps: 40.0   # beams reading more are rejected [m/s]
+  restart_covariance_inflation: 4.0  # restart-in-motion prior covariance multiplier
+  prior:                      # priors at static initialisation
+    roll_pitch_sigma_rad: 0.02
+    yaw_sigma_rad: 0.001      # yaw gauge
+    position_sigma_m: 0.001   # position gauge
+    velocity_sigma_mps: 0.02
+    accel_bias_sigma_mps2: 0.05
+    gyro_bias_sigma_radps: 0.002
+  repropagate:                # re-integrate a preintegration when the bias moved further
+    accel_bias_mps2: 0.02
+    gyro_bias_radps: 0.002
+  init:                       # static initialisation from a rest segment
+    duration_s: 1.0
+    max_accel_std_mps2: 0.08
+    max_gyro_std_radps: 0.01
+    max_gyro_mean_radps: 0.05
+    min_gravity_mps2: 9.0
+    max_gravity_mps2: 10.6
+    in_motion:                # no prior and moving (RI/LRI): velocity and tilt from radar speeds + IMU
+      enabled: true
+      window_s: 0.6           # beams and IMU used [s] (one sweep is ~0.3 s)
+      delay_s: 1.0            # not before this much IMU time since the first sample: a state backup wins
+      min_beams: 20           # valid beams in the window
+      min_azimuth_span_rad: 0.35  # azimuth spread of those beams [rad]
+      min_speed_mps: 1.5      # slower: wait for a standstill instead [m/s]
+      max_residual_rms_mps: 0.25  # radial-speed fit residual RMS allowed (movers, bad beams) [m/s]
+      gravity_mps2: 9.80665   # not measurable in motion [m/s^2]
+      tilt_sigma_rad: 0.03    # roll/pitch prior sigma [rad]
+      velocity_sigma_mps: 0.15    # velocity prior sigma floor per axis [m/s]
+      gyro_bias_sigma_radps: 0.005  # gyro bias prior sigma around 0 [rad/s]
+  standstill:                 # zero-velocity updates at rest (IMU quiet AND radar ~0)
+    enabled: true
+    window_s: 0.3
+    max_accel_std_mps2: 0.05
+    max_gyro_std_radps: 0.008
+    max_radar_speed_mps: 0.12
+    radar_window_s: 0.3
+    zero_velocity_sigma_mps: 0.005
+    zero_motion_sigma_rad: 0.0001
+    zero_motion_sigma_m: 0.001
+
+# The service around the smoother (services/fusion_smoother).
+node:
+  record_inputs: ""           # optional: write every input, in the order fed, to this file (exact offline replay)
+  use_prior_state: true       # a restarted smoother starts from the supervisor's roamer/state_backup
+  max_prior_age_s: 3.0        # ... if that state is at most this old (vs the newest IMU sample)
+  follow_sensor_status: true  # LiDAR dropout/degraded and radar dropout from roamer/sensor_status
+  output_thread: true         # 400 Hz State propagated in the IMU callback: solves never delay it

@@ -1,0 +1,34 @@
+# roamer_supervisor configuration. Every key is required unless marked optional; unknown keys are errors.
+service:
+  domain_id: 0              # DDS domain (ROAMER_DOMAIN_ID or --domain override it)
+  health_period_s: 1.0      # ServiceHealth heartbeat period on roamer/health
+  log_level: info           # optional: debug | info | warn | error
+
+supervisor:
+  publish_period_s: 0.05       # SensorStatus at 20 Hz, and at every change
+  replay_rate_factor: 1.0      # 1 on the vehicle; N when a recorded drive is replayed N times faster
+  state_backup_period_s: 0.1   # newest State republished on roamer/state_backup
+  lidar:                       # LiDAR odometry at 10 Hz
+    timeout_s: 0.25            # 2.5 periods without a message: dropout
+    recover_count: 5           # consecutive timely messages before ok again
+  radar:                       # one RadarVelocity per beam (~63 Hz)
+    timeout_s: 0.2
+    recover_count: 10
+  imu:                         # 400 Hz
+    timeout_s: 0.05
+    recover_count: 40
+  state:                       # the smoother's output, 400 Hz
+    timeout_s: 0.1
+    recover_count: 40
+  lidar_consistency:           # odometry alive but wrong (slides or freezes)
+    enabled: true
+    window_s: 1.0              # both speeds averaged (median) over this window
+    abs_tol_mps: 0.6
+    rel_tol: 0.15
+    hold_s: 1.0                # inconsistent this long → degraded
+    clear_s: 2.0               # consistent this long → recovering
+    min_samples: 5
+  radar_quality:               # radar alive but useless
+    min_valid_fraction: 0.3
+    window_s: 2.0
+    min_speed_mps: 2.0
