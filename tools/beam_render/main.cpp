@@ -41,11 +41,11 @@ void AddOptions(CLI::App& app, Args* a) {
   auto* file = app.add_option("--beam-file", a->beam_file, "beam file (.rbeam)");
   auto* dataset = app.add_option("--dataset", a->dataset, "simulated dataset: the beam is synthesised");
   file->excludes(dataset);
-  app.add_option("--index", a->index, "beam index (0-based)")->required()->check(cli::kNonNegative);
+  app.add_option("--index", a->index, "beam index (0-based)")->required()->check(cli::kUnsigned);
   app.add_option("--out", a->out, "PNG to write")->required();
   app.add_option("--config", a->config, "radar driver YAML (DSP params; default: the source tree's)");
-  app.add_option("--margin", a->margin, "bins shown around the envelope")->capture_default_str()->check(CLI::Range(0, 4096));
-  app.add_option("--scale", a->scale, "pixel replication")->capture_default_str()->check(CLI::Range(1, 8));
+  app.add_option("--margin", a->margin, "bins shown around the envelope")->capture_default_str()->check(cli::kUnsigned & CLI::Range(0, 4096));
+  app.add_option("--scale", a->scale, "pixel replication")->capture_default_str()->check(cli::kUnsigned & CLI::Range(1, 8));
   app.add_flag("--full", a->full, "show the whole map");
 }
 

@@ -68,7 +68,7 @@ void AddOptions(CLI::App& app, Options* o) {
       ->check(cli::kNonNegative);
   app.add_option("--radar-log", o->in.radar_log, "precomputed radar measurements (roamer_radar_offline)");
   app.add_option("--radar-threads", o->in.radar_threads, "threads for the radar pass without --radar-log")
-      ->check(CLI::Range(1, 256));
+      ->check(cli::kUnsigned & CLI::Range(1, 256));
   app.add_option("--config-dir", o->config_dir, "folder of the service YAML files");
   app.add_option_function<std::vector<std::string>>(
          "--set",

@@ -28,7 +28,7 @@ void AddOptions(CLI::App& app, Options* o) {
   app.add_option("--dataset", o->dataset, "dataset folder written by roamer_sim")->required();
   app.add_option("--out", o->out, "input log to write (R lines)")->required();
   app.add_option("--config", o->config, "radar driver YAML (DSP parameters)")->capture_default_str();
-  app.add_option("--threads", o->threads, "threads for synthesis and processing")->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--threads", o->threads, "threads for synthesis and processing")->capture_default_str()->check(cli::kUnsigned & CLI::Range(1, 256));
 }
 
 int Run(const Options& o) {

@@ -28,7 +28,7 @@ struct Options {
 void AddOptions(CLI::App& app, Options* o) {
   app.add_option("--scenario", o->scenario_file, "scenario YAML (config/scenarios/)")->required();
   app.add_option("--vehicle", o->vehicle_file, "vehicle YAML (config/vehicle.yaml)")->required();
-  app.add_option("--seed", o->seed, "random seed (non-negative integer)")->capture_default_str();
+  app.add_option("--seed", o->seed, "random seed (non-negative integer)")->capture_default_str()->check(roamer::cli::kUnsigned);
   auto* out = app.add_option("--out", o->out_dir, "dataset folder to write");
   auto* stats = app.add_flag("--stats-only", o->stats_only, "print the drive's statistics, write nothing");
   out->excludes(stats);

@@ -57,7 +57,7 @@ void AddOptions(CLI::App& app, Options* o) {
   auto* echo = app.add_subcommand("echo", "print messages, one per line");
   echo->add_option("topic", o->topic, "topic name, e.g. roamer/state")->required();
   domain(echo);
-  echo->add_option("--count", o->count, "stop after K messages")->check(cli::kPositive);
+  echo->add_option("--count", o->count, "stop after K messages")->check(cli::kUnsigned & CLI::Range(1L, 1000000000L));
   echo->add_option("--timeout", o->timeout_s, "give up after S seconds (exit 3 if nothing came)")
       ->check(cli::kPositive);
   echo->callback([o] { o->cmd = "echo"; });

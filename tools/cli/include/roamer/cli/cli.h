@@ -51,7 +51,27 @@ inline const CLI::Validator kFinite = FiniteNumber("", [](double) { return true;
 inline const CLI::Validator kPositive = FiniteNumber("> 0", [](double v) { return v > 0.0; });
 inline const CLI::Validator kNonNegative = FiniteNumber(">= 0", [](double v) { return v >= 0.0; });
 
+/// A whole number written in decimal, without leading zeros. CLI11 converts integers with strtoll(…, 0), which reads
+/// "010" as octal 8, "0x10" as 16 and, for unsigned types, "-1" as 2^64 − 1: every integer option
+/// of the tools carries this check first (kUnsigned for unsigned types).
+inline CLI::Validator DecimalInteger(bool allow_sign) {
+  return CLI::Validator(
+      [allow_sign](std::string& s) -> std::string {
+        size_t i = (allow_sign && !s.empty() && s[0] == '-') ? 1 : 0;
+        if (i == s.size()) return "expected a whole number, got '" + s + "'";
+        const size_t first = i;
+        for (; i < s.size(); ++i)
+          if (s[i] < '0' || s[i] > '9') return "expected a whole decimal number, got '" + s + "'";
+        if (s[first] == '0' && s.size() > first + 1)
+          return "expected a whole decimal number without leading zeros, got '" + s + "'";
+        return {};
+      },
+      allow_sign ? "INT" : "UINT");
+}
+inline const CLI::Validator kInteger = DecimalInteger(true);
+inline const CLI::Validator kUnsigned = DecimalInteger(false);
+
 /// A DDS domain id (Fast DDS accepts 0 … 232 with the default port mapping).
-inline const CLI::Range kDomainId(0, 232);
+inline const CLI::Validator kDomainId = kUnsigned & CLI::Range(0, 232);
 
 }  // namespace roamer::cli
