@@ -26,7 +26,7 @@ std::string Log(const std::string& what) {
   return ::testing::TempDir() + "/tool_cli_" + std::to_string(::getpid()) + "_" + what + ".log";
 }
 
-std::string Run(const Case& c, int* status) {
+std::string RunTool(const Case& c, int* status) {
   std::vector<std::string> argv{BuildPath(c.tool)};
   argv.insert(argv.end(), c.args.begin(), c.args.end());
   ChildProcess p(argv, {}, Log(std::to_string(std::hash<std::string>{}(c.tool + ::testing::PrintToString(c.args)))));
@@ -50,7 +50,7 @@ class ToolHelp : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ToolHelp, PrintsOptionsAndExitsZero) {
   int status = -1;
-  const std::string out = Run(GetParam(), &status);
+  const std::string out = RunTool(GetParam(), &status);
   EXPECT_EQ(status, 0) << out;
   EXPECT_NE(out.find("Usage:"), std::string::npos) << out;
   EXPECT_NE(out.find(GetParam().expect), std::string::npos) << out;
@@ -71,7 +71,7 @@ class ToolBadOption : public ::testing::TestWithParam<Case> {};
 TEST_P(ToolBadOption, ExitsNonZeroNamingTheOption) {
   const Case& c = GetParam();
   int status = -1;
-  const std::string out = Run(c, &status);
+  const std::string out = RunTool(c, &status);
   EXPECT_EQ(status, c.exit_code) << out;
   EXPECT_NE(out.find(c.expect), std::string::npos) << out;
   // One clear line first, not a usage dump.
