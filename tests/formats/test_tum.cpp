@@ -31,3 +31,14 @@ TEST(Tum, RejectsMalformedLines) {
   EXPECT_FALSE(ParseTumLine("1 2 3 4 0 0 0 2", &p, &data));  // non-unit quaternion
   EXPECT_FALSE(ParseTumLine("1 2 3 4 0 0 0 1x", &p, &data));
 }
+
+TEST(Tum, RejectsStampsBeyondInt64Nanoseconds) {
+  // A stamp of 1e28 s once became an arbitrary int64 (llround out of range), found by fuzz_tum_line.
+  TumPose p;
+  bool data = true;
+  const Status s = ParseTumLine("1e28 2 9 3 0 0 1 0", &p, &data);
+  EXPECT_FALSE(s);
+  EXPECT_NE(s.reason.find("int64"), std::string::npos) << s.reason;
+  EXPECT_TRUE(ParseTumLine("9100000000 2 9 3 0 0 1 0", &p, &data));  // year 2258: still fits
+  EXPECT_EQ(p.stamp_ns, 9100000000LL * 1000000000LL);
+}

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -149,6 +150,29 @@ TEST(BeamFile, HeaderCorruptionIsRejected) {
   Status s = r.Open(path);
   EXPECT_FALSE(s);
   EXPECT_NE(s.reason.find("checksum"), std::string::npos) << s.reason;
+}
+
+// A header with a valid CRC but an impossible value: infinite resolution, or a beam count whose
+// product with the record size would wrap the expected file size.
+TEST(BeamFile, ImpossibleHeaderValuesAreRejected) {
+  for (int which = 0; which < 2; ++which) {
+    const std::string path = WriteFile("impossible" + std::to_string(which), 1);
+    auto bytes = Slurp(path);
+    if (which == 0) {
+      const double inf = INFINITY;
+      std::memcpy(&bytes[40], &inf, 8);  // range_res_m
+    } else {
+      const uint64_t count = ~0ull / 3;
+      std::memcpy(&bytes[32], &count, 8);  // beam_count
+    }
+    const uint32_t crc = Crc32(bytes.data(), 60);
+    std::memcpy(&bytes[60], &crc, 4);
+    Dump(path, bytes);
+    BeamFileReader r;
+    const Status s = r.Open(path);
+    EXPECT_FALSE(s);
+    EXPECT_NE(s.reason.find(which == 0 ? "finite" : "impossible"), std::string::npos) << s.reason;
+  }
 }
 
 TEST(BeamRecord, NanAndNegativePowerAreRejectedNamingTheCell) {
