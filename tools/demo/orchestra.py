@@ -138,7 +138,8 @@ class ServiceSet:
                  "candump.start_offset_s=%g" % offset_s, "candump.start_at_unix_s=%.6f" % self.host_time_of(offset_s),
                  "candump.stop_at_end=true"]
         elif name == "radar_driver":
-            s = ["source.kind=simulation", "source.dataset_dir=" + ds, "source.rate_factor=%g" % r,
+            # An imported recording has Doppler point-cloud scans, a simulated drive has beams.
+            s = ["source.kind=" + self.radar_source_kind(), "source.dataset_dir=" + ds, "source.rate_factor=%g" % r,
                  "source.start_at_unix_s=%.6f" % self.host_time_of(offset_s), "source.start_offset_s=%g" % offset_s]
         elif name == "lidar_bridge":
             s = ["source.type=tum_file", "source.file.path=" + os.path.join(ds, "lidar_odometry.tum"),
@@ -153,6 +154,13 @@ class ServiceSet:
         for kv in s:
             a += ["--set", kv]
         return a
+
+    def radar_source_kind(self):
+        try:
+            origin = manifest_value(self.dataset, "origin").strip('"')
+        except (OSError, KeyError):
+            origin = "simulation"
+        return "pointcloud" if origin == "import" else "simulation"
 
     def lidar_latency_s(self):
         try:

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "roamer/bag/bag_file.h"
+#include "roamer/can/candump.h"
+#include "roamer/can/xsens.h"
 #include "roamer/config/param_reader.h"
 #include "roamer/config/vehicle_yaml.h"
 #include "roamer/core/time.h"
@@ -25,6 +27,7 @@ namespace roamer::import {
 namespace {
 
 constexpr double kStandardGravity = 9.80665;
+constexpr const char* kImportCanIface = "can0";  ///< interface name in the written candump lines
 
 struct Fail {
   std::string why;
@@ -259,6 +262,51 @@ Result<ImportReport> RunImport(const ImportOptions& o) {
       out.close();
       (void)config::LoadVehicleFile(paths.vehicle_yaml);  // throws with the key if it is not a valid vehicle
       files.push_back("vehicle.yaml");
+    }
+    // imu.candump: the same samples as the IMU/CAN reader receives them from an Xsens MTi, so the
+    // service replay reads an imported drive like a simulated one. Encoded by the project's Xsens
+    // encoder with the LSBs of vehicle.yaml (rounded to the LSB, saturated to int16: 2⁻⁹ rad/s
+    // and 2⁻⁸ m/s² by default, ±64 rad/s and ±128 m/s²). SampleTime counts 100 µs ticks from the
+    // first sample (the reader maps it onto the receive stamps); every frame of a sample is
+    // stamped with the sample's stamp cut to whole µs (candump resolution), i.e. an ideal bus
+    // without latency or jitter. imu_samples.log keeps the full-precision values for the offline
+    // tools.
+    {
+      const VehicleParams veh = config::LoadVehicleFile(paths.vehicle_yaml);
+      can::XsensCanConfig cfg;
+      cfg.accel_lsb_mps2 = veh.imu.accel_lsb_mps2;
+      cfg.gyro_lsb_radps = veh.imu.gyro_lsb_radps;
+      cfg.output_rate_hz = man.imu_rate_hz;
+      if (Status s = cfg.Validate(); !s) throw Fail{"Xsens CAN config from " + paths.vehicle_yaml + ": " + s.reason};
+      std::string candump;
+      candump.reserve(imu.size() * 5 * 40);
+      can::TimedFrame tf;
+      tf.iface = kImportCanIface;
+      uint64_t frames_n = 0;
+      for (size_t i = 0; i < imu.size(); ++i) {
+        const ImuSample& s = imu[i];
+        can::XsensSample xs;
+        const double ticks = std::round(static_cast<double>(s.stamp_ns - imu.front().stamp_ns) * 1e-9 / cfg.sample_time_tick_s);
+        xs.sample_time_ticks = static_cast<uint32_t>(static_cast<uint64_t>(ticks) & 0xFFFFFFFFull);
+        xs.group_counter = static_cast<uint16_t>(i & 0xFFFF);
+        xs.status = s.status;
+        xs.accel_mps2 = s.accel_mps2;
+        xs.gyro_radps = s.gyro_radps;
+        tf.stamp_ns = (s.stamp_ns / 1000) * 1000;
+        for (const can::CanFrame& f : can::EncodeXsensSample(xs, cfg)) {
+          tf.frame = f;
+          candump += can::FormatCandumpLine(tf);
+          candump += '\n';
+          ++frames_n;
+        }
+      }
+      std::ofstream out(paths.imu_candump, std::ios::binary);
+      out << candump;
+      out.close();
+      if (!out) throw Fail{paths.imu_candump + ": write failed"};
+      files.push_back("imu.candump");
+      man.imu_iface = kImportCanIface;
+      man.imu_frames = frames_n;
     }
     CopyFile(o.map_file, paths.import_map);
     files.push_back("import_map.yaml");
