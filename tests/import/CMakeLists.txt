@@ -20,3 +20,10 @@ add_test(NAME rosbag_crosscheck
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/rosbag_crosscheck.py ${CMAKE_CURRENT_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/rosbag_work)
 set_tests_properties(rosbag_crosscheck PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The imported short drive replayed through the five services on a private DDS domain (the
+# importer's imu.candump, the LiDAR pose file, the point-cloud scans): State against the truth,
+# no sample lost by any service. Serial: a real-time replay.
+add_test(NAME import_service_replay
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service_replay.py ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/service_replay_work)
+set_tests_properties(import_service_replay PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)

@@ -8,6 +8,7 @@ good data on (no drop counted). Processes are cleaned up also when a check fails
 
 usage: service_replay.py BUILD_DIR SOURCE_DIR WORK_DIR
 """
+import csv
 import json
 import os
 import re
@@ -21,9 +22,11 @@ sys.path.insert(0, os.path.join(SRC, "tools/demo"))
 import orchestra  # noqa: E402
 
 RATE = 1.0
-# Bounds on the State against the truth (SE(3)-aligned, roamer_eval), set from the measured
-# figures of this replay (see README "Your own data") with room for scheduling on a loaded machine.
-BOUND = {"ape_trans_rmse_m": None, "vel_fwd_rmse_mps": None}
+# Bounds on the State against the truth (SE(3)-aligned, roamer_eval). Measured on this replay:
+# 0.0505 m and 0.0158 m/s (roamer_offline LRI radial on the same imported folder: 0.0507 m,
+# 0.0164 m/s); about 3x, for scheduling on a loaded machine. A replay that loses the IMU clock
+# mapping or the radar front-end is off by metres and m/s.
+BOUND = {"ape_trans_rmse_m": 0.15, "vel_fwd_rmse_mps": 0.05}
 
 
 def run(*args, timeout=300):
@@ -37,6 +40,14 @@ def run(*args, timeout=300):
 def log_text(sset, name):
     with open(sset.log_path(name)) as f:
         return f.read()
+
+
+def read_status(run_dir):
+    path = os.path.join(run_dir, "dds_status.csv")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
 
 
 def main():
@@ -55,7 +66,8 @@ def main():
 
     domain = 150 + os.getpid() % 50
     run_dir = os.path.join(WORK, "run")
-    sset = orchestra.ServiceSet(BUILD, SRC, ds, run_dir, domain, rate=RATE)
+    sset = orchestra.ServiceSet(BUILD, SRC, ds, run_dir, domain, rate=RATE,
+                                smoother_sets=["node.record_inputs=" + os.path.join(run_dir, "inputs.log")])
     duration = float(orchestra.manifest_value(ds, "duration_s"))
     sset.start_all()
     try:
@@ -75,6 +87,15 @@ def main():
             if time.time() > deadline:
                 sys.exit("FAILED: LiDAR bridge or radar driver did not reach the end of its file")
             time.sleep(0.1)
+        # The smoother has worked through its input when it reports the LiDAR silent after the
+        # end of the files (it does so from its own loop, after the queued samples).
+        t_end = time.time()
+        deadline = t_end + 10.0
+        while not any(r["sensor"] == "lidar" and r["state"] == "2" and float(r["host_s"]) >= t_end
+                      for r in read_status(run_dir)):
+            if time.time() > deadline:
+                sys.exit("FAILED: no LiDAR dropout status from the smoother within 10 s of the end of the files")
+            time.sleep(0.1)
     finally:
         sset.stop_all()
 
@@ -90,6 +111,17 @@ def main():
           (ml.group(1), stats["lidar_poses"], mr.group(1), stats["radar_scans"]))
     ok = (bad == 0 and published == stats["imu_samples"] and frames == 5 * stats["imu_samples"]
           and int(ml.group(1)) == stats["lidar_poses"] and int(mr.group(1)) == stats["radar_scans"])
+
+    # What the smoother was fed (its input log): every IMU sample and every LiDAR step of the
+    # recording, and radar speeds.
+    fed = {}
+    with open(os.path.join(run_dir, "inputs.log")) as f:
+        for line in f:
+            fed[line[:1]] = fed.get(line[:1], 0) + 1
+    print("smoother fed: %d IMU samples, %d LiDAR steps, %d radar speeds" % (fed.get("I", 0), fed.get("L", 0), fed.get("R", 0)))
+
+    ok = ok and (fed.get("I", 0) == stats["imu_samples"] and fed.get("L", 0) == stats["lidar_poses"] - 1
+                 and fed.get("R", 0) >= stats["radar_scans"])
 
     js = os.path.join(run_dir, "eval.json")
     run(os.path.join(BUILD, "tools/eval/roamer_eval"), "--truth", os.path.join(ds, "truth.tum"), "--truth-vel",
