@@ -1,6 +1,7 @@
 #pragma once
 // roamer_import's run: one bag → one dataset folder of origin "import" (common/dataset/README.md):
 //   imu_samples.log      the IMU as estimator input lines (SI, the project's IMU frame FLU)
+//   imu.candump          the same samples as Xsens MTi CAN frames (for the IMU/CAN reader)
 //   lidar_odometry.tum   T_odom_child of the odometry topic (child in the IMU frame: T_imu_lidar)
 //   radar_points.csv     the point-cloud scans, range rate in the project's sign
 //   truth.tum / truth_velocity.csv   from the ground-truth topics, when mapped
