@@ -1,6 +1,6 @@
 # Bag import: bad input against the importer library, and the full round trip (simulated drive →
 # ROS 1 bag / ROS 2 MCAP → roamer_import → roamer_offline RI and LRI) against the native dataset.
-roamer_test(test_import SOURCES test_import.cpp LIBS roamer_importer roamer_bag LABELS unit)
+roamer_test(test_import SOURCES test_import.cpp LIBS roamer_importer roamer_bag roamer_can LABELS unit)
 add_test(NAME bag_roundtrip_equality
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bag_roundtrip.py ${CMAKE_CURRENT_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/roundtrip_work)

@@ -1,6 +1,6 @@
 // roamer_import's run on small bags made in the test: counts, and every kind of bad input gives a
 // clear error (or a counted drop) — missing topic, wrong type, wrong field names, truncated bag,
-// NaN points, a bad mapping file.
+// NaN points, a bad mapping file; the imu.candump decodes back to the samples.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +11,8 @@
 #include "importer.h"
 #include "roamer/bag/bag_file.h"
 #include "roamer/bag/ros_types.h"
+#include "roamer/can/candump.h"
+#include "roamer/can/xsens.h"
 #include "roamer/dataset/dataset.h"
 #include "roamer/dataset/radar_points.h"
 
@@ -100,6 +102,37 @@ TEST(Import, UnitsAxesSignsAndCountsInBothFormats) {
     EXPECT_NE(line.find(" 9.8066499999999994 "), std::string::npos) << line;
     EXPECT_NE(line.find("1.5707963267948966"), std::string::npos) << line;
     EXPECT_NE(line.find("-0.78539816339744828"), std::string::npos) << line;
+
+    // imu.candump: the same samples through the Xsens encoder, decoded back to within half an
+    // LSB, SampleTime in 100 µs ticks from the first sample, stamps the sample stamps.
+    ASSERT_TRUE(ds->HasFile("imu.candump"));
+    std::ifstream cd(ds->paths().imu_candump);
+    const can::XsensCanConfig cfg;  // vehicle.yaml's LSBs are the encoder defaults
+    std::vector<can::XsensSample> got;
+    std::vector<int64_t> stamps;
+    int frames = 0;
+    while (std::getline(cd, line)) {
+      can::TimedFrame tf;
+      ASSERT_TRUE(can::ParseCandumpLine(line, &tf)) << line;
+      const can::XsensMessage m = can::ClassifyXsensFrame(tf.frame, cfg);
+      ASSERT_NE(m, can::XsensMessage::kUnknown) << line;
+      if (m == can::XsensMessage::kSampleTime) {
+        got.emplace_back();
+        stamps.push_back(tf.stamp_ns);
+      }
+      ASSERT_FALSE(got.empty()) << "a sample must start with SampleTime: " << line;
+      ASSERT_TRUE(can::DecodeXsensFrame(tf.frame, m, cfg, &got.back())) << line;
+      ++frames;
+    }
+    EXPECT_EQ(frames, 500);
+    ASSERT_EQ(got.size(), 100u);
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].sample_time_ticks, 100u * i);  // 10 ms = 100 ticks
+      EXPECT_EQ(got[i].group_counter, i);
+      EXPECT_EQ(stamps[i], 1'600'000'000'000'000'000LL + static_cast<int64_t>(i) * 10'000'000LL);
+      EXPECT_LE((got[i].gyro_radps - Vec3(M_PI / 2, 0.0, -M_PI / 4)).cwiseAbs().maxCoeff(), 0.5 * cfg.gyro_lsb_radps);
+      EXPECT_LE((got[i].accel_mps2 - Vec3(0.0, 0.0, 9.80665)).cwiseAbs().maxCoeff(), 0.5 * cfg.accel_lsb_mps2);
+    }
   }
 }
 
