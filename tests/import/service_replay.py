@@ -87,14 +87,15 @@ def main():
             if time.time() > deadline:
                 sys.exit("FAILED: LiDAR bridge or radar driver did not reach the end of its file")
             time.sleep(0.1)
-        # The smoother has worked through its input when it reports the LiDAR silent after the
-        # end of the files (it does so from its own loop, after the queued samples).
+        # Wait for the supervisor to report the LiDAR silent after the end of the files: the
+        # dropout timeout after the last sample, time for the smoother to take its queued input
+        # (the input-log counts below check that it took every sample).
         t_end = time.time()
         deadline = t_end + 10.0
         while not any(r["sensor"] == "lidar" and r["state"] == "2" and float(r["host_s"]) >= t_end
                       for r in read_status(run_dir)):
             if time.time() > deadline:
-                sys.exit("FAILED: no LiDAR dropout status from the smoother within 10 s of the end of the files")
+                sys.exit("FAILED: no LiDAR dropout status from the supervisor within 10 s of the end of the files")
             time.sleep(0.1)
     finally:
         sset.stop_all()
@@ -102,9 +103,11 @@ def main():
     stats = {k: float(orchestra.manifest_value(ds, k)) for k in ("imu_samples", "lidar_poses", "radar_scans")}
     imu_log, lidar_log, radar_log = (log_text(sset, n) for n in ("imu_can_reader", "lidar_bridge", "radar_driver"))
     m = re.search(r"end of the CAN log: (\d+) frames, (\d+) samples published, (\d+) bad lines", imu_log)
-    frames, published, bad = (int(x) for x in m.groups())
     ml = re.search(r"end of the pose file: (\d+) poses", lidar_log)
     mr = re.search(r"source finished after (\d+) scans", radar_log)
+    if not (m and ml and mr):
+        sys.exit("FAILED: a service's end-of-file line is missing; logs in " + run_dir)
+    frames, published, bad = (int(x) for x in m.groups())
     print("IMU reader: %d frames, %d samples published of %d imported, %d bad lines" %
           (frames, published, stats["imu_samples"], bad))
     print("LiDAR bridge: %s poses of %d imported; radar driver: %s scans of %d imported" %
