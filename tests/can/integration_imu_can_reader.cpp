@@ -99,7 +99,8 @@ TEST(ImuCanReaderIntegration, ReplayedCanLogMatchesTheSimulatorWithinQuantisatio
   ::setenv("ROAMER_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   // Every sample must arrive: KEEP_ALL histories (see ProfilesWithKeepAll).
   const std::string profiles = test::ProfilesWithKeepAll(
-      std::string(ROAMER_BINARY_DIR) + "/test_imu_can_reader_profiles.xml", {"imu_writer", "imu_reader"});
+      std::string(ROAMER_BINARY_DIR) + "/test_imu_can_reader_profiles.xml", {"imu_writer", "imu_reader"},
+      /*transient_local=*/true);
   ::setenv("ROAMER_PROFILES", profiles.c_str(), 1);
   std::mutex mu;
   std::vector<msg::Imu> got;

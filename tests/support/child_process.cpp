@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "roamer/testing/child_process.h"
 
 #include <fcntl.h>
@@ -100,7 +101,8 @@ std::string BuildPath(const std::string& relative) {
 
 namespace roamer::test {
 
-std::string ProfilesWithKeepAll(const std::string& out_path, const std::vector<std::string>& profiles) {
+std::string ProfilesWithKeepAll(const std::string& out_path, const std::vector<std::string>& profiles,
+                                bool transient_local) {
   std::ifstream in(std::string(ROAMER_DEPLOY_DIR) + "/profiles/roamer_profiles.xml");
   std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (const std::string& name : profiles) {
@@ -111,6 +113,21 @@ std::string ProfilesWithKeepAll(const std::string& out_path, const std::vector<s
     if (open == std::string::npos || close == std::string::npos || close < open)
       throw std::runtime_error("profile " + name + " has no historyQos");
     xml.replace(open, close + close_tag.size() - open, "<historyQos><kind>KEEP_ALL</kind></historyQos>");
+    if (!transient_local) continue;
+    // TRANSIENT_LOCAL on both ends: a writer sees its reader matched before that reader has
+    // matched the writer, so the first samples could reach a VOLATILE reader too early to count.
+    // With the writer's KEEP_ALL history kept for late joiners, none is lost whatever the order.
+    const size_t end = std::min(xml.find("</data_writer>", at), xml.find("</data_reader>", at));
+    const std::string vol = "<durability><kind>VOLATILE</kind></durability>";
+    const std::string tl = "<durability><kind>TRANSIENT_LOCAL</kind></durability>";
+    const size_t d = xml.find(vol, at);
+    if (d != std::string::npos && d < end) {
+      xml.replace(d, vol.size(), tl);
+    } else {
+      const size_t qos = xml.find("<qos>", at);
+      if (qos == std::string::npos || qos > end) throw std::runtime_error("profile " + name + " has no qos");
+      xml.insert(qos + 5, tl);
+    }
   }
   std::ofstream(out_path) << xml;
   return out_path;

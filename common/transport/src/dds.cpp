@@ -170,7 +170,17 @@ std::unique_ptr<Participant> Participant::Create(const ParticipantOptions& optio
 }
 
 bool Participant::WaitForAcknowledgments(double timeout_s) {
-  return publisher_->wait_for_acknowledgments(ToDuration(timeout_s)) == ReturnCode_t::RETCODE_OK;
+  // Publisher::wait_for_acknowledgments gives each writer the whole timeout in turn; one deadline
+  // for all of them keeps the bound the caller asked for.
+  std::vector<dds::DataWriter*> writers;
+  publisher_->get_datawriters(writers);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  bool all = true;
+  for (dds::DataWriter* w : writers) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (w->wait_for_acknowledgments(ToDuration(std::max(0.0, left))) != ReturnCode_t::RETCODE_OK) all = false;
+  }
+  return all;
 }
 
 Participant::~Participant() {

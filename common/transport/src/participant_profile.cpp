@@ -79,8 +79,16 @@ ParticipantProfileSelection ResolveParticipantProfile(const std::string& qos_fil
     const auto slash = qos_file.find_last_of('/');
     const std::string dir = slash == std::string::npos ? "." : qos_file.substr(0, slash);
     s.file = dir + "/participant_" + s.name + ".xml";
-    if (!IsFile(s.file))
+    if (!IsFile(s.file)) {
+      // A QoS file of its own (a test's or a site's copy) without a participant_simple.xml beside
+      // it: `simple` is then that file's own participant profile, as before profiles existed.
+      if (s.name == "simple") {
+        s.file = qos_file;
+        s.profile = "roamer_participant";
+        return s;
+      }
       throw TransportError("ROAMER_DDS_PROFILE=" + s.name + ": no participant profile file " + s.file);
+    }
   } else if (!IsFile(s.file)) {
     throw TransportError("ROAMER_DDS_PROFILE_FILE not found: " + s.file);
   }

@@ -25,7 +25,7 @@ class ChildProcess {
   /// Waits up to timeout_s for exit; returns the exit status (WEXITSTATUS, or 128+signal), −1 on timeout.
   int Wait(double timeout_s);
   /// SIGTERM, wait up to grace_s, then SIGKILL; returns the exit status.
-  int Stop(double grace_s = 3.0);
+  int Stop(double grace_s = 5.0);  // as the units' TimeoutStopSec
   const std::string& log_path() const { return log_path_; }
   std::string ReadLog() const;
 
@@ -45,7 +45,10 @@ int TestDomainId(int base);
 /// unacknowledged samples once its history is full, so a reader starved by a loaded machine loses
 /// the oldest. A test that asserts every sample of a fast replay arrives gives the replay's writer
 /// and its own reader KEEP_ALL, so the outcome does not depend on the machine's load.
-std::string ProfilesWithKeepAll(const std::string& out_path, const std::vector<std::string>& profiles);
+/// `transient_local` also makes them TRANSIENT_LOCAL, for a test whose writer starts publishing as
+/// soon as it sees the reader (a writer cannot see whether the reader has matched it yet).
+std::string ProfilesWithKeepAll(const std::string& out_path, const std::vector<std::string>& profiles,
+                                bool transient_local = false);
 
 /// Path of a built executable under the build tree (e.g. "services/radar_driver/roamer_radar_driver").
 std::string BuildPath(const std::string& relative);
