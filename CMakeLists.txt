@@ -23,6 +23,14 @@ option(ROAMER_SANITIZE "Build everything with AddressSanitizer + UndefinedBehavi
 # target of the dir, so the libraries under test are instrumented, not only the test mains.
 # -fno-sanitize-recover makes any undefined behaviour fail the test instead of printing a line.
 set(ROAMER_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+if(ROAMER_BUILD_FUZZERS OR ROAMER_SANITIZE)
+  # Eigen stops trusting glibc's 16-byte malloc alignment under __SANITIZE_ADDRESS__ and then frees
+  # with its own offset header, so an Eigen matrix allocated in an uninstrumented library (Debian's
+  # Ceres: GradientChecker::ProbeResults) and freed in our code reads 8 bytes before the block
+  # (ASan heap-buffer-overflow in handmade_aligned_free, test_estimation_factors). malloc is
+  # 16-byte aligned on x86-64 with or without ASan: say so, as the uninstrumented library assumes.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 if(ROAMER_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ROAMER_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
