@@ -81,8 +81,9 @@ int Publish(const Options& o) {
     next += period;
     std::this_thread::sleep_until(next);
   }
-  // Let reliable delivery of the last samples complete before the participant goes.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The last samples are delivered before the participant goes: wait for the reader's
+  // acknowledgments (bounded), not for a fixed time.
+  if (!w->WaitForAcknowledgments(5.0)) std::fprintf(stderr, "bench_security: last samples not acknowledged in 5 s\n");
   return 0;
 }
 
