@@ -21,7 +21,7 @@ add_test(NAME mcap_foxglove_crosscheck
 set_tests_properties(mcap_foxglove_crosscheck PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 60)
 
 # roamer_record + roamer_mcap replay as processes on a private domain.
-roamer_test(test_record_replay SOURCES test_record_replay.cpp LIBS roamer_mcap
+roamer_test(test_record_replay SOURCES test_record_replay.cpp LIBS roamer_mcap roamer_test_support
   LABELS integration TIMEOUT 120)
 add_dependencies(test_record_replay roamer_record roamer_mcap_tool mcap_fixture)
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "roamer/mcap/reader.h"
+#include "roamer/testing/child_process.h"
 
 extern char** environ;
 
@@ -77,14 +78,23 @@ TEST(RecordReplay, ReplayedFixtureIsRecordedByteForByte) {
   ASSERT_EQ(Wait(Spawn({kBin + "/tests/mcap/mcap_fixture", fixture, dir + "/expected.json"}), 30),
             0);
   const std::string domain = std::to_string(100 + getpid() % 100);
+  // KEEP_ALL + TRANSIENT_LOCAL on every topic: a replay writer sees the recorder's reader matched
+  // before that reader has matched the writer; a VOLATILE reader would drop what was written in
+  // between. Durable history makes the order of discovery irrelevant, so nothing here is timing.
+  std::vector<std::string> qos;
+  for (const char* t : {"imu", "radar", "lidar", "state", "status", "health", "state_backup"})
+    for (const char* side : {"_writer", "_reader"}) qos.push_back(std::string(t) + side);
+  const std::string profiles =
+      roamer::test::ProfilesWithKeepAll(dir + "/profiles.xml", qos, /*transient_local=*/true);
 
   const pid_t rec = Spawn({kBin + "/tools/record/roamer_record", "--domain", domain, "--out",
-                           recorded, "--duration", "60"});
+                           recorded, "--duration", "60", "--profiles", profiles});
   ASSERT_GT(rec, 0);
   const int replay = Wait(Spawn({kBin + "/tools/record/roamer_mcap", "replay", fixture, "--domain",
-                                 domain, "--rate", "0.1", "--wait-subscribers", "10"}),
+                                 domain, "--rate", "0.1", "--wait-subscribers", "10", "--profiles", profiles}),
                           60);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // The replay exits after every reliable writer was acknowledged by the recorder's readers, and a
+  // reader acknowledges a sample only after its listener (which writes the MCAP record) has run.
   kill(rec, SIGINT);
   const int rec_rc = Wait(rec, 20);
   ASSERT_EQ(replay, 0);
