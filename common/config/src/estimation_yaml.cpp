@@ -97,6 +97,15 @@ SmootherParams LoadSmoother(const ParamReader& r) {
   r.GetOr("standstill.zero_velocity_sigma_mps", &p.standstill.zero_velocity_sigma_mps);
   r.GetOr("standstill.zero_motion_sigma_rad", &p.standstill.zero_motion_sigma_rad);
   r.GetOr("standstill.zero_motion_sigma_m", &p.standstill.zero_motion_sigma_m);
+  r.GetOr("degradation.enabled", &p.degradation.enabled);
+  r.GetOr("degradation.solve_budget_s", &p.degradation.solve_budget_s);
+  r.GetOr("degradation.max_backlog", &p.degradation.max_backlog);
+  r.GetOr("degradation.max_behind_s", &p.degradation.max_behind_s);
+  r.GetOr("degradation.raise_after_s", &p.degradation.raise_after_s);
+  r.GetOr("degradation.lower_after_s", &p.degradation.lower_after_s);
+  r.GetOr("degradation.reduced_iterations", &p.degradation.reduced_iterations);
+  r.GetOr("degradation.solve_every_nodes", &p.degradation.solve_every_nodes);
+  r.GetOr("degradation.radar_keep_one_in", &p.degradation.radar_keep_one_in);
   if (Status s = p.Validate(); !s) {
     // The reason starts with the (dotted) key; map the prior./repropagate. names back.
     const std::string key = s.reason.substr(0, s.reason.find(':'));

@@ -20,6 +20,7 @@
 #include "roamer/estimation/pose_prior_factor.h"
 #include "roamer/estimation/smoother_factor_glue.h"
 #include "roamer/estimation/smoother_imu_buffer.h"
+#include "roamer/estimation/smoother_status.h"
 #include "roamer/estimation/standstill_detector.h"
 #include "roamer/estimation/state_propagator.h"
 
@@ -60,6 +61,7 @@ struct RadarEntry {
   int64_t node_t_ns = kNoNode;  ///< preceding node the factor is built on
   Vec3 bias_lin_a = Vec3::Zero(), bias_lin_g = Vec3::Zero();
   std::unique_ptr<ceres::CostFunction> factor;
+  bool status_evaluated = false;  ///< test ratio taken (smoother_status.h)
 };
 
 struct LidarEntry {
@@ -67,6 +69,7 @@ struct LidarEntry {
   int64_t t0_ns = 0, t1_ns = 0;  ///< node times (= scan times, or snapped for kPerImu)
   bool withheld = false;
   std::unique_ptr<ceres::CostFunction> factor;
+  bool status_evaluated = false;  ///< test ratio taken (smoother_status.h)
 };
 
 struct ZeroMotionEdge {
@@ -128,7 +131,8 @@ struct FixedLagSmoother::Impl {
         initializer(p.init),
         in_motion(p.init, v.T_imu_radar),
         standstill(p.standstill, p.UsesRadar()),
-        propagator(ScaledImu(v.imu, p)) {
+        propagator(ScaledImu(v.imu, p)),
+        degradation(p.degradation) {
     vehicle.imu = ScaledImu(v.imu, p);
     noise.gyro_noise_density = vehicle.imu.gyro_noise_density;
     noise.accel_noise_density = vehicle.imu.accel_noise_density;
@@ -168,6 +172,9 @@ struct FixedLagSmoother::Impl {
   SmoothedCallback smoothed_cb;
   std::optional<EstimatorState> latest_state, latest_smoothed;
   int64_t last_imu_ns = kNoNode;
+  // ---- self-report and degradation (smoother_status.h, degradation.h)
+  SmootherStatusTracker status;
+  DegradationController degradation;
 
   // ---- window
   SmootherImuBuffer imu;
@@ -208,6 +215,10 @@ struct FixedLagSmoother::Impl {
     if (params.UsesRadar() && !radar_available) f |= kFlagRadarDropout;
     if (restarted) f |= kFlagRestartedFromPrior;
     if (in_motion_init) f |= kFlagInMotionInit;
+    // STATUS HOOK: what was fused in the last 0.5 s, behind, degraded.
+    f |= status.FusedFlags(params.UsesLidar(), params.UsesRadar());
+    if (degradation.behind()) f |= kFlagBehind;
+    if (degradation.level() != DegradationLevel::kNominal) f |= kFlagEstimatorDegraded;
     return f;
   }
 
@@ -261,6 +272,7 @@ struct FixedLagSmoother::Impl {
     Node* raw = node.get();
     nodes[t] = std::move(node);
     ++counters.nodes_created;
+    degradation.OnNode();  // DEGRADATION HOOK: counts towards the next solve
     new_node_since_solve = true;
     return raw;
   }
@@ -311,6 +323,7 @@ struct FixedLagSmoother::Impl {
     }
     if (m.stamp_prev_ns < OldestNs()) {
       ++counters.lidar_too_old_dropped;
+      status.On(SmootherStatusTracker::kLidar, SmootherStatusTracker::kTooLate);  // STATUS HOOK
       return;
     }
     if (InDegradedInterval(m.stamp_ns) || (lidar_degraded && m.stamp_ns >= DegradedSince())) {
@@ -361,6 +374,12 @@ struct FixedLagSmoother::Impl {
     }
     if (m.stamp_ns < OldestNs()) {
       ++counters.radar_too_old_dropped;
+      status.On(SmootherStatusTracker::kRadar, SmootherStatusTracker::kTooLate);  // STATUS HOOK
+      return;
+    }
+    if (!degradation.KeepRadarBeam()) {  // DEGRADATION HOOK: level 3 decimates beams
+      ++counters.radar_decimated;
+      status.On(SmootherStatusTracker::kRadar, SmootherStatusTracker::kDecimated);
       return;
     }
     if (m.stamp_ns < NewestNs()) ++counters.radar_late_inserted;
@@ -467,6 +486,24 @@ struct FixedLagSmoother::Impl {
       imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
       r->factor = MakeRadarFactor(params.radar_factor, partial, gyro_t, vehicle.T_imu_radar, r->m,
                                   params.radar_sigma_mps, gravity);
+    }
+  }
+
+  /// Test ratio of each radar beam and LiDAR scan entering its first solve, at the nodes' values
+  /// before that solve (smoother_status.h).
+  void EvaluateNewMeasurements() {
+    for (auto& r : radar) {
+      if (r->status_evaluated || !r->factor) continue;
+      r->status_evaluated = true;
+      Node* n = nodes.at(r->node_t_ns).get();
+      status.OnEvaluated(SmootherStatusTracker::kRadar, r->m.stamp_ns,
+                         WhitenedResidualNorm(*r->factor, {n->pose, n->vel, n->bias}));
+    }
+    for (auto& l : lidar) {
+      if (l->status_evaluated || l->withheld || !l->factor) continue;
+      l->status_evaluated = true;
+      status.OnEvaluated(SmootherStatusTracker::kLidar, l->m.stamp_ns,
+                         WhitenedResidualNorm(*l->factor, {nodes.at(l->t0_ns)->pose, nodes.at(l->t1_ns)->pose}));
     }
   }
 
@@ -616,6 +653,7 @@ struct FixedLagSmoother::Impl {
     UpdateAnchor();
     problem.AddResidualBlock(anchor.factor.get(), nullptr, nodes.begin()->second->pose);
     int blocks = 1;
+    EvaluateNewMeasurements();  // STATUS HOOK: test ratios before the measurements are fused
     const std::vector<BlockRef> terms = CollectTerms();  // the solve's, reused by the covariance
     for (const auto& term : terms) {
       problem.AddResidualBlock(term.cost, term.loss, term.blocks);
@@ -626,7 +664,7 @@ struct FixedLagSmoother::Impl {
       ++blocks;
     }
     ceres::Solver::Options so;
-    so.max_num_iterations = params.max_iterations;
+    so.max_num_iterations = degradation.Iterations(params.max_iterations);  // DEGRADATION HOOK
     so.num_threads = 1;
     so.minimizer_progress_to_stdout = false;
     so.logging_type = ceres::SILENT;
@@ -655,6 +693,10 @@ struct FixedLagSmoother::Impl {
     counters.last_solve_time_s = solve_s;
     counters.max_solve_time_s = std::max(counters.max_solve_time_s, solve_s);
     counters.total_solve_time_s += solve_s;
+    // STATUS / DEGRADATION HOOK: the solve's time and iterations.
+    status.OnSolve(solve_s, static_cast<int>(summary.iterations.size()));
+    degradation.OnSolveTime(solve_s);
+    degradation.OnSolve();
     last_solve_ns = newest->t_ns;
     new_node_since_solve = false;
 
@@ -929,23 +971,40 @@ struct FixedLagSmoother::Impl {
     return true;
   }
 
+  bool AllowSolve() {
+    const uint64_t before = degradation.skipped_solves();
+    const bool allowed = degradation.AllowSolve();
+    if (degradation.skipped_solves() != before) {
+      ++counters.solves_skipped;
+      status.OnSkippedSolve();
+    }
+    return allowed;
+  }
+
   // ------------------------------------------------------------------ IMU clock
   void OnImu(const ImuSample& s) {
     ++counters.imu_received;
     if (!s.accel_mps2.allFinite() || !s.gyro_radps.allFinite()) {
       ++counters.imu_dropped_invalid;
+      status.OnImu(s.stamp_ns, false);  // STATUS HOOK
       return;
     }
     if (last_imu_ns != kNoNode && s.stamp_ns <= last_imu_ns) {
       ++counters.imu_dropped_out_of_order;
+      status.OnImu(s.stamp_ns, false);  // STATUS HOOK
       return;
     }
     // A clipped axis reads the range limit, not the motion: kept out of the preintegration (the
     // next good sample then spans the interval, as across any missing sample).
     if (ImuSampleClipped(s)) {
       ++counters.imu_dropped_clipped;
+      status.OnImu(s.stamp_ns, false);  // STATUS HOOK
       return;
     }
+    // STATUS / DEGRADATION HOOK: the estimator clock advances; the level steps at IMU samples.
+    status.SetClock(s.stamp_ns);
+    status.OnImu(s.stamp_ns, true);
+    degradation.Update(s.stamp_ns);
     if (last_imu_ns != kNoNode && s.stamp_ns - last_imu_ns > 5 * imu_period_ns) ++counters.imu_gaps;
     last_imu_ns = s.stamp_ns;
     if (first_imu_ns == kNoNode) first_imu_ns = s.stamp_ns;
@@ -987,9 +1046,11 @@ struct FixedLagSmoother::Impl {
     }
     ProcessPending(s.stamp_ns);
 
-    const bool due = params.node_policy == NodePolicy::kGrid ||
+    bool due = params.node_policy == NodePolicy::kGrid ||
                      last_solve_ns == kNoNode ||
                      NewestNs() - last_solve_ns >= SecondsToNs(params.solve_period_s) - imu_period_ns / 2;
+    // DEGRADATION HOOK: at level >= 2 a due solve waits for more nodes (counted as skipped).
+    if (new_node_since_solve && due && !AllowSolve()) due = false;
     if (new_node_since_solve && due) {
       MarginaliseOld();
       Solve();
@@ -1110,6 +1171,21 @@ std::optional<EstimatorState> FixedLagSmoother::LatestSmoothedState() const {
 void FixedLagSmoother::SetStateCallback(StateCallback cb) { impl_->state_cb = std::move(cb); }
 void FixedLagSmoother::SetSmoothedCallback(SmoothedCallback cb) { impl_->smoothed_cb = std::move(cb); }
 const SmootherCounters& FixedLagSmoother::counters() const { return impl_->counters; }
+void FixedLagSmoother::SetLoad(uint32_t input_backlog, double behind_s) {
+  impl_->degradation.SetLoad(input_backlog, behind_s);
+}
+SmootherStatus FixedLagSmoother::status() const {
+  const auto& I = *impl_;
+  SmootherStatus s;
+  I.status.Fill(&s);
+  s.input_backlog = I.degradation.backlog();
+  s.behind_s = I.degradation.behind_s();
+  s.degradation = I.degradation.level();
+  s.window_nodes = static_cast<int>(I.nodes.size());
+  s.pending = static_cast<uint32_t>(I.pending.size());
+  s.flags = I.initialised ? I.Flags() & (kFlagRadarFused | kFlagLidarFused | kFlagBehind | kFlagEstimatorDegraded) : 0u;
+  return s;
+}
 const SmootherParams& FixedLagSmoother::params() const { return impl_->params; }
 OutputMode FixedLagSmoother::mode() const { return impl_->CurrentMode(); }
 int FixedLagSmoother::window_nodes() const { return static_cast<int>(impl_->nodes.size()); }

@@ -114,6 +114,9 @@ Status SmootherParams::Validate() const {
   if (!Pos(repropagate_gyro_bias_radps)) return Bad("repropagate.gyro_bias_radps", "must be > 0");
   if (Status s = init.Validate(); !s) return Status::Error("init." + s.reason);
   if (Status s = standstill.Validate(); !s) return Status::Error("standstill." + s.reason);
+  if (Status s = degradation.Validate(); !s) return Status::Error("degradation." + s.reason);
+  if (degradation.reduced_iterations > max_iterations)
+    return Bad("degradation.reduced_iterations", "must be <= max_iterations");
   return Status::Ok();
 }
 

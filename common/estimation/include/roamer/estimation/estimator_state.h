@@ -40,6 +40,11 @@ enum StateFlags : uint32_t {
   kFlagRestartedFromPrior = 16,
   kFlagInMotionInit = 64,        ///< initialised in motion from radar speeds, no prior (new frame)
   kFlagSmoothed = 32,
+  // What the estimate is built from and whether it keeps up (smoother_status.h, degradation.h):
+  kFlagRadarFused = 128,         ///< a radar beam sampled in the last 0.5 s was fused (inside its gate)
+  kFlagLidarFused = 256,         ///< a LiDAR scan ending in the last 0.5 s was fused (inside its gate)
+  kFlagBehind = 512,             ///< the input backlog / wait or the last solve is beyond its bound
+  kFlagEstimatorDegraded = 1024, ///< degradation level > 0: fewer iterations, skipped solves or decimated radar
 };
 
 struct EstimatorState {

@@ -58,6 +58,7 @@
 #include "roamer/core/vehicle.h"
 #include "roamer/estimation/estimator_state.h"
 #include "roamer/estimation/smoother_params.h"
+#include "roamer/estimation/smoother_status.h"
 
 namespace roamer::estimation {
 
@@ -81,6 +82,8 @@ struct SmootherCounters {
   uint64_t radar_late_inserted = 0;       ///< beam older than the newest node when processed
   uint64_t radar_too_old_dropped = 0;
   uint64_t radar_invalid = 0;             ///< NaN or implausible speed
+  uint64_t radar_decimated = 0;           ///< left out at degradation level 3 (degradation.h)
+  uint64_t solves_skipped = 0;            ///< due solves left out at degradation level >= 2
   uint64_t before_init_dropped = 0;       ///< LiDAR/radar sampled before initialisation
   uint64_t nodes_created = 0;
   uint64_t nodes_marginalised = 0;
@@ -153,6 +156,13 @@ class FixedLagSmoother {
   void SetStateCallback(StateCallback cb);
   /// Called after every solve (inside AddImu).
   void SetSmoothedCallback(SmoothedCallback cb);
+
+  /// The caller's load (degradation.h): input events waiting and how long the oldest waited [s].
+  /// Taken into account from the next IMU sample on; never called = no load (offline runner).
+  void SetLoad(uint32_t input_backlog, double behind_s);
+  /// What the smoother fused, rejected and dropped over the last second, its solves and its
+  /// degradation level (smoother_status.h), at the newest IMU sample.
+  SmootherStatus status() const;
 
   const SmootherCounters& counters() const;
   const SmootherParams& params() const;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "roamer/core/status.h"
+#include "roamer/estimation/degradation.h"
 #include "roamer/estimation/estimator_state.h"
 
 namespace roamer::estimation {
@@ -128,6 +129,7 @@ struct SmootherParams {
 
   InitializerParams init;
   StandstillParams standstill;
+  DegradationParams degradation;        ///< degradation.h: off by default (deterministic)
 
   bool UsesLidar() const { return mode != FusionMode::kRI; }
   bool UsesRadar() const { return mode != FusionMode::kLI; }
