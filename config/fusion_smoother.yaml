@@ -65,6 +65,16 @@ smoother:
     zero_velocity_sigma_mps: 0.005
     zero_motion_sigma_rad: 0.0001
     zero_motion_sigma_m: 0.001
+  degradation:                # optional block: degrade on purpose when the service falls behind (degradation.h)
+    enabled: true             # the service tells its load (queue); offline follows only a replayed log's load events
+    solve_budget_s: 0.0       # > 0: a solve longer than this [s] is overload too (wall clock: an input-log replay then differs)
+    max_backlog: 200          # input events waiting beyond this is overload (~0.4 s of input)
+    max_behind_s: 0.25        # an IMU sample waiting longer than this before it is fed is overload [s]
+    raise_after_s: 0.3        # overloaded this long (IMU time) -> one level up [s]
+    lower_after_s: 2.0        # caught up this long -> one level down [s]
+    reduced_iterations: 2     # level >= 1: Ceres iteration cap
+    solve_every_nodes: 3      # level >= 2: a solve every this many nodes
+    radar_keep_one_in: 3      # level 3: one valid radar beam in this many is used
 
 # The service around the smoother (services/fusion_smoother).
 node:
@@ -73,3 +83,5 @@ node:
   max_prior_age_s: 3.0        # ... if that state is at most this old (vs the newest IMU sample)
   follow_sensor_status: true  # LiDAR dropout/degraded and radar dropout from roamer/sensor_status
   output_thread: true         # 400 Hz State propagated in the IMU callback: solves never delay it
+  max_input_queue: 1000       # optional: input events waiting for the solver beyond this are dropped and counted
+  status_period_s: 0.1        # optional: roamer/estimator_status period [s]

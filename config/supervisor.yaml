@@ -8,18 +8,25 @@ supervisor:
   publish_period_s: 0.05       # SensorStatus at 20 Hz, and at every change
   replay_rate_factor: 1.0      # 1 on the vehicle; N when a recorded drive is replayed N times faster
   state_backup_period_s: 0.1   # newest State republished on roamer/state_backup
+  starved_after_s: 0.1         # optional: own 5 ms loop this late = host starved: silence is LATE, not dropout, for 1 s
   lidar:                       # LiDAR odometry at 10 Hz
     timeout_s: 0.25            # 2.5 periods without a message: dropout
     recover_count: 5           # consecutive timely messages before ok again
+    late_lag_s: 0.4            # optional: arrival - sample time above this = LATE (arriving, not silent) [s]
+    silent_timeout_s: 1.0      # optional: a late sensor (or on a starved host) is a dropout only after this silence [s]
   radar:                       # one RadarVelocity per beam (~63 Hz)
     timeout_s: 0.2
     recover_count: 10
+    late_lag_s: 0.4
+    silent_timeout_s: 1.0
   imu:                         # 400 Hz
     timeout_s: 0.05
     recover_count: 40
   state:                       # the smoother's output, 400 Hz
     timeout_s: 0.1
     recover_count: 40
+    late_lag_s: 0.4            # State stamp (IMU time) behind the supervisor's IMU clock
+    silent_timeout_s: 1.0
   lidar_consistency:           # odometry alive but wrong (slides or freezes)
     enabled: true
     window_s: 1.0              # both speeds averaged (median) over this window

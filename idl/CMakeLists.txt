@@ -1,7 +1,7 @@
 # IDL → C++ with fastddsgen at build time, into the build tree (never committed).
 # Consumers include "roamer_msgs/<Type>.h" and "roamer_msgs/<Type>PubSubTypes.h".
 find_program(FASTDDSGEN fastddsgen REQUIRED)
-set(ROAMER_IDL_FILES Header Imu RadarVelocity LidarOdometry State Health)
+set(ROAMER_IDL_FILES Header Imu RadarVelocity LidarOdometry State Health EstimatorStatus)
 set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen/roamer_msgs)
 set(GEN_SOURCES "")
 set(IDL_PATHS "")

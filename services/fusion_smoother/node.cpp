@@ -1,6 +1,7 @@
 #include "node.h"
 
 #include <chrono>
+#include <variant>
 
 #include "converter.h"
 #include "roamer/config/estimation_yaml.h"
@@ -23,7 +24,11 @@ FusionNodeParams FusionSmootherNode::LoadParams(const config::ParamReader& cfg,
   node.Get("max_prior_age_s", &p.max_prior_age_s);
   node.Get("follow_sensor_status", &p.follow_sensor_status);
   node.GetOr("output_thread", &p.output_thread);
+  node.GetOr("max_input_queue", &p.max_input_queue);
+  node.GetOr("status_period_s", &p.status_period_s);
   if (!(p.max_prior_age_s > 0.0 && p.max_prior_age_s <= 3600.0)) node.Fail("max_prior_age_s", "must be in (0, 3600]");
+  if (p.max_input_queue < 16 || p.max_input_queue > 1000000) node.Fail("max_input_queue", "must be in [16, 1000000]");
+  if (!(p.status_period_s >= 0.01 && p.status_period_s <= 10.0)) node.Fail("status_period_s", "must be in [0.01, 10]");
   return p;
 }
 
@@ -39,22 +44,23 @@ FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
   state_writer_ = ctx.participant().CreateWriter<msg::StatePubSubType>(transport::kTopicState, transport::kStateWriter);
   smoothed_writer_ = ctx.participant().CreateWriter<msg::StatePubSubType>(transport::kTopicStateSmoothed,
                                                                           transport::kStateWriter);
+  status_writer_ = ctx.participant().CreateWriter<msg::EstimatorStatusPubSubType>(transport::kTopicEstimatorStatus,
+                                                                                  transport::kEstimatorStatusWriter);
   propagator_ = std::make_unique<estimation::StatePropagator>(ctx.vehicle().imu);
   smoother_->SetStateCallback([this](const estimation::EstimatorState& s) {
     if (!p_.output_thread) {
       Publish(s);
       return;
     }
-    std::lock_guard<std::mutex> l(out_mu_);
-    out_mode_ = static_cast<uint8_t>(s.mode);
-    out_flags_ = s.flags & ~static_cast<uint32_t>(estimation::kFlagSmoothed);
+    out_mode_.store(static_cast<uint8_t>(s.mode), std::memory_order_relaxed);
+    out_flags_.store(s.flags & ~static_cast<uint32_t>(estimation::kFlagSmoothed), std::memory_order_relaxed);
   });
   smoother_->SetSmoothedCallback([this](const estimation::SmoothedOutput& o) {
     msg::State m;
     fusion::ToMsg(o.state, smoothed_seq_++, &m);
     if (!smoothed_writer_->Write(m)) ++write_failures_;
     if (p_.output_thread) {
-      std::lock_guard<std::mutex> l(out_mu_);
+      std::lock_guard<std::mutex> l(base_mu_);
       base_ = o.state;
     }
   });
@@ -125,9 +131,13 @@ void FusionSmootherNode::PublishPropagated(const ImuSample& s) {
     if (!out_imu_.empty() && s.stamp_ns <= out_imu_.back().stamp_ns) return;  // smoother counts it
     out_imu_.push_back(s);
     while (out_imu_.size() > 1600) out_imu_.pop_front();  // 4 s at 400 Hz
-    if (base_) {
-      const estimation::EstimatorState b = *base_;
-      base_.reset();
+    std::optional<estimation::EstimatorState> newer;
+    {
+      std::lock_guard<std::mutex> lb(base_mu_);
+      newer.swap(base_);
+    }
+    if (newer) {
+      const estimation::EstimatorState b = *newer;
       if (b.stamp_ns >= out_imu_.front().stamp_ns && b.stamp_ns <= s.stamp_ns) {
         propagator_->Reset(b);
         out_last_stamp_ns_ = b.stamp_ns;
@@ -152,17 +162,36 @@ void FusionSmootherNode::PublishPropagated(const ImuSample& s) {
     }
     if (!out_ready_) return;
     out = propagator_->state();
-    out->mode = static_cast<estimation::OutputMode>(out_mode_);
-    out->flags = out_flags_;
+    out->mode = static_cast<estimation::OutputMode>(out_mode_.load(std::memory_order_relaxed));
+    out->flags = out_flags_.load(std::memory_order_relaxed);
+    // A solver stalled inside a solve cannot say it is behind: the queue it leaves says so here.
+    if (queue_len_.load(std::memory_order_relaxed) > smoother_->params().degradation.max_backlog)
+      out->flags |= estimation::kFlagBehind;
     out->omega_imu_radps = s.gyro_radps - out->gyro_bias_radps;
   }
   Publish(*out);
 }
 
+// Bounded: a sensor sample finding the queue full is dropped and counted (the smoother sees a
+// gap, which it handles as any missing sample); status and prior events, rare and stateful, have
+// 256 more places before they are dropped too.
 void FusionSmootherNode::Push(InputEvent e) {
+  const int64_t now_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   {
     std::lock_guard<std::mutex> l(mu_);
-    queue_.push_back(std::move(e));
+    const bool sensor = std::holds_alternative<ImuSample>(e) || std::holds_alternative<LidarOdometryMeasurement>(e) ||
+                        std::holds_alternative<RadarVelocityMeasurement>(e);
+    const size_t limit = p_.max_input_queue + (sensor ? 0u : 256u);
+    if (queue_.size() >= limit) {
+      if (std::holds_alternative<ImuSample>(e)) ++queue_dropped_imu_;
+      else if (std::holds_alternative<LidarOdometryMeasurement>(e)) ++queue_dropped_lidar_;
+      else if (std::holds_alternative<RadarVelocityMeasurement>(e)) ++queue_dropped_radar_;
+      else ++queue_dropped_other_;
+      return;
+    }
+    queue_.push_back({std::move(e), now_ns});
+    queue_len_.store(static_cast<uint32_t>(queue_.size()), std::memory_order_relaxed);
   }
   cv_.notify_one();
 }
@@ -239,14 +268,88 @@ void FusionSmootherNode::Feed(const InputEvent& e) {
   }
 }
 
+void FusionSmootherNode::TellLoad(uint32_t waiting, double behind_s) {
+  const auto& d = smoother_->params().degradation;
+  const bool over = waiting > d.max_backlog || behind_s > d.max_behind_s;
+  if (over != load_over_) {
+    load_over_ = over;
+    input_log_.Write(formats::LoadEvent{waiting, behind_s});
+  }
+  load_backlog_ = waiting;
+  load_behind_s_ = behind_s;
+  smoother_->SetLoad(waiting, behind_s);
+}
+
 void FusionSmootherNode::Spin() {
-  std::deque<InputEvent> batch;
+  std::deque<Queued> batch;
   {
     std::unique_lock<std::mutex> l(mu_);
     cv_.wait_for(l, std::chrono::milliseconds(20), [this] { return !queue_.empty(); });
     batch.swap(queue_);
+    queue_len_.store(0, std::memory_order_relaxed);
   }
-  for (const auto& e : batch) Feed(e);
+  auto steady_ns = [] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  };
+  for (size_t k = 0; k < batch.size(); ++k) {
+    if (std::holds_alternative<ImuSample>(batch[k].e)) {
+      // Load before each IMU sample (the smoother's clock): events still waiting (this batch's
+      // rest and the queue's), and how long this sample waited since it arrived.
+      const uint32_t waiting = static_cast<uint32_t>(batch.size() - k - 1) + queue_len_.load(std::memory_order_relaxed);
+      TellLoad(waiting, (steady_ns() - batch[k].arrival_ns) * 1e-9);
+    }
+    Feed(batch[k].e);
+    if (steady_ns() - last_status_ns_ >= static_cast<int64_t>(p_.status_period_s * 1e9)) {
+      last_status_ns_ = steady_ns();
+      PublishStatus();
+    }
+  }
+  if (batch.empty() && steady_ns() - last_status_ns_ >= static_cast<int64_t>(p_.status_period_s * 1e9)) {
+    last_status_ns_ = steady_ns();
+    PublishStatus();
+  }
+}
+
+// On the solver thread, between inputs: a solve that stalls delays this topic, never the State.
+void FusionSmootherNode::PublishStatus() {
+  const estimation::SmootherStatus st = smoother_->status();
+  msg::EstimatorStatus m;
+  m.header().stamp_ns(st.stamp_ns);
+  m.header().publish_stamp_ns(transport::HostNowNs());
+  m.header().seq(status_seq_++);
+  m.header().frame_id("");
+  m.mode(static_cast<uint8_t>(smoother_->mode()));
+  const auto latest = smoother_->LatestState();
+  m.flags(latest ? latest->flags : 0u);
+  m.degradation(static_cast<uint8_t>(st.degradation));
+  auto sensor = [&m](const char* name, const estimation::SensorFusionStatus& f) {
+    msg::SensorFusion s;
+    s.sensor(name);
+    s.test_ratio(static_cast<float>(f.test_ratio));
+    s.test_ratio_max(static_cast<float>(f.test_ratio_max));
+    s.fused(f.fused);
+    s.rejected(f.rejected);
+    s.too_late(f.too_late);
+    s.decimated(f.decimated);
+    s.since_fused_s(static_cast<float>(f.since_fused_s));
+    m.sensors().push_back(s);
+  };
+  sensor("imu", st.imu);
+  sensor("lidar", st.lidar);
+  sensor("radar", st.radar);
+  m.solves(st.solves);
+  m.skipped_solves(st.skipped_solves);
+  m.solve_time_p50_ms(static_cast<float>(st.solve_time_p50_s * 1e3));
+  m.solve_time_max_ms(static_cast<float>(st.solve_time_max_s * 1e3));
+  m.iterations_mean(static_cast<float>(st.iterations_mean));
+  m.iterations_max(st.iterations_max);
+  m.window_nodes(static_cast<uint32_t>(st.window_nodes));
+  m.pending_measurements(st.pending);
+  m.input_backlog(load_backlog_);
+  m.behind_s(static_cast<float>(load_behind_s_));
+  m.queue_dropped(queue_dropped_imu_ + queue_dropped_lidar_ + queue_dropped_radar_ + queue_dropped_other_);
+  if (!status_writer_->Write(m)) ++write_failures_;
 }
 
 void FusionSmootherNode::UpdateHealth(int64_t now_ns) {
@@ -276,6 +379,13 @@ void FusionSmootherNode::UpdateHealth(int64_t now_ns) {
   h.Set("window_nodes", static_cast<uint64_t>(smoother_->window_nodes()));
   h.Set("state_write_failures", write_failures_);
   h.Set("prior_rejected", dropped_bad_prior_);
+  h.Set("queue_dropped_imu", queue_dropped_imu_.load());
+  h.Set("queue_dropped_lidar", queue_dropped_lidar_.load());
+  h.Set("queue_dropped_radar", queue_dropped_radar_.load());
+  h.Set("queue_dropped_other", queue_dropped_other_.load());
+  h.Set("input_queue", static_cast<uint64_t>(queue_len_.load()));
+  h.Set("radar_decimated", c.radar_decimated);
+  h.Set("solves_skipped", c.solves_skipped);
   h.SetRate("imu_in_hz", imu_in_.Sample(now_ns));
   h.SetRate("state_out_hz", state_out_.Sample(now_ns));
   h.SetRate("lidar_in_hz", lidar_in_.Sample(now_ns));

@@ -3,6 +3,7 @@
 // supervisor's state backup; feeds them to estimation::FixedLagSmoother in arrival order (the core
 // orders measurements by sample time and inserts late ones itself); publishes State at IMU rate
 // and the smoothed state after each solve. No estimation logic lives here.
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "roamer/estimation/state_propagator.h"
 #include "roamer/formats/input_log.h"
 #include "roamer/service/service.h"
+#include "roamer_msgs/EstimatorStatusPubSubTypes.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
 #include "roamer_msgs/ImuPubSubTypes.h"
 #include "roamer_msgs/LidarOdometryPubSubTypes.h"
@@ -30,6 +32,10 @@ struct FusionNodeParams {
   /// so that a solve on the main thread never delays it (false: publish from inside the solver
   /// loop, exactly the offline runner's IMU-rate output).
   bool output_thread = true;
+  /// Input events waiting for the solver thread beyond this are dropped and counted (IMU, LiDAR,
+  /// radar; status and prior events get 256 more places) (~2 s of input at 470 events/s).
+  uint32_t max_input_queue = 1000;
+  double status_period_s = 0.1;     ///< roamer/estimator_status period [s]
 };
 
 class FusionSmootherNode : public service::Node {
@@ -48,6 +54,10 @@ class FusionSmootherNode : public service::Node {
   /// IMU-rate output from the newest optimised node (listener thread).
   void PublishPropagated(const ImuSample& s);
   void Publish(const estimation::EstimatorState& s);
+  /// The queue's load to the smoother before an IMU sample; a load event in the input log when the
+  /// overload verdict changes (replay degrades at the same samples).
+  void TellLoad(uint32_t waiting, double behind_s);
+  void PublishStatus();
 
   service::Context& ctx_;
   FusionNodeParams p_;
@@ -56,7 +66,20 @@ class FusionSmootherNode : public service::Node {
 
   std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<formats::InputEvent> queue_;
+  struct Queued {
+    formats::InputEvent e;
+    int64_t arrival_ns;  ///< steady clock at Push
+  };
+  std::deque<Queued> queue_;
+  std::atomic<uint32_t> queue_len_{0};
+  // Input events dropped by the full queue (under mu_; read by UpdateHealth as atomics).
+  std::atomic<uint64_t> queue_dropped_imu_{0}, queue_dropped_lidar_{0}, queue_dropped_radar_{0},
+      queue_dropped_other_{0};
+  bool load_over_ = false;           // last overload verdict written to the input log
+  uint32_t load_backlog_ = 0;        // last load told to the smoother
+  double load_behind_s_ = 0.0;
+  int64_t last_status_ns_ = 0;       // steady clock of the last estimator_status
+  uint32_t status_seq_ = 0;
 
   // Status edges already forwarded (only changes become events).
   uint8_t lidar_state_ = 255, radar_state_ = 255;
@@ -71,15 +94,19 @@ class FusionSmootherNode : public service::Node {
   // Output path (output_thread): the newest smoothed node, the IMU samples since, a propagator.
   std::mutex out_mu_;
   std::unique_ptr<estimation::StatePropagator> propagator_;
+  // Handoff from the solver thread: base_ under base_mu_ (held for a copy only, never while
+  // propagating), mode and flags atomics: the solver never waits for the output path's out_mu_.
+  std::mutex base_mu_;
   std::optional<estimation::EstimatorState> base_;   // newest smoothed node not yet applied
   std::deque<ImuSample> out_imu_;                    // recent IMU samples (for re-propagation)
   bool out_ready_ = false;
-  uint8_t out_mode_ = 0;
-  uint32_t out_flags_ = 0;
+  std::atomic<uint8_t> out_mode_{0};
+  std::atomic<uint32_t> out_flags_{0};
   int64_t out_last_stamp_ns_ = 0;
   std::mutex pub_mu_;
 
   std::unique_ptr<transport::Writer<msg::StatePubSubType>> state_writer_, smoothed_writer_;
+  std::unique_ptr<transport::Writer<msg::EstimatorStatusPubSubType>> status_writer_;
   std::unique_ptr<transport::Reader<msg::ImuPubSubType>> imu_reader_;
   std::unique_ptr<transport::Reader<msg::LidarOdometryPubSubType>> lidar_reader_;
   std::unique_ptr<transport::Reader<msg::RadarVelocityPubSubType>> radar_reader_;

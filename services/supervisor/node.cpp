@@ -14,6 +14,8 @@ void LoadMonitor(const config::ParamReader& r, supervision::SensorMonitorParams*
   r.Get("timeout_s", &p->timeout_s);
   r.Get("recover_count", &p->recover_count);
   r.GetOr("rate_window_s", &p->rate_window_s);
+  r.GetOr("late_lag_s", &p->late_lag_s);
+  r.GetOr("silent_timeout_s", &p->silent_timeout_s);
   if (auto s = p->Validate(); !s) r.Fail("timeout_s", s.reason);
 }
 }  // namespace
@@ -24,6 +26,8 @@ SupervisorParams SupervisorNode::LoadParams(const config::ParamReader& cfg) {
   r.Get("publish_period_s", &p.publish_period_s);
   r.Get("replay_rate_factor", &p.replay_rate_factor);
   r.Get("state_backup_period_s", &p.state_backup_period_s);
+  r.GetOr("starved_after_s", &p.starved_after_s);
+  if (!(p.starved_after_s > 0.0 && p.starved_after_s <= 10.0)) r.Fail("starved_after_s", "must be in (0, 10]");
   if (!(p.publish_period_s > 0.0 && p.publish_period_s <= 0.1)) r.Fail("publish_period_s", "must be in (0, 0.1] (>= 10 Hz)");
   if (!(p.replay_rate_factor > 0.0)) r.Fail("replay_rate_factor", "must be > 0");
   if (!(p.state_backup_period_s > 0.0)) r.Fail("state_backup_period_s", "must be > 0");
@@ -110,7 +114,7 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
         std::lock_guard<std::mutex> l(mu_);
         const int64_t now = SampleNow(meta.reception_ns);
         writers_.Seen(transport::kTopicRadarVelocity, meta.writer_id, meta.reception_ns);
-        radar_.OnMessage(now);
+        radar_.OnMessage(now, m.header().stamp_ns());
         radar_skew_.Add(m.header().stamp_ns(), now);
         radar_tally_.push_back({now, m.valid()});
         if (m.valid()) consistency_.AddRadarForwardSpeed(m.header().stamp_ns(), m.forward_speed_mps());
@@ -120,7 +124,7 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
         std::lock_guard<std::mutex> l(mu_);
         writers_.Seen(transport::kTopicLidarOdometry, meta.writer_id, meta.reception_ns);
         const int64_t now = SampleNow(meta.reception_ns);
-        lidar_.OnMessage(now);
+        lidar_.OnMessage(now, m.header().stamp_ns());
         lidar_skew_.Add(m.header().stamp_ns(), now);
         const auto& p = m.p_prev_curr_m();
         consistency_.AddLidarStep(m.stamp_prev_ns(), m.header().stamp_ns(), std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]));
@@ -129,7 +133,7 @@ SupervisorNode::SupervisorNode(service::Context& ctx)
       [this](const msg::State& m, const transport::SampleMeta& meta) {
         std::lock_guard<std::mutex> l(mu_);
         writers_.Seen(transport::kTopicState, meta.writer_id, meta.reception_ns);
-        state_.OnMessage(SampleNow(meta.reception_ns));
+        state_.OnMessage(SampleNow(meta.reception_ns), m.header().stamp_ns());
         if (m.mode() != msg::MODE_INITIALISING) {
           latest_state_ = m;
           est_forward_speed_ = m.v_body_mps()[0];
@@ -165,10 +169,22 @@ void SupervisorNode::Spin() {
   const int64_t host_now = transport::HostNowNs();
   bool changed = false;
   int64_t now = 0;
+  // This loop runs every ~5 ms; a much longer gap means this host starved the supervisor, whose
+  // sample callbacks are then as late: silence is not judged as a dropout for a while (LATE until
+  // silent_timeout_s, sensor_monitor.h).
+  if (last_spin_host_ns_ > 0 && host_now - last_spin_host_ns_ > static_cast<int64_t>(p_.starved_after_s * 1e9)) {
+    starved_until_host_ns_ = host_now + 1'000'000'000;
+    ++starved_ticks_;
+  }
+  last_spin_host_ns_ = host_now;
+  const bool starved = host_now < starved_until_host_ns_;
   {
     std::lock_guard<std::mutex> l(mu_);
     now = SampleNow(host_now);
-    for (auto* m : {&lidar_, &radar_, &imu_, &state_}) changed |= m->Tick(now);
+    for (auto* m : {&lidar_, &radar_, &imu_, &state_}) {
+      m->SetHostStarved(starved);
+      changed |= m->Tick(now);
+    }
     // LiDAR alive but wrong: compare with radar (independent) or the estimator (fallback).
     if (p_.lidar_consistency_enabled && lidar_.state() != supervision::SensorHealth::kDropout) {
       const bool was = consistency_.degraded();
@@ -245,6 +261,17 @@ void SupervisorNode::UpdateHealth(int64_t now_ns) {
   h.Set("deadline_missed_state", deadline_misses_state_);
   h.Set("liveliness_lost", liveliness_losses_);
   h.Set("lidar_transitions", lidar_.transitions());
+  h.Set("starved_ticks", starved_ticks_);
+  std::string late;
+  for (auto* m : {&lidar_, &radar_, &imu_, &state_}) {
+    h.Set("late_" + m->name(), m->late_count());
+    h.Set("silent_" + m->name(), m->silent_count());
+    if (m->state() == supervision::SensorHealth::kLate) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%s late (%.3f s)", m->name().c_str(), m->lag_s());
+      late += (late.empty() ? "" : ", ") + std::string(b);
+    }
+  }
   h.SetRate("lidar_hz", lidar_.rate_hz());
   h.SetRate("radar_hz", radar_.rate_hz());
   h.SetRate("imu_hz", imu_.rate_hz());
@@ -289,6 +316,7 @@ void SupervisorNode::UpdateHealth(int64_t now_ns) {
   if (!dup.empty()) h.SetDegraded("duplicates: " + dup + (skew.empty() ? "" : "; " + skew));
   else if (!stale.empty()) h.SetDegraded("no health from: " + stale + (skew.empty() ? "" : "; " + skew));
   else if (!skew.empty()) h.SetDegraded(skew);
+  else if (!late.empty()) h.SetDegraded(late);
   else h.SetRunning(std::string("lidar ") + supervision::ToString(lidar_.state()) + ", radar " +
                     supervision::ToString(radar_.state()) + ", imu " + supervision::ToString(imu_.state()));
 }

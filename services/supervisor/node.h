@@ -37,6 +37,9 @@ struct SupervisorParams {
   double publish_period_s = 0.05;      ///< SensorStatus period (also published on every change)
   double replay_rate_factor = 1.0;     ///< host time → sample time when the IMU is silent (1 live)
   double state_backup_period_s = 0.1;  ///< roamer/state_backup republish period
+  /// The supervisor's own loop (every ~5 ms) running later than this means the host starves it:
+  /// for 1 s, silence makes a sensor LATE, not a dropout, until its silent_timeout_s [s].
+  double starved_after_s = 0.1;
   supervision::SensorMonitorParams lidar{0.25, 5, 2.0};
   supervision::SensorMonitorParams radar{0.2, 10, 2.0};
   supervision::SensorMonitorParams imu{0.05, 40, 2.0};
@@ -83,6 +86,8 @@ class SupervisorNode : public service::Node {
   uint64_t deadline_misses_lidar_ = 0, deadline_misses_radar_ = 0, deadline_misses_imu_ = 0,
            deadline_misses_state_ = 0, liveliness_losses_ = 0, status_published_ = 0, changes_ = 0;
   int64_t next_publish_host_ns_ = 0, next_backup_host_ns_ = 0;
+  int64_t last_spin_host_ns_ = 0, starved_until_host_ns_ = 0;
+  uint64_t starved_ticks_ = 0;
   uint32_t status_seq_ = 0, backup_seq_ = 0;
 
   std::unique_ptr<transport::Writer<msg::SensorStatusPubSubType>> status_writer_;

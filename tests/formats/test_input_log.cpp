@@ -25,7 +25,8 @@ TEST(InputLog, EveryEventRoundTripsBitExact) {
   r.valid = true;
   r.votes = 9;
   SensorStatusEvent a{SensorStatusEvent::Kind::kLidarDegraded, true, 42};
-  for (const InputEvent& e : {InputEvent(imu), InputEvent(l), InputEvent(r), InputEvent(a)}) {
+  LoadEvent d{1234, 0.1 / 3.0};
+  for (const InputEvent& e : {InputEvent(imu), InputEvent(l), InputEvent(r), InputEvent(a), InputEvent(d)}) {
     InputEvent back;
     ASSERT_TRUE(ParseInputEvent(FormatInputEvent(e), &back)) << FormatInputEvent(e);
     EXPECT_EQ(FormatInputEvent(back), FormatInputEvent(e));
@@ -43,4 +44,8 @@ TEST(InputLog, MalformedLinesAreRejectedWithAReason) {
   EXPECT_FALSE(ParseInputEvent("I 1 2 3", &e));
   EXPECT_FALSE(ParseInputEvent("I 1 2 a 0 0 0 0 0 0", &e));
   EXPECT_FALSE(ParseInputEvent("A 9 1 0", &e));
+  EXPECT_FALSE(ParseInputEvent("D 5", &e));
+  EXPECT_FALSE(ParseInputEvent("D -1 0.5", &e));
+  EXPECT_FALSE(ParseInputEvent("D 5 -0.5", &e));
+  EXPECT_FALSE(ParseInputEvent("D 5 nan", &e));
 }

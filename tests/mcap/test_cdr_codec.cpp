@@ -3,19 +3,21 @@
 #include <gtest/gtest.h>
 
 #include "roamer/mcap/idl_resolve.h"
+#include "roamer_msgs/EstimatorStatusPubSubTypes.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
 #include "roamer_msgs/ImuPubSubTypes.h"
 #include "topic_registry.h"
 
 using namespace roamer;
 
-TEST(TopicRegistry, SevenTopicsWithFlattenedSchemas) {
-  ASSERT_EQ(record::KnownTopics().size(), 7u);
+TEST(TopicRegistry, EightTopicsWithFlattenedSchemas) {
+  ASSERT_EQ(record::KnownTopics().size(), 8u);
   const record::TopicInfo* imu = record::FindTopic("roamer/imu");
   ASSERT_NE(imu, nullptr);
   EXPECT_EQ(imu->type_name, "roamer::msg::Imu");
   EXPECT_EQ(record::FindTopic("roamer/state_smoothed")->type_name, "roamer::msg::State");
   EXPECT_EQ(record::FindTopic("roamer/health")->type_name, "roamer::msg::ServiceHealth");
+  EXPECT_EQ(record::FindTopic("roamer/estimator_status")->type_name, "roamer::msg::EstimatorStatus");
   EXPECT_EQ(record::FindTopic("nope"), nullptr);
   for (const auto& t : record::KnownTopics()) {
     auto text = record::SchemaText(t);
@@ -54,6 +56,29 @@ TEST(CdrCodec, ImuRoundTripWithEncapsulationHeader) {
   ASSERT_TRUE(via_table);
   EXPECT_EQ(*via_table, *cdr);
   EXPECT_TRUE(record::FindTopic("roamer/imu")->validate(cdr->data(), cdr->size()));
+}
+
+TEST(CdrCodec, EstimatorStatusRoundTrip) {
+  msg::EstimatorStatus m;
+  m.header().stamp_ns(5);
+  m.degradation(msg::DEGRADATION_SKIP_SOLVES);
+  msg::SensorFusion radar;
+  radar.sensor("radar");
+  radar.test_ratio(1.25f);
+  radar.rejected(7);
+  m.sensors().push_back(radar);
+  m.behind_s(0.5f);
+  auto cdr = record::FindTopic("roamer/estimator_status")->encode(&m);
+  ASSERT_TRUE(cdr) << cdr.reason;
+  msg::EstimatorStatus back;
+  ASSERT_TRUE(record::DecodeCdr<msg::EstimatorStatusPubSubType>(cdr->data(), cdr->size(), &back));
+  ASSERT_EQ(back.sensors().size(), 1u);
+  EXPECT_EQ(back.sensors()[0].sensor(), "radar");
+  EXPECT_EQ(back.sensors()[0].test_ratio(), 1.25f);
+  EXPECT_EQ(back.sensors()[0].rejected(), 7u);
+  EXPECT_EQ(back.degradation(), msg::DEGRADATION_SKIP_SOLVES);
+  EXPECT_EQ(back.behind_s(), 0.5f);
+  EXPECT_FALSE(record::FindTopic("roamer/estimator_status")->validate(cdr->data(), 3));
 }
 
 TEST(CdrCodec, TruncatedOrForeignBytesAreErrorsNotCrashes) {

@@ -146,7 +146,9 @@ int Run(Options o) {
     for (const auto& [k, val] : o.sets) cfg.Override(k, val);
     if (!o.mode.empty()) cfg.Override("smoother.mode", o.mode);
     if (!o.radar_factor.empty()) cfg.Override("smoother.radar_factor", o.radar_factor);
-    const estimation::SmootherParams sp = config::LoadSmoother(cfg.Child("smoother"));
+    estimation::SmootherParams sp = config::LoadSmoother(cfg.Child("smoother"));
+    // Never wall time: degradation here follows only the load events of a replayed input log.
+    sp.degradation.solve_budget_s = 0.0;
     const std::string vehicle_path = in.dataset_dir.empty() ? config_dir + "/vehicle.yaml"
                                                             : in.dataset_dir + "/vehicle.yaml";
     const VehicleParams vehicle = config::LoadVehicleFile(vehicle_path);
@@ -242,6 +244,8 @@ int Run(Options o) {
         else smoother->SetRadarAvailable(a->value);
       } else if (const auto* p = std::get_if<formats::PriorStateEvent>(&e)) {
         smoother->InitialiseFromState(estimation::FromPriorEvent(*p));
+      } else if (const auto* d = std::get_if<formats::LoadEvent>(&e)) {
+        smoother->SetLoad(d->backlog, d->behind_s);  // the service's load, as it was told (degradation.h)
       }
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -5,6 +5,7 @@
 
 #include "roamer/mcap/idl_resolve.h"
 #include "roamer/transport/topics.h"
+#include "roamer_msgs/EstimatorStatusPubSubTypes.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
 #include "roamer_msgs/ImuPubSubTypes.h"
 #include "roamer_msgs/LidarOdometryPubSubTypes.h"
@@ -160,6 +161,9 @@ const std::vector<TopicInfo>& KnownTopics() {
                                    kStatusReader, kStatusWriter),
       Make<ServiceHealthPubSubType>(kTopicHealth, "roamer::msg::ServiceHealth", "Health.idl",
                                     kHealthReader, kHealthWriter),
+      Make<EstimatorStatusPubSubType>(kTopicEstimatorStatus, "roamer::msg::EstimatorStatus",
+                                      "EstimatorStatus.idl", kEstimatorStatusReader,
+                                      kEstimatorStatusWriter),
   };
   return topics;
 }
@@ -189,6 +193,7 @@ ROAMER_CDR_CODEC(LidarOdometryPubSubType)
 ROAMER_CDR_CODEC(StatePubSubType)
 ROAMER_CDR_CODEC(SensorStatusPubSubType)
 ROAMER_CDR_CODEC(ServiceHealthPubSubType)
+ROAMER_CDR_CODEC(EstimatorStatusPubSubType)
 #undef ROAMER_CDR_CODEC
 
 }  // namespace roamer::record

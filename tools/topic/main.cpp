@@ -22,6 +22,7 @@
 #include "roamer/cli/cli.h"
 #include "roamer/transport/dds.h"
 #include "roamer/transport/topics.h"
+#include "roamer_msgs/EstimatorStatusPubSubTypes.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
 #include "roamer_msgs/ImuPubSubTypes.h"
 #include "roamer_msgs/LidarOdometryPubSubTypes.h"
@@ -178,6 +179,8 @@ int Run(const Options& o) {
     if (t == "roamer::msg::State") return Subscribe<msg::StatePubSubType>(*p, o, transport::kStateReader);
     if (t == "roamer::msg::SensorStatus") return Subscribe<msg::SensorStatusPubSubType>(*p, o, transport::kStatusReader);
     if (t == "roamer::msg::ServiceHealth") return Subscribe<msg::ServiceHealthPubSubType>(*p, o, transport::kHealthReader);
+    if (t == "roamer::msg::EstimatorStatus")
+      return Subscribe<msg::EstimatorStatusPubSubType>(*p, o, transport::kEstimatorStatusReader);
     std::fprintf(stderr, "roamer_topic: no printer for %s\n", type);
     return 1;
   } catch (const std::exception& e) {

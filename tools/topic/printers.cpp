@@ -38,6 +38,7 @@ const char* SensorStateName(uint8_t s) {
     case msg::SENSOR_DROPOUT: return "dropout";
     case msg::SENSOR_RECOVERING: return "recovering";
     case msg::SENSOR_UNKNOWN: return "unknown";
+    case msg::SENSOR_LATE: return "late";
   }
   return "?";
 }
@@ -91,6 +92,26 @@ std::string Print(const msg::ServiceHealth& m) {
     s += b;
   }
   for (const auto& c : m.counters()) s += " " + c.name().to_string() + "=" + std::to_string(c.value());
+  return s;
+}
+
+std::string Print(const msg::EstimatorStatus& m) {
+  static const char* kLevels[] = {"nominal", "fewer_iterations", "skip_solves", "decimate_radar"};
+  char b[320];
+  std::snprintf(b, sizeof b,
+                " mode=%s flags=%u degradation=%s solves=%u skipped=%u solve_ms p50=%.2f max=%.2f iter mean=%.1f max=%u"
+                " nodes=%u pending=%u backlog=%u behind=%.3fs queue_dropped=%llu",
+                ModeName(m.mode()), m.flags(), m.degradation() < 4 ? kLevels[m.degradation()] : "?", m.solves(),
+                m.skipped_solves(), m.solve_time_p50_ms(), m.solve_time_max_ms(), m.iterations_mean(),
+                m.iterations_max(), m.window_nodes(), m.pending_measurements(), m.input_backlog(), m.behind_s(),
+                static_cast<unsigned long long>(m.queue_dropped()));
+  std::string s = Head(m.header()) + b;
+  for (const auto& f : m.sensors()) {
+    std::snprintf(b, sizeof b, " | %s ratio=%.2f max=%.2f fused=%u rejected=%u too_late=%u decimated=%u since_fused=%.3fs",
+                  f.sensor().c_str(), f.test_ratio(), f.test_ratio_max(), f.fused(), f.rejected(), f.too_late(),
+                  f.decimated(), f.since_fused_s());
+    s += b;
+  }
   return s;
 }
 

@@ -2,6 +2,7 @@
 // One-line text renderings of every ROAMER topic type, for `roamer_topic echo`.
 #include <string>
 
+#include "roamer_msgs/EstimatorStatus.h"
 #include "roamer_msgs/Health.h"
 #include "roamer_msgs/Imu.h"
 #include "roamer_msgs/LidarOdometry.h"
@@ -15,6 +16,7 @@ std::string Print(const msg::RadarVelocity& m);
 std::string Print(const msg::LidarOdometry& m);
 std::string Print(const msg::State& m);
 std::string Print(const msg::SensorStatus& m);
+std::string Print(const msg::EstimatorStatus& m);
 std::string Print(const msg::ServiceHealth& m);
 
 }  // namespace roamer::topic

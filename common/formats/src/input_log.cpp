@@ -93,6 +93,10 @@ std::string FormatInputEvent(const InputEvent& e) {
     Put(&s, m->gravity_mps2);
     for (int k = 0; k < 36; ++k) Put(&s, m->pose_covariance_rot_pos(k / 6, k % 6));
     for (int k = 0; k < 9; ++k) Put(&s, m->velocity_covariance_world(k / 3, k % 3));
+  } else if (const auto* m = std::get_if<LoadEvent>(&e)) {
+    s = "D";
+    Put(&s, static_cast<int64_t>(m->backlog));
+    Put(&s, m->behind_s);
   }
   return s;
 }
@@ -158,6 +162,15 @@ Status ParseInputEvent(const std::string& line, InputEvent* out) {
     m.gravity_mps2 = f.D();
     for (int k = 0; k < 36; ++k) m.pose_covariance_rot_pos(k / 6, k % 6) = f.D();
     for (int k = 0; k < 9; ++k) m.velocity_covariance_world(k / 3, k % 3) = f.D();
+    *out = m;
+  } else if (t == "D") {
+    if (f.f.size() != 3) return Status::Error("D: expected 3 fields");
+    LoadEvent m;
+    const int64_t backlog = f.L();
+    if (backlog < 0 || backlog > 0xffffffffLL) return Status::Error("D: backlog out of range");
+    m.backlog = static_cast<uint32_t>(backlog);
+    m.behind_s = f.D();
+    if (f.ok && !(m.behind_s >= 0.0 && m.behind_s < 1e9)) return Status::Error("D: behind_s out of range");
     *out = m;
   } else {
     return Status::Error("unknown event type '" + t + "'");

@@ -11,6 +11,7 @@ const char* ToString(SensorHealth h) {
     case SensorHealth::kDropout: return "dropout";
     case SensorHealth::kRecovering: return "recovering";
     case SensorHealth::kUnknown: return "unknown";
+    case SensorHealth::kLate: return "late";
   }
   return "?";
 }
@@ -19,6 +20,9 @@ Status SensorMonitorParams::Validate() const {
   if (!(timeout_s > 0.0 && timeout_s < 60.0)) return Status::Error("timeout_s must be in (0, 60)");
   if (recover_count < 1) return Status::Error("recover_count must be >= 1");
   if (!(rate_window_s > 0.0)) return Status::Error("rate_window_s must be > 0");
+  if (!(late_lag_s > 0.0 && late_lag_s < 60.0)) return Status::Error("late_lag_s must be in (0, 60)");
+  if (!(silent_timeout_s >= timeout_s && silent_timeout_s < 600.0))
+    return Status::Error("silent_timeout_s must be in [timeout_s, 600)");
   return Status::Ok();
 }
 
@@ -27,9 +31,46 @@ SensorMonitor::SensorMonitor(std::string name, const SensorMonitorParams& p) : n
 void SensorMonitor::Enter(SensorHealth s, int64_t now_ns, std::string reason) {
   reason_ = std::move(reason);
   if (s == state_) return;
+  if (s == SensorHealth::kLate) ++late_count_;
+  if (s == SensorHealth::kDropout) ++silent_count_;
   state_ = s;
   since_ns_ = now_ns;
   ++transitions_;
+}
+
+void SensorMonitor::OnMessage(int64_t now_ns, int64_t stamp_ns) {
+  lag_s_ = (now_ns - stamp_ns) * 1e-9;
+  const bool late = lag_s_ > p_.late_lag_s;
+  const bool from_the_silence = state_ == SensorHealth::kDropout && stamp_ns <= now_ns && stamp_ns >= since_ns_ -
+                                static_cast<int64_t>(p_.timeout_s * 1e9);
+  last_stamp_ns_ = stamp_ns;
+  if (!late) {
+    if (state_ == SensorHealth::kLate) {
+      // Counts towards OK like RECOVERING (below, through OnMessage(now)).
+      const int64_t timeout_ns = static_cast<int64_t>(p_.timeout_s * 1e9);
+      const bool timely = last_msg_ns_ >= 0 && now_ns - last_msg_ns_ <= timeout_ns;
+      last_msg_ns_ = now_ns;
+      alive_ = true;
+      ++window_count_;
+      if (window_start_ns_ < 0) window_start_ns_ = now_ns;
+      consecutive_ = timely ? consecutive_ + 1 : 1;
+      if (!degraded_ && consecutive_ >= p_.recover_count) Enter(SensorHealth::kOk, now_ns, "");
+      return;
+    }
+    OnMessage(now_ns);
+    return;
+  }
+  // Late: a sample, so not silent; counted for the rate; no progress towards OK.
+  last_msg_ns_ = now_ns;
+  alive_ = true;
+  ++window_count_;
+  if (window_start_ns_ < 0) window_start_ns_ = now_ns;
+  consecutive_ = 0;
+  if (degraded_) return;
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "samples arrive %.3f s after their sample time (late > %.3f s)%s", lag_s_,
+                p_.late_lag_s, from_the_silence ? ": the silence was lateness" : "");
+  Enter(SensorHealth::kLate, now_ns, buf);
 }
 
 void SensorMonitor::OnMessage(int64_t now_ns) {
@@ -87,9 +128,20 @@ bool SensorMonitor::Tick(int64_t now_ns) {
     window_count_ = 0;
     window_start_ns_ = now_ns;
   }
-  if (last_msg_ns_ >= 0 && now_ns - last_msg_ns_ > timeout_ns && state_ != SensorHealth::kDropout) {
+  const int64_t silent_ns = static_cast<int64_t>(p_.silent_timeout_s * 1e9);
+  const bool grace = state_ == SensorHealth::kLate || host_starved_;
+  if (last_msg_ns_ >= 0 && now_ns - last_msg_ns_ > timeout_ns && state_ != SensorHealth::kDropout &&
+      grace && now_ns - last_msg_ns_ <= silent_ns && !degraded_) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "no message for %.3f s, %s: silent after %.3f s", staleness_s_,
+                  host_starved_ ? "host starved" : "samples were late", p_.silent_timeout_s);
+    consecutive_ = 0;
+    Enter(SensorHealth::kLate, now_ns, buf);
+  } else if (last_msg_ns_ >= 0 && now_ns - last_msg_ns_ > timeout_ns && state_ != SensorHealth::kDropout &&
+             !(grace && now_ns - last_msg_ns_ <= silent_ns)) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "no message for %.3f s (timeout %.3f s)", staleness_s_, p_.timeout_s);
+    std::snprintf(buf, sizeof buf, "silent: no message for %.3f s (timeout %.3f s)", staleness_s_,
+                  grace ? p_.silent_timeout_s : p_.timeout_s);
     consecutive_ = 0;
     Enter(SensorHealth::kDropout, now_ns, buf);
   } else if (state_ == SensorHealth::kDropout && last_msg_ns_ >= 0) {

@@ -17,6 +17,7 @@ const char* TypeOfTopic(const char* topic) {
       {kTopicStateSmoothed, "roamer::msg::State"},
       {kTopicSensorStatus, "roamer::msg::SensorStatus"},
       {kTopicHealth, "roamer::msg::ServiceHealth"},
+      {kTopicEstimatorStatus, "roamer::msg::EstimatorStatus"},
       {kTopicStateBackup, "roamer::msg::State"},
   };
   for (const auto& e : kEntries)

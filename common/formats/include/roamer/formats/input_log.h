@@ -10,6 +10,8 @@
 //   R stamp_ns seq az el v_d v_fwd bin votes pixels valid reason              RadarVelocityMeasurement
 //   A kind value stamp_ns        sensor status: kind lidar_available | lidar_degraded | radar_available
 //   P stamp_ns px py pz r00..r22 vx vy vz bax bay baz bgx bgy bgz g c0..c35 v0..v8   prior state
+//   D backlog behind_s           the service's load (FixedLagSmoother::SetLoad), written when its
+//                                overload verdict changes: a replay degrades at the same samples
 // (rotations as row-major matrices: a quaternion would not round-trip bit-exactly)
 #include <cstdint>
 #include <fstream>
@@ -40,8 +42,14 @@ struct PriorStateEvent {
   Mat3 velocity_covariance_world = Mat3::Identity();
 };
 
+/// The service's input load as told to the smoother (degradation.h).
+struct LoadEvent {
+  uint32_t backlog = 0;   ///< input events waiting
+  double behind_s = 0.0;  ///< how long the oldest waited [s]
+};
+
 using InputEvent = std::variant<ImuSample, LidarOdometryMeasurement, RadarVelocityMeasurement, SensorStatusEvent,
-                                PriorStateEvent>;
+                                PriorStateEvent, LoadEvent>;
 
 std::string FormatInputEvent(const InputEvent& e);
 /// Parses one line; a reason on malformed input.

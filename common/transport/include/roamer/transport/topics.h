@@ -15,6 +15,8 @@ inline constexpr const char* kTopicState = "roamer/state";                    //
 inline constexpr const char* kTopicStateSmoothed = "roamer/state_smoothed";   // State, optimisation rate
 inline constexpr const char* kTopicSensorStatus = "roamer/sensor_status";     // SensorStatus, >= 10 Hz
 inline constexpr const char* kTopicHealth = "roamer/health";                  // ServiceHealth, 1 Hz per service
+/// What the smoother fused and whether it keeps up (idl/EstimatorStatus.idl).
+inline constexpr const char* kTopicEstimatorStatus = "roamer/estimator_status";  // EstimatorStatus, ~10 Hz
 /// The supervisor's copy of the newest State (transient local): a restarted smoother starts from it.
 inline constexpr const char* kTopicStateBackup = "roamer/state_backup";       // State, 10 Hz
 
@@ -33,6 +35,8 @@ inline constexpr const char* kStatusWriter = "status_writer";
 inline constexpr const char* kStatusReader = "status_reader";
 inline constexpr const char* kHealthWriter = "health_writer";
 inline constexpr const char* kHealthReader = "health_reader";
+inline constexpr const char* kEstimatorStatusWriter = "estimator_status_writer";  // reliable, keep last 1
+inline constexpr const char* kEstimatorStatusReader = "estimator_status_reader";
 inline constexpr const char* kStateBackupWriter = "state_backup_writer";
 inline constexpr const char* kStateBackupReader = "state_backup_reader";
 // Supervisor readers: same topics with deadline and liveliness requested (QoS listeners fire).
