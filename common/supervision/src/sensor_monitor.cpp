@@ -67,9 +67,11 @@ void SensorMonitor::OnMessage(int64_t now_ns, int64_t stamp_ns) {
   if (window_start_ns_ < 0) window_start_ns_ = now_ns;
   consecutive_ = 0;
   if (degraded_) return;
+  if (from_the_silence) late_was_silence_ = true;
+  else if (state_ != SensorHealth::kLate) late_was_silence_ = false;
   char buf[128];
   std::snprintf(buf, sizeof buf, "samples arrive %.3f s after their sample time (late > %.3f s)%s", lag_s_,
-                p_.late_lag_s, from_the_silence ? ": the silence was lateness" : "");
+                p_.late_lag_s, late_was_silence_ ? ": the silence was lateness" : "");
   Enter(SensorHealth::kLate, now_ns, buf);
 }
 
@@ -146,7 +148,7 @@ bool SensorMonitor::Tick(int64_t now_ns) {
     Enter(SensorHealth::kDropout, now_ns, buf);
   } else if (state_ == SensorHealth::kDropout && last_msg_ns_ >= 0) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "no message for %.3f s", staleness_s_);
+    std::snprintf(buf, sizeof buf, "silent: no message for %.3f s", staleness_s_);
     reason_ = buf;
   }
   if (!alive_ && state_ != SensorHealth::kDropout) Enter(SensorHealth::kDropout, now_ns, "writer lost liveliness");

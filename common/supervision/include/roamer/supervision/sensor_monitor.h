@@ -97,6 +97,7 @@ class SensorMonitor {
   uint64_t transitions_ = 0;
   double lag_s_ = 0.0;
   bool host_starved_ = false;
+  bool late_was_silence_ = false;  ///< LATE entered from a DROPOUT by samples sampled during it
   int64_t last_stamp_ns_ = -1;
   uint64_t late_count_ = 0, silent_count_ = 0;
 };
