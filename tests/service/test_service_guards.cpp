@@ -1,7 +1,8 @@
 // The real services as processes:
 //   --print-config validates the node's keys too (range, unknown, duplicate), without a bus;
 //   two instances of one service on a domain are reported on both health topics and by the
-//   supervisor, and two writers on a sensor topic by the supervisor.
+//   supervisor, and two writers on a sensor topic by the supervisor;
+//   the smoother publishes roamer/estimator_status, which says what was fused.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -9,6 +10,7 @@
 #include <chrono>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <string>
@@ -18,7 +20,10 @@
 #include "roamer/testing/child_process.h"
 #include "roamer/transport/dds.h"
 #include "roamer/transport/topics.h"
+#include "roamer_msgs/EstimatorStatusPubSubTypes.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
+#include "roamer_msgs/ImuPubSubTypes.h"
+#include "roamer_msgs/StatePubSubTypes.h"
 #include "roamer_msgs/LidarOdometryPubSubTypes.h"
 
 namespace roamer {
@@ -191,6 +196,76 @@ TEST(DuplicateInstances, AreReportedOnHealthAndBySupervisor) {
       << logs();
   EXPECT_EQ(a->Stop(10.0), 0) << logs();
   health->Close();
+}
+
+// GIVEN the smoother fed only IMU samples at rest WHEN it initialises THEN roamer/estimator_status
+// arrives (~10 Hz) and parses: IMU fused, no LiDAR or radar fused, and the State's flags say so
+// although the mode (what the supervisor's silence lets it believe) is LRI.
+TEST(EstimatorStatus, IsPublishedAndSaysWhatWasFused) {
+  const int domain = test::TestDomainId(171);
+  ::setenv("ROAMER_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  ::setenv("ROAMER_PROFILES", ROAMER_DEPLOY_DIR "/profiles/roamer_profiles.xml", 1);
+  transport::ParticipantOptions po;
+  po.name = "test_estimator_status";
+  auto p = transport::Participant::Create(po);
+  std::mutex mu;
+  std::optional<msg::EstimatorStatus> status;
+  int statuses = 0;
+  auto reader = p->CreateReader<msg::EstimatorStatusPubSubType>(
+      transport::kTopicEstimatorStatus, transport::kEstimatorStatusReader,
+      [&](const msg::EstimatorStatus& m, const transport::SampleMeta&) {
+        std::lock_guard<std::mutex> l(mu);
+        status = m;
+        ++statuses;
+      });
+  auto imu = p->CreateWriter<msg::ImuPubSubType>(transport::kTopicImu, transport::kImuWriter);
+  test::ChildProcess smoother(
+      {test::BuildPath("services/fusion_smoother/roamer_fusion_smoother"), "--config", kConfig + "/fusion_smoother.yaml",
+       "--vehicle", kConfig + "/vehicle.yaml"},
+      {{"ROAMER_DOMAIN_ID", std::to_string(domain)}}, std::string(ROAMER_BINARY_DIR) + "/test_estimator_status.log");
+  // The status comes even without input (the node publishes between empty batches).
+  ASSERT_TRUE(WaitFor([&] { std::lock_guard<std::mutex> l(mu); return statuses > 0; }, 20.0)) << smoother.ReadLog();
+  ASSERT_TRUE(WaitFor([&] { return imu->MatchedReaders() > 0; }, 10.0)) << smoother.ReadLog();
+  // 3 s of IMU at rest, paced at 400 Hz of sample time.
+  const int64_t t0 = transport::HostNowNs();
+  uint32_t seq = 0;
+  auto is_initialised = [&] {
+    std::lock_guard<std::mutex> l(mu);
+    return status && status->mode() == msg::MODE_LRI;
+  };
+  for (int k = 0; k < 1200; ++k) {
+    msg::Imu m;
+    m.header().stamp_ns(t0 + k * 2'500'000LL);
+    m.header().seq(seq++);
+    m.header().frame_id("imu");
+    m.accel_mps2({0.0, 0.0, 9.80665});
+    m.gyro_radps({0.0, 0.0, 0.0});
+    (void)imu->Write(m);
+    if (k % 40 == 39) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(WaitFor(is_initialised, 20.0)) << smoother.ReadLog();
+  ASSERT_TRUE(WaitFor([&] {
+    std::lock_guard<std::mutex> l(mu);
+    return status->sensors().size() == 3 && status->sensors()[0].fused() > 0;
+  }, 10.0)) << smoother.ReadLog();
+  {
+    std::lock_guard<std::mutex> l(mu);
+    const msg::EstimatorStatus& st = *status;
+    EXPECT_EQ(st.sensors()[0].sensor(), "imu");
+    EXPECT_EQ(st.sensors()[1].sensor(), "lidar");
+    EXPECT_EQ(st.sensors()[2].sensor(), "radar");
+    EXPECT_EQ(st.sensors()[1].fused(), 0u);
+    EXPECT_EQ(st.sensors()[2].fused(), 0u);
+    EXPECT_EQ(st.sensors()[2].since_fused_s(), -1.0f);  // never
+    EXPECT_EQ(st.sensors()[2].test_ratio(), -1.0f);
+    EXPECT_EQ(st.flags() & (msg::STATE_FLAG_RADAR_FUSED | msg::STATE_FLAG_LIDAR_FUSED), 0u);
+    EXPECT_EQ(st.degradation(), msg::DEGRADATION_NOMINAL);
+    EXPECT_GT(st.solves(), 0u);
+    EXPECT_EQ(st.queue_dropped(), 0u);
+    EXPECT_GT(st.window_nodes(), 1u);
+  }
+  EXPECT_EQ(smoother.Stop(10.0), 0) << smoother.ReadLog();
+  reader->Close();
 }
 
 }  // namespace

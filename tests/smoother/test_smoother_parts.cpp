@@ -215,6 +215,17 @@ TEST(EstimationYaml, RoundTripOfTheShippedConfig) {
   EXPECT_DOUBLE_EQ(p.prior_gyro_bias_sigma_radps, d.prior_gyro_bias_sigma_radps);
   EXPECT_DOUBLE_EQ(p.standstill.zero_velocity_sigma_mps, d.standstill.zero_velocity_sigma_mps);
   EXPECT_DOUBLE_EQ(p.init.duration_s, d.init.duration_s);
+  // Degradation: off in the library (deterministic), on in the service's file; the rest equal.
+  EXPECT_FALSE(d.degradation.enabled);
+  EXPECT_TRUE(p.degradation.enabled);
+  EXPECT_DOUBLE_EQ(p.degradation.solve_budget_s, d.degradation.solve_budget_s);
+  EXPECT_EQ(p.degradation.max_backlog, d.degradation.max_backlog);
+  EXPECT_DOUBLE_EQ(p.degradation.max_behind_s, d.degradation.max_behind_s);
+  EXPECT_DOUBLE_EQ(p.degradation.raise_after_s, d.degradation.raise_after_s);
+  EXPECT_DOUBLE_EQ(p.degradation.lower_after_s, d.degradation.lower_after_s);
+  EXPECT_EQ(p.degradation.reduced_iterations, d.degradation.reduced_iterations);
+  EXPECT_EQ(p.degradation.solve_every_nodes, d.degradation.solve_every_nodes);
+  EXPECT_EQ(p.degradation.radar_keep_one_in, d.degradation.radar_keep_one_in);
   // Every key of SmootherParams is stated in the shipped file (none fell back to a default).
   for (const auto& [key, value] : r.Effective()) {
     if (key.rfind("smoother.", 0) == 0) {
@@ -227,7 +238,8 @@ TEST(EstimationYaml, ValuesAreRead) {
   const auto r = config::ParamReader::FromString(
       "mode: RI\nradar_factor: forward\nnode_policy: per_imu\nlag_s: 2.5\nmax_iterations: 7\n"
       "linear_solver: sparse_normal_cholesky\nprior: {yaw_sigma_rad: 0.01}\n"
-      "standstill: {enabled: false}\ninit: {duration_s: 0.5}\n",
+      "standstill: {enabled: false}\ninit: {duration_s: 0.5}\n"
+      "degradation: {enabled: true, max_backlog: 50, solve_every_nodes: 4}\n",
       "fixture");
   const SmootherParams p = config::LoadSmoother(r);
   EXPECT_EQ(p.mode, FusionMode::kRI);
@@ -239,6 +251,9 @@ TEST(EstimationYaml, ValuesAreRead) {
   EXPECT_DOUBLE_EQ(p.prior_yaw_sigma_rad, 0.01);
   EXPECT_FALSE(p.standstill.enabled);
   EXPECT_DOUBLE_EQ(p.init.duration_s, 0.5);
+  EXPECT_TRUE(p.degradation.enabled);
+  EXPECT_EQ(p.degradation.max_backlog, 50u);
+  EXPECT_EQ(p.degradation.solve_every_nodes, 4);
   EXPECT_NO_THROW(r.Finish());
 }
 
@@ -258,6 +273,8 @@ TEST(EstimationYaml, BadFilesNameTheKey) {
   expect_error("lag_s: 0.01\n", "lag_s");
   expect_error("prior: {gyro_bias_sigma_radps: -1}\n", "prior.gyro_bias_sigma_radps");
   expect_error("standstill: {windw_s: 1}\n", "windw_s");  // unknown key (typo)
+  expect_error("degradation: {radar_keep_one_in: 1}\n", "degradation.radar_keep_one_in");
+  expect_error("degradation: {max_behind_s: 0}\n", "degradation.max_behind_s");
 }
 
 TEST(EstimateWriter, WritesTumAndCsv) {

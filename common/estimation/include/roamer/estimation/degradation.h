@@ -39,7 +39,7 @@ const char* ToString(DegradationLevel l);
 struct DegradationParams {
   bool enabled = false;              ///< false: never degrades (offline runner, library default)
   double solve_budget_s = 0.0;       ///< a solve longer than this is overload [s] (wall clock); 0: not used
-  uint32_t max_backlog = 400;        ///< more input events waiting than this is overload
+  uint32_t max_backlog = 200;        ///< more input events waiting than this is overload
   double max_behind_s = 0.25;        ///< the caller's inputs waiting longer than this is overload [s]
   double raise_after_s = 0.3;        ///< overloaded this long at a level → next level [s, IMU time]
   double lower_after_s = 2.0;        ///< caught up this long → one level down [s, IMU time]
