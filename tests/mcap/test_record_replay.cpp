@@ -82,7 +82,7 @@ TEST(RecordReplay, ReplayedFixtureIsRecordedByteForByte) {
   // before that reader has matched the writer; a VOLATILE reader would drop what was written in
   // between. Durable history makes the order of discovery irrelevant, so nothing here is timing.
   std::vector<std::string> qos;
-  for (const char* t : {"imu", "radar", "lidar", "state", "status", "health", "state_backup"})
+  for (const char* t : {"imu", "radar", "lidar", "state", "status", "health", "state_backup", "estimator_status"})
     for (const char* side : {"_writer", "_reader"}) qos.push_back(std::string(t) + side);
   const std::string profiles =
       roamer::test::ProfilesWithKeepAll(dir + "/profiles.xml", qos, /*transient_local=*/true);

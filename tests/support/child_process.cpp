@@ -120,7 +120,8 @@ std::string ProfilesWithKeepAll(const std::string& out_path, const std::vector<s
     const size_t end = std::min(xml.find("</data_writer>", at), xml.find("</data_reader>", at));
     const std::string vol = "<durability><kind>VOLATILE</kind></durability>";
     const std::string tl = "<durability><kind>TRANSIENT_LOCAL</kind></durability>";
-    const size_t d = xml.find(vol, at);
+    const size_t d = xml.find(vol, at), already = xml.find(tl, at);
+    if (already != std::string::npos && already < end) continue;
     if (d != std::string::npos && d < end) {
       xml.replace(d, vol.size(), tl);
     } else {
