@@ -1,5 +1,7 @@
 #include "roamer/estimation/marginalization.h"
 
+#include "roamer/estimation/linearization.h"
+
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
@@ -13,30 +15,7 @@ namespace roamer::estimation {
 
 namespace {
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-int TangentSizeOf(int ambient) { return ambient == kPoseAmbientSize ? kPoseTangentSize : ambient; }
-
 }  // namespace
-
-// Ceres' Corrector (internal/ceres/corrector.cc): makes the robustified cost's Gauss-Newton
-// approximation exact to second order for one residual block (Triggs et al., "Bundle
-// Adjustment — A Modern Synthesis", Sec. 4.3).
-void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
-  const double sq_norm = r->squaredNorm();
-  double rho[3];
-  loss.Evaluate(sq_norm, rho);
-  const double sqrt_rho1 = std::sqrt(std::max(rho[1], 0.0));
-  if (sq_norm == 0.0 || rho[2] <= 0.0) {
-    *J *= sqrt_rho1;
-    *r *= sqrt_rho1;
-    return;
-  }
-  const double D = 1.0 + 2.0 * sq_norm * rho[2] / rho[1];
-  const double alpha = 1.0 - std::sqrt(D);
-  const double alpha_sq_norm = alpha / sq_norm;
-  *J = sqrt_rho1 * (*J - alpha_sq_norm * (*r) * (r->transpose() * (*J)));
-  *r *= sqrt_rho1 / (1.0 - alpha);
-}
 
 void MarginalizationInfo::AddResidualBlock(ceres::CostFunction* cost_function,
                                            ceres::LossFunction* loss_function,
@@ -115,45 +94,18 @@ Status MarginalizationInfo::Marginalize() {
   for (const Residual& res : residuals_) total_rows += res.cost->num_residuals();
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(std::max(total_rows, n + 1), n + 1);
   int row = 0;
-  PoseManifold pose_manifold;
   for (size_t k = 0; k < residuals_.size(); ++k) {
     const Residual& res = residuals_[k];
     const int m = res.cost->num_residuals();
     const size_t nb = res.blocks.size();
-    std::vector<RowMat> J_amb(nb);
-    std::vector<double*> jp(nb);
-    int cols = 0;
-    for (size_t i = 0; i < nb; ++i) {
-      J_amb[i].setZero(m, info[res.blocks[i]].ambient);
-      jp[i] = J_amb[i].data();
-      cols += TangentSizeOf(info[res.blocks[i]].ambient);
+    LinearizedTerm lin;
+    if (const Status st = Linearize(*res.cost, res.loss.get(), res.blocks, &lin); !st) {
+      return Status::Error("residual " + std::to_string(k) + ": " + st.reason);
     }
-    Eigen::VectorXd r(m);
-    std::vector<const double*> xp(res.blocks.begin(), res.blocks.end());
-    if (!res.cost->Evaluate(xp.data(), r.data(), jp.data())) {
-      return Status::Error("residual " + std::to_string(k) + ": cost function evaluation failed");
-    }
-    // Tangent Jacobian of the whole block row, [J_1 ... J_nb].
-    Eigen::MatrixXd J(m, cols);
-    int c = 0;
-    for (size_t i = 0; i < nb; ++i) {
-      const int amb = info[res.blocks[i]].ambient;
-      const int tan = TangentSizeOf(amb);
-      if (amb == kPoseAmbientSize) {
-        RowMat P(amb, tan);
-        pose_manifold.PlusJacobian(res.blocks[i], P.data());
-        J.middleCols(c, tan) = J_amb[i] * P;
-      } else {
-        J.middleCols(c, tan) = J_amb[i];
-      }
-      c += tan;
-    }
-    if (!r.allFinite() || !J.allFinite()) {
-      return Status::Error("residual " + std::to_string(k) + ": non-finite residual or Jacobian");
-    }
-    if (res.loss) ApplyLossCorrection(*res.loss, &r, &J);
+    const Eigen::MatrixXd& J = lin.J;
+    const Eigen::VectorXd& r = lin.r;
     // Scatter into A: dropped blocks first (columns 0..n_drop), then kept, then r.
-    c = 0;
+    int c = 0;
     for (size_t i = 0; i < nb; ++i) {
       const BlockInfo& bi = info[res.blocks[i]];
       const int ti = TangentSizeOf(bi.ambient);

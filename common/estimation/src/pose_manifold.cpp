@@ -67,4 +67,19 @@ Vec6 PoseMinus(const double* y, const double* x) {
   return d;
 }
 
+namespace {
+/// Swaps the two 3-blocks of a 6×6 block matrix: P C Pᵀ with P = [0 I; I 0] (its own inverse).
+Mat6 SwapHalves(const Mat6& c) {
+  Mat6 out;
+  out.topLeftCorner<3, 3>() = c.bottomRightCorner<3, 3>();
+  out.bottomRightCorner<3, 3>() = c.topLeftCorner<3, 3>();
+  out.topRightCorner<3, 3>() = c.bottomLeftCorner<3, 3>();
+  out.bottomLeftCorner<3, 3>() = c.topRightCorner<3, 3>();
+  return out;
+}
+}  // namespace
+
+Mat6 RotPosFromTangentCov(const Mat6& cov_p_theta) { return SwapHalves(cov_p_theta); }
+Mat6 TangentCovFromRotPos(const Mat6& cov_rot_pos) { return SwapHalves(cov_rot_pos); }
+
 }  // namespace roamer::estimation

@@ -1,103 +1,38 @@
+// The façade and the smoother's bookkeeping: when nodes come and go, the solve, the marginalisation
+// and the IMU-rate output. What each measurement kind contributes lives in smoother/*_terms.cpp,
+// the nodes in smoother/window.h, the start in smoother/initial_state.h, the input checks in
+// smoother/input_checks.h, the covariance in smoother/covariance.cpp.
 #include "roamer/estimation/smoother.h"
 
 #include <ceres/ceres.h>
 
-#include <Eigen/Cholesky>
-
 #include <algorithm>
 #include <chrono>
-#include <unordered_map>
 #include <cmath>
-#include <limits>
+#include <cstdlib>
+#include <iterator>
+#include <map>
 #include <set>
+#include <variant>
 
 #include "roamer/core/time.h"
-#include "roamer/estimation/imu_factor.h"
-#include "roamer/estimation/imu_preintegration.h"
 #include "roamer/estimation/initializer.h"
 #include "roamer/estimation/marginalization.h"
 #include "roamer/estimation/pose_manifold.h"
-#include "roamer/estimation/pose_prior_factor.h"
+#include "roamer/estimation/prior_event.h"
 #include "roamer/estimation/smoother_factor_glue.h"
 #include "roamer/estimation/smoother_imu_buffer.h"
 #include "roamer/estimation/standstill_detector.h"
 #include "roamer/estimation/state_propagator.h"
+#include "smoother/covariance.h"
+#include "smoother/initial_state.h"
+#include "smoother/input_checks.h"
+#include "smoother/terms.h"
+#include "smoother/window.h"
 
 namespace roamer::estimation {
 
 namespace {
-
-constexpr int64_t kNoNode = std::numeric_limits<int64_t>::min();
-
-/// One node of the window. Parameter blocks live here (stable addresses: nodes are heap objects
-/// that never move), so the marginalisation prior can refer to them by pointer.
-struct Node {
-  int64_t t_ns = 0;
-  double pose[7] = {0, 0, 0, 0, 0, 0, 1};
-  double vel[3] = {0, 0, 0};
-  double bias[6] = {0, 0, 0, 0, 0, 0};
-  bool grid = true;        ///< created by the grid (no measurement tied to its time)
-  bool standstill = false;
-  int lidar_refs = 0;      ///< LiDAR factors using this node's time
-  /// Absolute pose covariance (rot_pos) computed when this node was the newest; the gauge
-  /// uncertainty it carries is handed on when the node becomes the anchor.
-  bool has_abs_cov = false;
-  Mat6 abs_pose_cov = Mat6::Zero();
-
-  Vec3 ba() const { return Vec3(bias[0], bias[1], bias[2]); }
-  Vec3 bg() const { return Vec3(bias[3], bias[4], bias[5]); }
-  Vec3 v() const { return Vec3(vel[0], vel[1], vel[2]); }
-};
-
-struct ImuEdge {
-  int64_t t_end_ns = kNoNode;
-  std::unique_ptr<ImuPreintegration> pre;
-  std::unique_ptr<ceres::CostFunction> factor;
-};
-
-struct RadarEntry {
-  RadarVelocityMeasurement m;
-  int64_t node_t_ns = kNoNode;  ///< preceding node the factor is built on
-  Vec3 bias_lin_a = Vec3::Zero(), bias_lin_g = Vec3::Zero();
-  std::unique_ptr<ceres::CostFunction> factor;
-};
-
-struct LidarEntry {
-  LidarOdometryMeasurement m;
-  int64_t t0_ns = 0, t1_ns = 0;  ///< node times (= scan times, or snapped for kPerImu)
-  bool withheld = false;
-  std::unique_ptr<ceres::CostFunction> factor;
-};
-
-struct ZeroMotionEdge {
-  int64_t t_end_ns = kNoNode;
-  std::unique_ptr<ceres::CostFunction> factor;
-};
-
-/// The gauge anchor: the oldest node's position and yaw, held while it is the oldest (never
-/// marginalised; the prior carries no gauge, marginalization.h). abs_cov is that node's absolute
-/// pose covariance (rot_pos): the window's covariance is relative to the anchor, and the output
-/// adds the anchor's position and yaw uncertainty back.
-struct GaugeAnchor {
-  int64_t node_t_ns = kNoNode;
-  Pose3 T;
-  Mat6 abs_cov = Mat6::Zero();
-  std::unique_ptr<ceres::CostFunction> factor;
-};
-
-/// Priors placed at initialisation on the first node (marginalised with it).
-struct InitialPriors {
-  int64_t node_t_ns = kNoNode;
-  std::unique_ptr<ceres::CostFunction> pose;           ///< on the pose block
-  std::unique_ptr<ceres::CostFunction> velocity_bias;  ///< on (velocity, bias)
-};
-
-/// A buffered, not yet processed measurement.
-struct Pending {
-  bool is_lidar = false;
-  LidarOdometryMeasurement lidar;
-  RadarVelocityMeasurement radar;
-};
 
 /// The vehicle's IMU spec with the smoother's noise scales applied (what the estimator assumes).
 ImuNoiseSpec ScaledImu(ImuNoiseSpec imu, const SmootherParams& p) {
@@ -106,17 +41,6 @@ ImuNoiseSpec ScaledImu(ImuNoiseSpec imu, const SmootherParams& p) {
   imu.gyro_random_walk *= p.imu_bias_walk_scale;
   imu.accel_random_walk *= p.imu_bias_walk_scale;
   return imu;
-}
-
-EstimatorState NodeState(const Node& n, double gravity) {
-  EstimatorState s;
-  s.stamp_ns = n.t_ns;
-  s.T_world_imu = PoseFromBlock(n.pose);
-  s.v_world_mps = n.v();
-  s.accel_bias_mps2 = n.ba();
-  s.gyro_bias_radps = n.bg();
-  s.gravity_mps2 = gravity;
-  return s;
 }
 
 }  // namespace
@@ -128,15 +52,15 @@ struct FixedLagSmoother::Impl {
         initializer(p.init),
         in_motion(p.init, v.T_imu_radar),
         standstill(p.standstill, p.UsesRadar()),
-        propagator(ScaledImu(v.imu, p)) {
+        propagator(ScaledImu(v.imu, p)),
+        lidar_terms(params),
+        radar_terms(params) {
     vehicle.imu = ScaledImu(v.imu, p);
     noise.gyro_noise_density = vehicle.imu.gyro_noise_density;
     noise.accel_noise_density = vehicle.imu.accel_noise_density;
     noise.gyro_random_walk = vehicle.imu.gyro_random_walk;
     noise.accel_random_walk = vehicle.imu.accel_random_walk;
     imu_period_ns = SecondsToNs(1.0 / v.imu.rate_hz);
-    huber_lidar = std::make_unique<ceres::HuberLoss>(p.lidar_huber_scale);
-    huber_radar = std::make_unique<ceres::HuberLoss>(p.radar_huber_scale);
   }
 
   // ---- configuration
@@ -145,7 +69,6 @@ struct FixedLagSmoother::Impl {
   ImuNoiseParams noise;
   int64_t imu_period_ns = 2'500'000;
   PoseManifold pose_manifold;
-  std::unique_ptr<ceres::LossFunction> huber_lidar, huber_radar;
 
   // ---- status
   bool initialised = false;
@@ -153,9 +76,7 @@ struct FixedLagSmoother::Impl {
   double gravity = 9.80665;
   bool lidar_available = true;
   bool radar_available = true;
-  bool lidar_degraded = false;
   bool restarted = false;
-  std::vector<std::pair<int64_t, int64_t>> degraded_intervals;  ///< [since, until]
   SmootherCounters counters;
   StaticInitializer initializer;
   InMotionInitializer in_motion;
@@ -169,30 +90,29 @@ struct FixedLagSmoother::Impl {
   std::optional<EstimatorState> latest_state, latest_smoothed;
   int64_t last_imu_ns = kNoNode;
 
-  // ---- window
+  // ---- window and terms
   SmootherImuBuffer imu;
-  std::map<int64_t, std::unique_ptr<Node>> nodes;
-  std::map<int64_t, ImuEdge> imu_edges;  ///< keyed by start node time
-  std::map<int64_t, ZeroMotionEdge> zero_motion;
-  std::map<int64_t, std::unique_ptr<ceres::CostFunction>> zero_velocity;  ///< per standstill node
-  std::vector<std::unique_ptr<RadarEntry>> radar;
-  std::vector<std::unique_ptr<LidarEntry>> lidar;
-  InitialPriors priors;
-  GaugeAnchor anchor;
+  Window window;
+  ImuTerms imu_terms;
+  LidarTerms lidar_terms;
+  RadarTerms radar_terms;
+  StandstillTerms standstill_terms;
+  PriorTerms prior_terms;
   std::unique_ptr<MarginalizationPrior> marg;
-  std::multimap<int64_t, Pending> pending;
+  /// Measurements waiting for the IMU to pass their stamp (LiDAR keyed by its scan end).
+  std::multimap<int64_t, formats::InputEvent> pending;
   int64_t next_grid_ns = kNoNode;
   int64_t init_stamp_ns = kNoNode;  ///< first node's time (measurements before it: no state)
   int64_t last_solve_ns = kNoNode;
   bool new_node_since_solve = false;
-  // Covariance of the newest node after the last solve (rot, pos, vel order).
+  // Covariance of the newest node after the last solve (the output's [δθ; δp] order).
   Mat6 newest_pose_cov = Mat6::Identity() * 1e-2;
   Mat3 newest_vel_cov = Mat3::Identity() * 1e-2;
 
-  // ------------------------------------------------------------------ helpers
+  // ------------------------------------------------------------------ status
   OutputMode CurrentMode() const {
     if (!initialised) return OutputMode::kInitialising;
-    const bool l = params.UsesLidar() && lidar_available && !lidar_degraded;
+    const bool l = params.UsesLidar() && lidar_available && !lidar_terms.degraded();
     const bool r = params.UsesRadar() && radar_available;
     if (l && r) return OutputMode::kLRI;
     if (l) return OutputMode::kLI;
@@ -202,82 +122,39 @@ struct FixedLagSmoother::Impl {
 
   uint32_t Flags() const {
     uint32_t f = 0;
-    if (!nodes.empty() && nodes.rbegin()->second->standstill) f |= kFlagStandstill;
+    if (!window.empty() && window.Newest().standstill) f |= kFlagStandstill;
     if (params.UsesLidar() && !lidar_available) f |= kFlagLidarDropout;
-    if (params.UsesLidar() && lidar_degraded) f |= kFlagLidarDegraded;
+    if (params.UsesLidar() && lidar_terms.degraded()) f |= kFlagLidarDegraded;
     if (params.UsesRadar() && !radar_available) f |= kFlagRadarDropout;
     if (restarted) f |= kFlagRestartedFromPrior;
     if (in_motion_init) f |= kFlagInMotionInit;
     return f;
   }
 
-  int64_t OldestNs() const { return nodes.begin()->first; }
-  int64_t NewestNs() const { return nodes.rbegin()->first; }
+  bool InMotionEnabled() const { return params.UsesRadar() && params.init.in_motion.enabled; }
 
-  /// The node at or before t (nullptr if t precedes the window).
-  Node* NodeAtOrBefore(int64_t t) {
-    auto it = nodes.upper_bound(t);
-    if (it == nodes.begin()) return nullptr;
-    return std::prev(it)->second.get();
-  }
-
-  bool InDegradedInterval(int64_t t) const {
-    for (const auto& [a, b] : degraded_intervals) {
-      if (t >= a && t <= b) return true;
-    }
-    return false;
-  }
-
-  bool InMarginalPrior(const Node* n) const {
-    return marg && marg->Involves(n->pose);
-  }
-
-  /// Strapdown-propagates the state of node `from` to time t (initial guess of a new node).
-  void PropagateGuess(const Node& from, int64_t t, Node* out) {
-    StatePropagator p(vehicle.imu);
-    EstimatorState s = NodeState(from, gravity);
-    p.Reset(s);
-    imu.Segments(from.t_ns, t, [&p](const Vec3& a, const Vec3& w, double dt) { p.Integrate(a, w, dt); });
-    const EstimatorState r = p.state();
-    PoseToBlock(r.T_world_imu, out->pose);
-    for (int i = 0; i < 3; ++i) out->vel[i] = r.v_world_mps[i];
-    std::copy(from.bias, from.bias + 6, out->bias);
-  }
-
+  // ------------------------------------------------------------------ nodes
   Node* InsertNode(int64_t t, bool grid) {
-    auto node = std::make_unique<Node>();
-    node->t_ns = t;
-    node->grid = grid;
-    Node* prev = NodeAtOrBefore(t);
-    if (prev != nullptr) {
-      PropagateGuess(*prev, t, node.get());
-    } else if (!nodes.empty()) {
-      // Before the window's oldest node: not allowed (callers check); copy to stay finite.
-      *node = *nodes.begin()->second;
-      node->t_ns = t;
-    }
-    node->standstill = standstill.IsStill(t);
-    if (node->standstill) ++counters.standstill_nodes;
-    Node* raw = node.get();
-    nodes[t] = std::move(node);
+    Node* n = window.Insert(t, grid, imu, vehicle.imu, gravity);
+    n->standstill = standstill.IsStill(t);
+    if (n->standstill) ++counters.standstill_nodes;
     ++counters.nodes_created;
     new_node_since_solve = true;
-    return raw;
+    return n;
   }
 
+  /// Removes node t and the terms keyed by it; terms ending at t are rebuilt by RefreshTerms.
   void RemoveNode(int64_t t) {
-    imu_edges.erase(t);
-    zero_motion.erase(t);
-    zero_velocity.erase(t);
-    nodes.erase(t);
-    // Edges ending at t are rebuilt by RefreshFactors (t_end mismatch).
+    imu_terms.OnNodeRemoved(t);
+    standstill_terms.OnNodeRemoved(t);
+    window.Erase(t);
   }
 
   /// The node a LiDAR scan time is tied to: an existing node at t, a new node at t (replacing a
   /// free grid node closer than min_node_gap_s), or for kPerImu the nearest node.
   Node* EnsureNodeAt(int64_t t) {
-    auto it = nodes.find(t);
-    if (it != nodes.end()) return it->second.get();
+    if (Node* n = window.Find(t)) return n;
+    const auto& nodes = window.nodes();
     if (params.node_policy == NodePolicy::kPerImu) {
       auto hi = nodes.lower_bound(t);
       if (hi == nodes.end()) return std::prev(hi)->second.get();
@@ -291,7 +168,7 @@ struct FixedLagSmoother::Impl {
       if (cand == nodes.end()) continue;
       Node* n = cand->second.get();
       if (std::llabs(n->t_ns - t) <= gap && n->grid && n->lidar_refs == 0 &&
-          n->t_ns != OldestNs() && !InMarginalPrior(n)) {
+          n->t_ns != window.OldestNs() && !(marg && marg->Involves(n->pose))) {
         RemoveNode(n->t_ns);
         break;
       }
@@ -300,231 +177,59 @@ struct FixedLagSmoother::Impl {
   }
 
   // ------------------------------------------------------------------ measurements
-  void ProcessLidar(const LidarOdometryMeasurement& m) {
-    if (!params.UsesLidar()) {
-      ++counters.lidar_withheld;
-      return;
-    }
-    if (m.stamp_prev_ns < init_stamp_ns) {
-      ++counters.before_init_dropped;
-      return;
-    }
-    if (m.stamp_prev_ns < OldestNs()) {
-      ++counters.lidar_too_old_dropped;
-      return;
-    }
-    if (InDegradedInterval(m.stamp_ns) || (lidar_degraded && m.stamp_ns >= DegradedSince())) {
-      ++counters.lidar_withheld;
-      return;
-    }
-    // One odometry source relates each interval once: a factor overlapping one already in the
-    // window (a second LiDAR bridge, or a replayed duplicate) would count the same motion twice
-    // or contradict it. The first one fused is kept; consecutive scans only share an end point.
-    for (const auto& l : lidar) {
-      if (m.stamp_prev_ns < l->m.stamp_ns && l->m.stamp_prev_ns < m.stamp_ns) {
-        ++counters.lidar_dropped_overlap;
-        return;
-      }
-    }
-    if (m.stamp_ns < NewestNs()) ++counters.lidar_late_inserted;
-    Node* n0 = EnsureNodeAt(m.stamp_prev_ns);
-    Node* n1 = EnsureNodeAt(m.stamp_ns);
-    if (n0 == n1) {  // kPerImu snapping both ends to one node: nothing to relate
-      ++counters.lidar_invalid;
-      return;
-    }
-    auto e = std::make_unique<LidarEntry>();
-    e->m = m;
-    e->t0_ns = n0->t_ns;
-    e->t1_ns = n1->t_ns;
-    e->factor = MakeLidarFactor(m.T_prev_curr, m.covariance * params.lidar_cov_scale);
-    if (!e->factor) {  // covariance not SPD
-      ++counters.lidar_invalid;
-      return;
-    }
-    ++n0->lidar_refs;
-    ++n1->lidar_refs;
-    lidar.push_back(std::move(e));
-    ++counters.lidar_used;
-  }
-
-  int64_t DegradedSince() const {
-    return degraded_intervals.empty() ? kNoNode : degraded_intervals.back().first;
-  }
-
-  void ProcessRadar(const RadarVelocityMeasurement& m) {
-    standstill.AddRadar(m);
-    if (!params.UsesRadar()) return;
-    if (m.stamp_ns < init_stamp_ns) {
-      ++counters.before_init_dropped;
-      return;
-    }
-    if (m.stamp_ns < OldestNs()) {
-      ++counters.radar_too_old_dropped;
-      return;
-    }
-    if (m.stamp_ns < NewestNs()) ++counters.radar_late_inserted;
-    auto e = std::make_unique<RadarEntry>();
-    e->m = m;
-    radar.push_back(std::move(e));
-    ++counters.radar_used;
-  }
-
   void ProcessPending(int64_t up_to_ns) {
     while (!pending.empty() && pending.begin()->first <= up_to_ns) {
-      Pending p = std::move(pending.begin()->second);
+      const formats::InputEvent e = std::move(pending.begin()->second);
       pending.erase(pending.begin());
+      const auto* radar = std::get_if<RadarVelocityMeasurement>(&e);
       if (!initialised) {
-        if (!p.is_lidar && p.radar.valid && InMotionEnabled()) {
-          in_motion.AddRadar(p.radar);
+        if (radar && radar->valid && InMotionEnabled()) {
+          in_motion.AddRadar(*radar);
           new_beam_for_init = true;
         }
         ++counters.before_init_dropped;
         continue;
       }
-      if (p.is_lidar) {
-        ProcessLidar(p.lidar);
-      } else {
-        ProcessRadar(p.radar);
+      if (const auto* lidar = std::get_if<LidarOdometryMeasurement>(&e)) {
+        lidar_terms.Process(*lidar, window, init_stamp_ns, [this](int64_t t) { return EnsureNodeAt(t); },
+                            &counters);
+      } else if (radar) {
+        standstill.AddRadar(*radar);
+        radar_terms.Process(*radar, window, init_stamp_ns, &counters);
       }
     }
   }
 
-  // ------------------------------------------------------------------ factors
+  // ------------------------------------------------------------------ terms
   /// Brings every derived factor up to date with the current node set and bias estimates.
-  void RefreshFactors() {
-    // IMU edges between consecutive nodes.
-    for (auto it = imu_edges.begin(); it != imu_edges.end();) {
-      auto nit = nodes.find(it->first);
-      if (nit == nodes.end() || std::next(nit) == nodes.end()) {
-        it = imu_edges.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    for (auto it = nodes.begin(); it != nodes.end() && std::next(it) != nodes.end(); ++it) {
-      const Node& a = *it->second;
-      const Node& b = *std::next(it)->second;
-      ImuEdge& e = imu_edges[a.t_ns];
-      if (e.t_end_ns != b.t_ns || !e.pre) {
-        e.t_end_ns = b.t_ns;
-        e.pre = std::make_unique<ImuPreintegration>(a.ba(), a.bg(), noise);
-        ImuPreintegration* pre = e.pre.get();
-        imu.Segments(a.t_ns, b.t_ns,
-                     [pre](const Vec3& acc, const Vec3& w, double dt) { pre->Integrate(acc, w, dt); });
-        e.factor = std::make_unique<ImuFactor>(pre, gravity);
-      } else if (e.pre->ShouldRepropagate(a.ba(), a.bg(), params.repropagate_accel_bias_mps2,
-                                          params.repropagate_gyro_bias_radps)) {
-        e.pre->Repropagate(a.ba(), a.bg());
-        ++counters.repropagations;
-      }
-    }
-    // Standstill: zero velocity on each still node, zero motion between consecutive still nodes.
-    for (auto it = zero_velocity.begin(); it != zero_velocity.end();) {
-      it = nodes.count(it->first) ? std::next(it) : zero_velocity.erase(it);
-    }
-    for (auto it = zero_motion.begin(); it != zero_motion.end();) {
-      it = nodes.count(it->first) ? std::next(it) : zero_motion.erase(it);
-    }
-    for (auto it = nodes.begin(); it != nodes.end(); ++it) {
-      const Node& a = *it->second;
-      if (!a.standstill) continue;
-      if (!zero_velocity.count(a.t_ns)) {
-        zero_velocity[a.t_ns] = MakeZeroVelocityFactor(params.standstill.zero_velocity_sigma_mps);
-      }
-      auto nx = std::next(it);
-      if (nx == nodes.end() || !nx->second->standstill) {
-        zero_motion.erase(a.t_ns);
-        continue;
-      }
-      ZeroMotionEdge& z = zero_motion[a.t_ns];
-      if (z.t_end_ns != nx->first) {
-        z.t_end_ns = nx->first;
-        Mat6 cov = Mat6::Zero();
-        cov.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(params.standstill.zero_motion_sigma_rad, 2));
-        cov.bottomRightCorner<3, 3>().diagonal().setConstant(std::pow(params.standstill.zero_motion_sigma_m, 2));
-        z.factor = MakeLidarFactor(Pose3::Identity(), cov);
-      }
-    }
-    // Radar: on the preceding node through the partial preintegration to the beam time.
-    for (auto& r : radar) {
-      Node* n = NodeAtOrBefore(r->m.stamp_ns);
-      if (n == nullptr) {
-        r->factor.reset();
-        continue;
-      }
-      const bool bias_moved = (n->ba() - r->bias_lin_a).norm() > params.repropagate_accel_bias_mps2 ||
-                              (n->bg() - r->bias_lin_g).norm() > params.repropagate_gyro_bias_radps;
-      if (r->factor && r->node_t_ns == n->t_ns && !bias_moved) continue;
-      r->node_t_ns = n->t_ns;
-      r->bias_lin_a = n->ba();
-      r->bias_lin_g = n->bg();
-      ImuPreintegration pre(n->ba(), n->bg(), noise);
-      imu.Segments(n->t_ns, r->m.stamp_ns,
-                   [&pre](const Vec3& acc, const Vec3& w, double dt) { pre.Integrate(acc, w, dt); });
-      const ImuPartialDelta partial = ImuPartialDelta::From(pre);
-      Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
-      imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
-      r->factor = MakeRadarFactor(params.radar_factor, partial, gyro_t, vehicle.T_imu_radar, r->m,
-                                  params.radar_sigma_mps, gravity);
-    }
+  void RefreshTerms() {
+    imu_terms.Refresh(window, imu, noise, params, gravity, &counters);
+    standstill_terms.Refresh(window, params.standstill);
+    radar_terms.Refresh(window, imu, noise, vehicle.T_imu_radar, gravity);
   }
 
-  // ------------------------------------------------------------------ problem
-  struct BlockRef {
-    ceres::CostFunction* cost;
-    ceres::LossFunction* loss;
-    double huber_scale;  ///< of `loss` (≤ 0: none), for the marginalisation's fresh copy
-    std::vector<double*> blocks;
-    int64_t owner_t_ns;  ///< node the term is attached to for marginalisation (kNoNode: none)
-  };
-
-  /// Every term of the current window, with the node times it touches.
-  std::vector<BlockRef> CollectTerms() {
-    std::vector<BlockRef> terms;
-    for (auto& [t, e] : imu_edges) {
-      Node* a = nodes.at(t).get();
-      Node* b = nodes.at(e.t_end_ns).get();
-      terms.push_back({e.factor.get(), nullptr, 0.0, {a->pose, a->vel, a->bias, b->pose, b->vel, b->bias}, t});
-    }
-    for (auto& l : lidar) {
-      if (l->withheld) continue;
-      Node* a = nodes.at(l->t0_ns).get();
-      Node* b = nodes.at(l->t1_ns).get();
-      terms.push_back({l->factor.get(), huber_lidar.get(), params.lidar_huber_scale, {a->pose, b->pose}, l->t0_ns});
-    }
-    for (auto& r : radar) {
-      if (!r->factor) continue;
-      Node* n = nodes.at(r->node_t_ns).get();
-      terms.push_back({r->factor.get(), huber_radar.get(), params.radar_huber_scale, {n->pose, n->vel, n->bias}, r->node_t_ns});
-    }
-    for (auto& [t, f] : zero_velocity) {
-      terms.push_back({f.get(), nullptr, 0.0, {nodes.at(t)->vel}, t});
-    }
-    for (auto& [t, z] : zero_motion) {
-      if (!z.factor) continue;
-      terms.push_back({z.factor.get(), nullptr, 0.0, {nodes.at(t)->pose, nodes.at(z.t_end_ns)->pose}, t});
-    }
-    if (priors.node_t_ns != kNoNode && nodes.count(priors.node_t_ns)) {
-      Node* n = nodes.at(priors.node_t_ns).get();
-      if (priors.pose) terms.push_back({priors.pose.get(), nullptr, 0.0, {n->pose}, n->t_ns});
-      if (priors.velocity_bias) {
-        terms.push_back({priors.velocity_bias.get(), nullptr, 0.0, {n->vel, n->bias}, n->t_ns});
-      }
-    }
+  /// Every measurement term of the current window (not the anchor, not the prior), in a fixed
+  /// order: the solve, the marginalisation and the covariance see the same list.
+  std::vector<Term> CollectTerms() const {
+    std::vector<Term> terms;
+    imu_terms.Collect(window, &terms);
+    lidar_terms.Collect(window, &terms);
+    radar_terms.Collect(window, &terms);
+    standstill_terms.Collect(window, &terms);
+    prior_terms.Collect(window, &terms);
     return terms;
   }
 
   // ------------------------------------------------------------------ marginalisation
   void MarginaliseOld() {
     const int64_t lag_ns = SecondsToNs(params.lag_s);
-    while (nodes.size() > 2 && NewestNs() - OldestNs() > lag_ns) {
-      RefreshFactors();
-      Node* old = nodes.begin()->second.get();
-      std::set<const double*> drop = {old->pose, old->vel, old->bias};
+    while (window.size() > 2 && window.NewestNs() - window.OldestNs() > lag_ns) {
+      RefreshTerms();
+      Node& old = window.Oldest();
+      std::set<const double*> drop = {old.pose, old.vel, old.bias};
       auto info = std::make_unique<MarginalizationPrior>();
       if (marg) info->AddPrevious(*marg, drop);
-      for (auto& term : CollectTerms()) {
+      for (const Term& term : CollectTerms()) {
         bool touches = false;
         for (double* b : term.blocks) touches |= drop.count(b) > 0;
         if (touches) info->AddTerm(term.cost, term.huber_scale, term.blocks, drop);
@@ -538,86 +243,36 @@ struct FixedLagSmoother::Impl {
         marg.reset();
         ++counters.marginalisation_failures;
       }
-      const int64_t t = old->t_ns;
-      // Drop the old node's terms.
-      radar.erase(std::remove_if(radar.begin(), radar.end(),
-                                 [t](const std::unique_ptr<RadarEntry>& r) {
-                                   return r->node_t_ns == t || r->m.stamp_ns < t;
-                                 }),
-                  radar.end());
-      for (auto& l : lidar) {
-        if (l->t0_ns == t || l->t1_ns == t) {
-          if (nodes.count(l->t0_ns)) --nodes.at(l->t0_ns)->lidar_refs;
-          if (nodes.count(l->t1_ns)) --nodes.at(l->t1_ns)->lidar_refs;
-        }
-      }
-      lidar.erase(std::remove_if(lidar.begin(), lidar.end(),
-                                 [t](const std::unique_ptr<LidarEntry>& l) {
-                                   return l->t0_ns == t || l->t1_ns == t;
-                                 }),
-                  lidar.end());
-      if (priors.node_t_ns == t) priors = InitialPriors{};
+      const int64_t t = old.t_ns;
+      radar_terms.OnNodeMarginalised(t);
+      lidar_terms.OnNodeMarginalised(t, window);
+      prior_terms.OnNodeMarginalised(t);
       RemoveNode(t);
       ++counters.nodes_marginalised;
-      imu.TrimBefore(OldestNs());
+      imu.TrimBefore(window.OldestNs());
     }
-  }
-
-  // ------------------------------------------------------------------ gauge
-  /// Moves the anchor to the oldest node when that changed (after a marginalisation), at the
-  /// node's current position and yaw, taking over its absolute covariance.
-  void UpdateAnchor() {
-    Node* oldest = nodes.begin()->second.get();
-    if (anchor.node_t_ns == oldest->t_ns && anchor.factor) return;
-    anchor.node_t_ns = oldest->t_ns;
-    anchor.T = PoseFromBlock(oldest->pose);
-    // A node that was never the newest at a solve (a LiDAR node inserted behind it, the per-IMU
-    // policy) has no covariance of its own: take the nearest younger node's, which is larger.
-    for (auto& [t, node] : nodes) {
-      if (node->has_abs_cov) {
-        anchor.abs_cov = node->abs_pose_cov;
-        break;
-      }
-    }
-    anchor.factor = MakeGaugeAnchorFactor(anchor.T);
-  }
-
-  /// Adds the anchor's position and yaw uncertainty to a covariance relative to the anchor:
-  /// δψ = e_zᵀ R_a δθ_a moves node n by δθ_n = R_nᵀ e_z δψ, δp_n = δp_a + δψ e_z × (p_n − p_a),
-  /// δv_n = δψ e_z × v_n.
-  void AddAnchorUncertainty(const Node& n, Mat6* rot_pos, Mat3* vel) const {
-    const Vec3 ez(0, 0, 1);
-    const Pose3 T = PoseFromBlock(n.pose);
-    Eigen::Matrix<double, 1, 3> yaw_row = ez.transpose() * anchor.T.R;  // δψ from δθ_a (body)
-    Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ_a; δp_a] → [δθ_n; δp_n]
-    M.topLeftCorner<3, 3>() = (T.R.transpose() * ez) * yaw_row;
-    M.bottomLeftCorner<3, 3>() = ez.cross(T.p - anchor.T.p) * yaw_row;
-    M.bottomRightCorner<3, 3>().setIdentity();
-    *rot_pos += M * anchor.abs_cov * M.transpose();
-    const double var_yaw = yaw_row * anchor.abs_cov.topLeftCorner<3, 3>() * yaw_row.transpose();
-    const Vec3 dv = ez.cross(n.v());
-    *vel += var_yaw * dv * dv.transpose();
   }
 
   // ------------------------------------------------------------------ solve
   void Solve() {
     const auto t_start = std::chrono::steady_clock::now();
-    RefreshFactors();
+    RefreshTerms();
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(po);
-    for (auto& [t, n] : nodes) {
+    for (auto& [t, n] : window.nodes()) {
       problem.AddParameterBlock(n->pose, 7, &pose_manifold);
       problem.AddParameterBlock(n->vel, 3);
       problem.AddParameterBlock(n->bias, 6);
     }
-    UpdateAnchor();
-    problem.AddResidualBlock(anchor.factor.get(), nullptr, nodes.begin()->second->pose);
+    prior_terms.UpdateAnchor(window);
+    const Term anchor = prior_terms.AnchorTerm(window);
+    problem.AddResidualBlock(anchor.cost, nullptr, anchor.blocks);
     int blocks = 1;
-    const std::vector<BlockRef> terms = CollectTerms();  // the solve's, reused by the covariance
-    for (const auto& term : terms) {
+    std::vector<Term> terms = CollectTerms();  // the solve's, reused by the covariance
+    for (const Term& term : terms) {
       problem.AddResidualBlock(term.cost, term.loss, term.blocks);
       ++blocks;
     }
@@ -641,13 +296,24 @@ struct FixedLagSmoother::Impl {
     so.initial_trust_region_radius = params.initial_trust_region_radius;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
+    AfterSolve(summary, &terms, anchor, blocks, t_start);
+  }
+
+  /// The one place after a solve: counters, the newest node's covariance, the smoothed output and
+  /// the re-based IMU-rate output. `terms` are the solve's measurement terms (the prior and the
+  /// anchor are appended here for the covariance).
+  void AfterSolve(const ceres::Solver::Summary& summary, std::vector<Term>* terms_in, const Term& anchor,
+                  int blocks, std::chrono::steady_clock::time_point t_start) {
+    std::vector<Term>& terms = *terms_in;
     ++counters.solves;
     if (!summary.IsSolutionUsable()) ++counters.solve_failures;
 
-    Node* newest = nodes.rbegin()->second.get();
+    Node& newest = window.Newest();
     const auto t_cov = std::chrono::steady_clock::now();
     if (params.compute_covariance) {
-      ComputeNewestCovariance(newest, terms);
+      if (marg) terms.push_back({marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode});
+      terms.push_back(anchor);
+      UpdateNewestCovariance(&newest, terms);
     }
     const auto t_end = std::chrono::steady_clock::now();
     const double solve_s = std::chrono::duration<double>(t_end - t_start).count();
@@ -655,14 +321,14 @@ struct FixedLagSmoother::Impl {
     counters.last_solve_time_s = solve_s;
     counters.max_solve_time_s = std::max(counters.max_solve_time_s, solve_s);
     counters.total_solve_time_s += solve_s;
-    last_solve_ns = newest->t_ns;
+    last_solve_ns = newest.t_ns;
     new_node_since_solve = false;
 
-    EstimatorState s = NodeState(*newest, gravity);
+    EstimatorState s = NodeState(newest, gravity);
     s.pose_covariance_rot_pos = newest_pose_cov;
     s.velocity_covariance_world = newest_vel_cov;
     Vec3 acc = Vec3::Zero(), w = Vec3::Zero();
-    imu.Interpolate(newest->t_ns, &acc, &w);
+    imu.Interpolate(newest.t_ns, &acc, &w);
     s.omega_imu_radps = w - s.gyro_bias_radps;
     s.mode = CurrentMode();
     s.flags = Flags() | kFlagSmoothed;
@@ -675,129 +341,26 @@ struct FixedLagSmoother::Impl {
       out.converged = summary.termination_type == ceres::CONVERGENCE;
       out.initial_cost = summary.initial_cost;
       out.final_cost = summary.final_cost;
-      out.nodes = static_cast<int>(nodes.size());
+      out.nodes = static_cast<int>(window.size());
       out.residual_blocks = blocks;
       smoothed_cb(out);
     }
     // Re-base the IMU-rate output on the newest node and catch up to the newest sample.
     s.flags &= ~kFlagSmoothed;
     propagator.Reset(s);
-    imu.Segments(newest->t_ns, imu.back_ns(),
+    imu.Segments(newest.t_ns, imu.back_ns(),
                  [this](const Vec3& a, const Vec3& g, double dt) { propagator.Integrate(a, g, dt); });
     propagator.set_stamp(imu.back_ns());
   }
 
-  /// Marginal covariance of the newest node's pose and velocity from the window's information
-  /// H = JᵀJ at the solution (loss-corrected as Ceres does), by block elimination in time order:
-  /// each term's Jacobian is split into per-node 15-column blocks ([δp δθ | δv | δb], tangent),
-  /// H is kept as 15×15 blocks per connected node pair, and nodes are eliminated oldest first,
-  /// H_ab −= H_kaᵀ H_kk⁻¹ H_kb over the later neighbours a, b of node k. The graph is nearly a
-  /// chain (IMU between neighbours, LiDAR between consecutive scan nodes, the priors on the oldest),
-  /// so this costs a few 15×15 products per node, against a sparse JᵀJ and Cholesky of the whole
-  /// window before (measured: 0.58 ms of a 2.05 ms update). What is left of the newest node is its
-  /// information; the pose/velocity part of its inverse is the marginal covariance (relative to
-  /// the anchor; AddAnchorUncertainty adds the gauge back).
-  void ComputeNewestCovariance(Node* n, const std::vector<BlockRef>& terms) {
-    using Mat15 = Eigen::Matrix<double, 15, 15>;
-    std::unordered_map<const double*, std::pair<int, int>> where;  // block → (node index, column)
-    std::vector<Node*> order;
-    for (auto& [t, node] : nodes) {
-      const int k = static_cast<int>(order.size());
-      where[node->pose] = {k, 0};
-      where[node->vel] = {k, 6};
-      where[node->bias] = {k, 9};
-      order.push_back(node.get());
-    }
-    const int N = static_cast<int>(order.size());
-    if (N == 0 || order.back() != n) return;
-    std::map<std::pair<int, int>, Mat15> H;  // (a ≤ b)
-    auto add_term = [&](const ceres::CostFunction* cost, const ceres::LossFunction* loss,
-                        const std::vector<double*>& blocks) -> bool {
-      const int m = cost->num_residuals();
-      const auto& sizes = cost->parameter_block_sizes();
-      std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jb(blocks.size());
-      std::vector<double*> jp(blocks.size());
-      for (size_t i = 0; i < blocks.size(); ++i) {
-        Jb[i].setZero(m, sizes[i]);
-        jp[i] = Jb[i].data();
-      }
-      Eigen::VectorXd r(m);
-      std::vector<const double*> xp(blocks.begin(), blocks.end());
-      if (!cost->Evaluate(xp.data(), r.data(), jp.data())) return false;
-      // Per-node Jacobians (a node may appear through several of its blocks).
-      std::map<int, Eigen::Matrix<double, Eigen::Dynamic, 15>> Jn;
-      std::vector<int> node_of(blocks.size());
-      for (size_t i = 0; i < blocks.size(); ++i) {
-        const auto it = where.find(blocks[i]);
-        if (it == where.end()) return false;
-        node_of[i] = it->second.first;
-      }
-      for (size_t i = 0; i < blocks.size(); ++i) {
-        const int tan = sizes[i] == kPoseAmbientSize ? kPoseTangentSize : sizes[i];
-        auto& Ji = Jn[node_of[i]];
-        if (Ji.rows() == 0) Ji.setZero(m, 15);
-        Ji.middleCols(where[blocks[i]].second, tan) += Jb[i].leftCols(tan);
-      }
-      if (loss != nullptr) {
-        // The corrector is linear in J's columns for a given r, so it applies per node block;
-        // only J is needed here (each call gets its own copy of r).
-        for (auto& [k, Jk] : Jn) {
-          Eigen::VectorXd rk = r;
-          Eigen::MatrixXd Jd = Jk;
-          ApplyLossCorrection(*loss, &rk, &Jd);
-          Jk = Jd;
-        }
-      }
-      for (auto ia = Jn.begin(); ia != Jn.end(); ++ia) {
-        for (auto ib = ia; ib != Jn.end(); ++ib) {
-          auto [it, fresh] = H.try_emplace({ia->first, ib->first});
-          if (fresh) it->second.setZero();
-          it->second.noalias() += ia->second.transpose() * ib->second;
-        }
-      }
-      return true;
-    };
-    for (const auto& term : terms) {
-      if (!add_term(term.cost, term.loss, term.blocks)) return;  // keep the previous covariance
-    }
-    if (marg && !add_term(marg->factor(), nullptr, marg->blocks())) return;
-    if (anchor.factor && !add_term(anchor.factor.get(), nullptr, {order.front()->pose})) return;
-    // Eliminate the older nodes.
-    for (int k = 0; k + 1 < N; ++k) {
-      auto kk = H.find({k, k});
-      if (kk == H.end()) return;
-      const Eigen::LLT<Mat15> llt(kk->second);
-      if (llt.info() != Eigen::Success) return;
-      std::vector<std::pair<int, Mat15>> nb;  // later neighbours: (index, H_k,index)
-      for (auto it = H.lower_bound({k, k + 1}); it != H.end() && it->first.first == k; ++it)
-        nb.push_back({it->first.second, it->second});
-      std::vector<Mat15> S_inv_Hkb(nb.size());
-      for (size_t j = 0; j < nb.size(); ++j) S_inv_Hkb[j] = llt.solve(nb[j].second);
-      for (size_t i = 0; i < nb.size(); ++i) {
-        for (size_t j = i; j < nb.size(); ++j) {
-          const int a = nb[i].first, b = nb[j].first;  // a ≤ b (map order)
-          auto [it, fresh] = H.try_emplace({a, b});
-          if (fresh) it->second.setZero();
-          it->second.noalias() -= nb[i].second.transpose() * S_inv_Hkb[j];
-        }
-      }
-      H.erase(H.lower_bound({k, k}), H.lower_bound({k + 1, 0}));
-    }
-    auto nn = H.find({N - 1, N - 1});
-    if (nn == H.end()) return;
-    const Mat15 info = 0.5 * (nn->second + nn->second.transpose());
-    const Eigen::LLT<Mat15> llt(info);
-    if (llt.info() != Eigen::Success) return;
-    const Mat15 cov = llt.solve(Mat15::Identity());
-    if (!cov.allFinite()) return;
-    // cov over [δp; δθ; δv; δb] → rot_pos ordering.
-    Mat6 rot_pos;
-    rot_pos.topLeftCorner<3, 3>() = cov.block<3, 3>(3, 3);
-    rot_pos.bottomRightCorner<3, 3>() = cov.block<3, 3>(0, 0);
-    rot_pos.topRightCorner<3, 3>() = cov.block<3, 3>(3, 0);
-    rot_pos.bottomLeftCorner<3, 3>() = cov.block<3, 3>(0, 3);
-    Mat3 vel_cov = cov.block<3, 3>(6, 6);
-    AddAnchorUncertainty(*n, &rot_pos, &vel_cov);
+  /// The newest node's covariance after a solve (kept as is when it cannot be formed), with the
+  /// anchor's position and yaw uncertainty added back; the node keeps it for when it is the anchor.
+  void UpdateNewestCovariance(Node* n, const std::vector<Term>& terms) {
+    Mat6 pose_cov_tangent;
+    Mat3 vel_cov;
+    if (!NewestNodeCovariance(window, terms, &pose_cov_tangent, &vel_cov)) return;
+    Mat6 rot_pos = RotPosFromTangentCov(pose_cov_tangent);
+    prior_terms.AddAnchorUncertainty(*n, &rot_pos, &vel_cov);
     newest_pose_cov = rot_pos;
     newest_vel_cov = vel_cov;
     n->abs_pose_cov = rot_pos;
@@ -805,42 +368,32 @@ struct FixedLagSmoother::Impl {
   }
 
   // ------------------------------------------------------------------ initialisation
-  void StartAt(int64_t t, const Pose3& T, const Vec3& v, const Vec3& ba, const Vec3& bg,
-               const Mat6& pose_cov_p_theta, const Mat3& vel_cov,
-               const Eigen::Matrix<double, 6, 6>& bias_cov, bool standstill_start) {
+  void Start(const InitialState& st) {
     auto node = std::make_unique<Node>();
-    node->t_ns = t;
+    node->t_ns = st.stamp_ns;
     node->grid = true;
-    PoseToBlock(T, node->pose);
+    PoseToBlock(st.T_world_imu, node->pose);
     for (int i = 0; i < 3; ++i) {
-      node->vel[i] = v[i];
-      node->bias[i] = ba[i];
-      node->bias[3 + i] = bg[i];
+      node->vel[i] = st.v_world_mps[i];
+      node->bias[i] = st.accel_bias_mps2[i];
+      node->bias[3 + i] = st.gyro_bias_radps[i];
     }
-    node->standstill = standstill_start && standstill.IsStill(t);
-    priors.node_t_ns = t;
-    // Tilt only: position and yaw are the gauge, held by the anchor (a prior on them would be
-    // marginalised into the window's prior and fight the anchor).
-    priors.pose = MakeTiltPriorFactor(
-        T.R, TiltPriorFactor::WorldTiltCovariance(T.R, pose_cov_p_theta.bottomRightCorner<3, 3>()));
-    Eigen::Matrix<double, 9, 9> vb_cov = Eigen::Matrix<double, 9, 9>::Zero();
-    vb_cov.topLeftCorner<3, 3>() = WithoutYawDirection(vel_cov, v);  // prior only; output keeps vel_cov
-    vb_cov.bottomRightCorner<6, 6>() = bias_cov;
-    priors.velocity_bias = MakeVelocityBiasPriorFactor(v, ba, bg, vb_cov);
-    nodes[t] = std::move(node);
+    node->standstill = st.origin == InitialState::Origin::kStandstill && standstill.IsStill(st.stamp_ns);
+    gravity = st.gravity_mps2;
+    restarted |= st.origin == InitialState::Origin::kPrior;
+    in_motion_init |= st.origin == InitialState::Origin::kInMotion;
+    prior_terms.Place(st);
+    Node* first = window.Insert(std::move(node));
     ++counters.nodes_created;
-    next_grid_ns = t + SecondsToNs(params.node_period_s);
-    init_stamp_ns = t;
+    next_grid_ns = st.stamp_ns + SecondsToNs(params.node_period_s);
+    init_stamp_ns = st.stamp_ns;
     initialised = true;
     // Output covariance until the first solve.
-    newest_pose_cov.setZero();
-    newest_pose_cov.topLeftCorner<3, 3>() = pose_cov_p_theta.bottomRightCorner<3, 3>();
-    newest_pose_cov.bottomRightCorner<3, 3>() = pose_cov_p_theta.topLeftCorner<3, 3>();
-    newest_vel_cov = vel_cov;
-    Node* first = nodes.begin()->second.get();
+    newest_pose_cov = RotPosFromTangentCov(st.pose_cov_tangent);
+    newest_vel_cov = st.vel_cov_world;
     first->abs_pose_cov = newest_pose_cov;
     first->has_abs_cov = true;
-    anchor = GaugeAnchor{};
+    prior_terms.ResetAnchor();
     EstimatorState s = NodeState(*first, gravity);
     s.pose_covariance_rot_pos = newest_pose_cov;
     s.velocity_covariance_world = newest_vel_cov;
@@ -848,105 +401,17 @@ struct FixedLagSmoother::Impl {
     propagator.Reset(s);
   }
 
-  void InitialiseStatic(const InitialEstimate& e) {
-    gravity = e.gravity_mps2;
-    Mat6 pc = Mat6::Zero();  // tangent [δp; δθ]
-    pc.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(params.prior_position_sigma_m, 2));
-    pc(3, 3) = pc(4, 4) = std::pow(params.prior_roll_pitch_sigma_rad, 2);
-    pc(5, 5) = std::pow(params.prior_yaw_sigma_rad, 2);
-    const Mat3 vc = Mat3::Identity() * std::pow(params.prior_velocity_sigma_mps, 2);
-    Eigen::Matrix<double, 6, 6> bc = Eigen::Matrix<double, 6, 6>::Zero();
-    bc.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(params.prior_accel_bias_sigma_mps2, 2));
-    bc.bottomRightCorner<3, 3>().diagonal().setConstant(std::pow(params.prior_gyro_bias_sigma_radps, 2));
-    Pose3 T;
-    T.R = e.R_world_imu;
-    StartAt(e.stamp_ns, T, Vec3::Zero(), Vec3::Zero(), e.gyro_bias_radps, pc, vc, bc, true);
-  }
-
-  bool InMotionEnabled() const { return params.UsesRadar() && params.init.in_motion.enabled; }
-
-  /// A world-velocity prior constrains yaw through e_z × v (turning the world by δψ moves v by
-  /// δψ e_z × v), which would put gauge information into the window's prior and fight the anchor.
-  /// Removes it: the variance along the horizontal direction perpendicular to v grows by (10 m/s)².
-  static Mat3 WithoutYawDirection(const Mat3& vel_cov_world, const Vec3& v_world) {
-    const Vec3 u = Vec3(0, 0, 1).cross(v_world);
-    if (u.norm() < 0.1) return vel_cov_world;  // (nearly) at rest: no yaw information
-    const Vec3 n = u.normalized();
-    return vel_cov_world + 100.0 * n * n.transpose();
-  }
-
-  void InitialiseInMotion(const InMotionEstimate& e) {
-    const InMotionInitParams& P = params.init.in_motion;
-    gravity = P.gravity_mps2;
-    Pose3 T;
-    T.R = e.R_world_imu;
-    Mat6 pc = Mat6::Zero();  // tangent [δp; δθ]: a new frame, position and yaw 0 by definition
-    pc.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(params.prior_position_sigma_m, 2));
-    pc(3, 3) = pc(4, 4) = std::pow(P.tilt_sigma_rad, 2);
-    pc(5, 5) = std::pow(params.prior_yaw_sigma_rad, 2);
-    const Mat3 vc_imu = e.v_cov_imu + Mat3::Identity() * std::pow(P.velocity_sigma_mps, 2);
-    const Vec3 v_world = e.R_world_imu * e.v_imu_mps;
-    const Mat3 vc = e.R_world_imu * vc_imu * e.R_world_imu.transpose();
-    Eigen::Matrix<double, 6, 6> bc = Eigen::Matrix<double, 6, 6>::Zero();
-    bc.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(params.prior_accel_bias_sigma_mps2, 2));
-    bc.bottomRightCorner<3, 3>().diagonal().setConstant(std::pow(P.gyro_bias_sigma_radps, 2));
-    in_motion_init = true;
-    StartAt(e.stamp_ns, T, v_world, Vec3::Zero(), Vec3::Zero(), pc, vc, bc, false);
-  }
-
-  bool InitialiseFromPrior(const EstimatorState& prior) {
-    // The node goes on the first buffered IMU sample at or after the prior's stamp.
-    int64_t t = prior.stamp_ns;
-    EstimatorState p = prior;
-    if (imu.empty() || imu.back_ns() < prior.stamp_ns) return false;  // wait for IMU
-    if (imu.front_ns() > prior.stamp_ns) {
-      t = imu.front_ns();
-      const double gap_s = NsToSeconds(t - prior.stamp_ns);
-      p.T_world_imu.p += prior.v_world_mps * gap_s;
-      p.pose_covariance_rot_pos.bottomRightCorner<3, 3>() +=
-          Mat3::Identity() * std::pow(prior.v_world_mps.norm() * gap_s + 0.5 * 3.0 * gap_s * gap_s, 2);
-      p.velocity_covariance_world += Mat3::Identity() * std::pow(3.0 * gap_s, 2);  // ≤ 3 m/s² unknown
-    }
-    gravity = prior.gravity_mps2;
-    const double k = params.restart_covariance_inflation;
-    Mat6 pc;  // rot_pos → [δp; δθ]
-    const Mat6& rp = p.pose_covariance_rot_pos;
-    pc.topLeftCorner<3, 3>() = rp.bottomRightCorner<3, 3>();
-    pc.bottomRightCorner<3, 3>() = rp.topLeftCorner<3, 3>();
-    pc.topRightCorner<3, 3>() = rp.bottomLeftCorner<3, 3>();
-    pc.bottomLeftCorner<3, 3>() = rp.topRightCorner<3, 3>();
-    pc *= k;
-    // Floors so a (too) confident prior cannot lock the restart.
-    for (int i = 0; i < 3; ++i) pc(i, i) = std::max(pc(i, i), 1e-4);
-    for (int i = 3; i < 6; ++i) pc(i, i) = std::max(pc(i, i), 1e-6);
-    Mat3 vc = p.velocity_covariance_world * k;
-    for (int i = 0; i < 3; ++i) vc(i, i) = std::max(vc(i, i), 1e-4);
-    Eigen::Matrix<double, 6, 6> bc = Eigen::Matrix<double, 6, 6>::Zero();
-    bc.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(params.prior_accel_bias_sigma_mps2, 2));
-    bc.bottomRightCorner<3, 3>().diagonal().setConstant(std::pow(10 * params.prior_gyro_bias_sigma_radps, 2));
-    restarted = true;
-    StartAt(t, p.T_world_imu, p.v_world_mps, p.accel_bias_mps2, p.gyro_bias_radps, pc, vc, bc, false);
+  bool StartFromPriorIfCovered(const EstimatorState& prior) {
+    const std::optional<InitialState> st = StartFromPrior(prior, imu, params);
+    if (!st) return false;
+    Start(*st);
     return true;
   }
 
   // ------------------------------------------------------------------ IMU clock
   void OnImu(const ImuSample& s) {
     ++counters.imu_received;
-    if (!s.accel_mps2.allFinite() || !s.gyro_radps.allFinite()) {
-      ++counters.imu_dropped_invalid;
-      return;
-    }
-    if (last_imu_ns != kNoNode && s.stamp_ns <= last_imu_ns) {
-      ++counters.imu_dropped_out_of_order;
-      return;
-    }
-    // A clipped axis reads the range limit, not the motion: kept out of the preintegration (the
-    // next good sample then spans the interval, as across any missing sample).
-    if (ImuSampleClipped(s)) {
-      ++counters.imu_dropped_clipped;
-      return;
-    }
-    if (last_imu_ns != kNoNode && s.stamp_ns - last_imu_ns > 5 * imu_period_ns) ++counters.imu_gaps;
+    if (!AcceptImu(s, last_imu_ns, imu_period_ns, &counters)) return;
     last_imu_ns = s.stamp_ns;
     if (first_imu_ns == kNoNode) first_imu_ns = s.stamp_ns;
     imu.Add(s);
@@ -954,9 +419,9 @@ struct FixedLagSmoother::Impl {
 
     if (!initialised) {
       if (pending_prior) {
-        if (InitialiseFromPrior(*pending_prior)) pending_prior.reset();
+        if (StartFromPriorIfCovered(*pending_prior)) pending_prior.reset();
       } else if (auto e = initializer.AddImu(s)) {
-        InitialiseStatic(*e);
+        Start(StartFromStandstill(*e, params));
       } else if (InMotionEnabled()) {
         in_motion.AddImu(s);
         ProcessPending(s.stamp_ns);  // hands the beams up to this sample to the initializer
@@ -964,7 +429,7 @@ struct FixedLagSmoother::Impl {
             s.stamp_ns - first_imu_ns >= SecondsToNs(params.init.in_motion.delay_s);
         if (new_beam_for_init && delay_over) {
           new_beam_for_init = false;
-          if (auto m = in_motion.TryEstimate()) InitialiseInMotion(*m);
+          if (auto m = in_motion.TryEstimate()) Start(StartInMotion(*m, params));
         }
       }
       if (!initialised) {
@@ -977,11 +442,11 @@ struct FixedLagSmoother::Impl {
 
     // New nodes up to this sample.
     if (params.node_policy == NodePolicy::kPerImu) {
-      if (s.stamp_ns > NewestNs()) InsertNode(s.stamp_ns, true);
+      if (s.stamp_ns > window.NewestNs()) InsertNode(s.stamp_ns, true);
     } else {
       const int64_t period = SecondsToNs(params.node_period_s);
       while (next_grid_ns <= s.stamp_ns) {
-        if (next_grid_ns > NewestNs()) InsertNode(next_grid_ns, true);
+        if (next_grid_ns > window.NewestNs()) InsertNode(next_grid_ns, true);
         next_grid_ns += period;
       }
     }
@@ -989,7 +454,7 @@ struct FixedLagSmoother::Impl {
 
     const bool due = params.node_policy == NodePolicy::kGrid ||
                      last_solve_ns == kNoNode ||
-                     NewestNs() - last_solve_ns >= SecondsToNs(params.solve_period_s) - imu_period_ns / 2;
+                     window.NewestNs() - last_solve_ns >= SecondsToNs(params.solve_period_s) - imu_period_ns / 2;
     if (new_node_since_solve && due) {
       MarginaliseOld();
       Solve();
@@ -1021,56 +486,42 @@ void FixedLagSmoother::AddImu(const ImuSample& s) { impl_->OnImu(s); }
 void FixedLagSmoother::AddLidar(const LidarOdometryMeasurement& m) {
   auto& I = *impl_;
   ++I.counters.lidar_received;
-  if (!m.T_prev_curr.R.allFinite() || !m.T_prev_curr.p.allFinite() || !m.covariance.allFinite() ||
-      m.stamp_ns <= m.stamp_prev_ns ||
-      m.covariance.diagonal().minCoeff() <= 0.0) {
-    ++I.counters.lidar_invalid;
-    return;
-  }
-  Pending p;
-  p.is_lidar = true;
-  p.lidar = m;
-  p.lidar.T_prev_curr.R = NormalizeRotation(m.T_prev_curr.R);
-  I.pending.emplace(m.stamp_ns, std::move(p));
+  if (!AcceptLidar(m, &I.counters)) return;
+  LidarOdometryMeasurement l = m;
+  l.T_prev_curr.R = NormalizeRotation(m.T_prev_curr.R);
+  I.pending.emplace(m.stamp_ns, formats::InputEvent(std::move(l)));
 }
 
 void FixedLagSmoother::AddRadar(const RadarVelocityMeasurement& m) {
   auto& I = *impl_;
   ++I.counters.radar_received;
-  if (!m.valid) {
-    ++I.counters.radar_not_valid;
-    return;
+  if (!AcceptRadar(m, I.params.radar_max_abs_speed_mps, &I.counters)) return;
+  I.pending.emplace(m.stamp_ns, formats::InputEvent(m));
+}
+
+void FixedLagSmoother::AddEvent(const formats::InputEvent& e) {
+  if (const auto* imu = std::get_if<ImuSample>(&e)) {
+    AddImu(*imu);
+  } else if (const auto* l = std::get_if<LidarOdometryMeasurement>(&e)) {
+    AddLidar(*l);
+  } else if (const auto* r = std::get_if<RadarVelocityMeasurement>(&e)) {
+    AddRadar(*r);
+  } else if (const auto* a = std::get_if<formats::SensorStatusEvent>(&e)) {
+    using K = formats::SensorStatusEvent::Kind;
+    switch (a->kind) {
+      case K::kLidarAvailable: SetLidarAvailable(a->value); break;
+      case K::kLidarDegraded: SetLidarDegraded(a->value, a->stamp_ns); break;
+      case K::kRadarAvailable: SetRadarAvailable(a->value); break;
+    }
+  } else if (const auto* p = std::get_if<formats::PriorStateEvent>(&e)) {
+    InitialiseFromState(FromPriorEvent(*p));
   }
-  if (!std::isfinite(m.radial_speed_mps) || !std::isfinite(m.forward_speed_mps) ||
-      !std::isfinite(m.azimuth_rad) || !std::isfinite(m.elevation_rad) ||
-      std::abs(m.radial_speed_mps) > I.params.radar_max_abs_speed_mps ||
-      std::abs(m.forward_speed_mps) > I.params.radar_max_abs_speed_mps) {
-    ++I.counters.radar_invalid;
-    return;
-  }
-  Pending p;
-  p.radar = m;
-  I.pending.emplace(m.stamp_ns, std::move(p));
 }
 
 void FixedLagSmoother::SetLidarAvailable(bool available) { impl_->lidar_available = available; }
 
 void FixedLagSmoother::SetLidarDegraded(bool degraded, int64_t stamp_ns) {
-  auto& I = *impl_;
-  if (degraded == I.lidar_degraded) return;
-  I.lidar_degraded = degraded;
-  if (degraded) {
-    I.degraded_intervals.push_back({stamp_ns, std::numeric_limits<int64_t>::max()});
-    // Withhold factors already in the window whose scan lies in the interval.
-    for (auto& l : I.lidar) {
-      if (l->m.stamp_ns >= stamp_ns && !l->withheld) {
-        l->withheld = true;
-        ++I.counters.lidar_withheld;
-      }
-    }
-  } else if (!I.degraded_intervals.empty()) {
-    I.degraded_intervals.back().second = stamp_ns;
-  }
+  impl_->lidar_terms.SetDegraded(degraded, stamp_ns, &impl_->counters);
 }
 
 void FixedLagSmoother::SetRadarAvailable(bool available) { impl_->radar_available = available; }
@@ -1078,15 +529,10 @@ void FixedLagSmoother::SetRadarAvailable(bool available) { impl_->radar_availabl
 bool FixedLagSmoother::InitialiseFromState(const EstimatorState& prior) {
   auto& I = *impl_;
   if (I.initialised) return false;
-  if (!prior.T_world_imu.R.allFinite() || !prior.T_world_imu.p.allFinite() ||
-      !prior.v_world_mps.allFinite() || !prior.accel_bias_mps2.allFinite() ||
-      !prior.gyro_bias_radps.allFinite() || !prior.pose_covariance_rot_pos.allFinite() ||
-      !prior.velocity_covariance_world.allFinite() || !(prior.gravity_mps2 > 5.0)) {
-    return false;
-  }
+  if (!AcceptPrior(prior)) return false;
   EstimatorState p = prior;
   p.T_world_imu.R = NormalizeRotation(prior.T_world_imu.R);
-  if (!I.InitialiseFromPrior(p)) I.pending_prior = p;
+  if (!I.StartFromPriorIfCovered(p)) I.pending_prior = p;
   return true;
 }
 
@@ -1112,11 +558,7 @@ void FixedLagSmoother::SetSmoothedCallback(SmoothedCallback cb) { impl_->smoothe
 const SmootherCounters& FixedLagSmoother::counters() const { return impl_->counters; }
 const SmootherParams& FixedLagSmoother::params() const { return impl_->params; }
 OutputMode FixedLagSmoother::mode() const { return impl_->CurrentMode(); }
-int FixedLagSmoother::window_nodes() const { return static_cast<int>(impl_->nodes.size()); }
-std::vector<int64_t> FixedLagSmoother::window_stamps() const {
-  std::vector<int64_t> out;
-  for (const auto& [t, n] : impl_->nodes) out.push_back(t);
-  return out;
-}
+int FixedLagSmoother::window_nodes() const { return static_cast<int>(impl_->window.size()); }
+std::vector<int64_t> FixedLagSmoother::window_stamps() const { return impl_->window.Stamps(); }
 
 }  // namespace roamer::estimation

@@ -37,13 +37,9 @@
 #include <vector>
 
 #include "roamer/core/status.h"
+#include "roamer/estimation/linearization.h"
 
 namespace roamer::estimation {
-
-/// Ceres' Corrector (internal/ceres/corrector.cc) applied to one residual block's whitened r and
-/// J (rows = residuals): makes the robustified cost's Gauss-Newton approximation exact to second
-/// order (Triggs et al. 2000, Sec. 4.3). Used for marginalisation and the smoother's covariance.
-void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::VectorXd* r, Eigen::MatrixXd* J);
 
 struct MarginalizationOptions {
   /// rank(): information (a squared diagonal entry of J*) at or below max(absolute, relative · max)

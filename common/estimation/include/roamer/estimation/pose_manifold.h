@@ -4,7 +4,11 @@
 // Block layout (binding for all estimation code): double[7] = [px, py, pz, qx, qy, qz, qw], the
 // pose T_world_imu with the quaternion in Eigen's coefficient order (x, y, z, w).
 //
-// Tangent (6) = [δp (3, world frame, m); δθ (3, body frame, rad)]:
+// Tangent (6) = [δp (3, world frame, m); δθ (3, body frame, rad)]: the ORDER OF ALL ESTIMATION
+// INTERNALS (factor Jacobians, marginalisation, the window's covariance, InitialState). The output
+// (EstimatorState::pose_covariance_rot_pos, the State message, the README) and the LiDAR
+// measurement covariance use [δθ; δp]; the only conversions between the two are
+// RotPosFromTangentCov / TangentCovFromRotPos below.
 //   Plus:  p ← p + δp,  q ← q ⊗ Exp(δθ)            (right perturbation, Forster et al. 2017 eq. 5)
 //   Minus: y ⊟ x = [p_y − p_x; Log(q_x⁻¹ ⊗ q_y)]
 //
@@ -48,5 +52,11 @@ Pose3 PoseFromBlock(const double* x);
 void PoseToBlock(const Pose3& T_world_imu, double* x);
 /// y ⊟ x on pose blocks (the PoseManifold's Minus), as an Eigen vector [δp; δθ].
 Vec6 PoseMinus(const double* y, const double* x);
+
+/// A pose covariance over the tangent [δp; δθ] reordered to the output's [δθ; δp] (a symmetric
+/// permutation P C Pᵀ, so cross terms move with their blocks).
+Mat6 RotPosFromTangentCov(const Mat6& cov_p_theta);
+/// The inverse of RotPosFromTangentCov: [δθ; δp] → [δp; δθ].
+Mat6 TangentCovFromRotPos(const Mat6& cov_rot_pos);
 
 }  // namespace roamer::estimation

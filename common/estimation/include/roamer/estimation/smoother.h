@@ -44,6 +44,12 @@
 // SetLidarDegraded() withholds the LiDAR factors whose scan lies in the flagged interval
 // (removed if already in the window, rejected if they arrive later), until SetLidarDegraded(false).
 //
+// Code layout (ARCHITECTURE.md): this façade and the solve/marginalisation in src/smoother.cpp; the
+// window's nodes in src/smoother/window.h; one terms file per measurement kind in
+// src/smoother/{imu,lidar,radar,standstill,prior}_terms.cpp; the start in initial_state.h; input
+// checks in input_checks.h; the covariance in covariance.cpp, on the linearisation
+// (linearization.h) the marginalisation uses too.
+//
 // Determinism: Ceres runs single-threaded with a fixed iteration cap and no wall-clock limit, so
 // the same inputs in the same order give bit-identical outputs.
 #include <cstdint>
@@ -58,6 +64,7 @@
 #include "roamer/core/vehicle.h"
 #include "roamer/estimation/estimator_state.h"
 #include "roamer/estimation/smoother_params.h"
+#include "roamer/formats/input_log.h"
 
 namespace roamer::estimation {
 
@@ -126,6 +133,10 @@ class FixedLagSmoother {
   void AddLidar(const LidarOdometryMeasurement& m);
   /// One beam's speed (valid or not; invalid beams are counted and feed only standstill logic).
   void AddRadar(const RadarVelocityMeasurement& m);
+  /// The one event dispatch for every input source (the service, the offline runner, replays of
+  /// an input log): each alternative goes to the call above that takes it, a sensor status to
+  /// SetLidarAvailable / SetLidarDegraded / SetRadarAvailable, a prior to InitialiseFromState.
+  void AddEvent(const formats::InputEvent& e);
 
   /// LiDAR dropout (false) / back (true): affects the reported mode and flags only; the smoother
   /// never waits for LiDAR.

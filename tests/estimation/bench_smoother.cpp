@@ -1,5 +1,5 @@
 // bench_smoother: per-update solve time (p50, p99, max) and the whole run as a multiple of real
-// time, one core, on the synthetic drive of tests/smoother (60 s by default).
+// time, one core, on the synthetic drive of tests/estimation/synthetic_drive.h (60 s by default).
 //   bench_smoother [--policy grid|per_imu] [--mode LI|RI|LRI] [--radar radial|forward]
 //                  [--solver dense_schur|sparse_normal_cholesky|dense_qr] [--iterations N]
 //                  [--no-covariance] [--duration S] [--seed N]

@@ -1,0 +1,114 @@
+// LiDAR relative pose factors (lidar_relative_pose_factor.h) between the nodes at the two scan
+// times, Huber-robustified. A scan is fused when it lies inside the window after initialisation,
+// outside any degraded interval, and overlaps no LiDAR factor already fused.
+#include <algorithm>
+#include <limits>
+
+#include "roamer/estimation/smoother_factor_glue.h"
+#include "terms.h"
+
+namespace roamer::estimation {
+
+LidarTerms::LidarTerms(const SmootherParams& params)
+    : params_(params), huber_(std::make_unique<ceres::HuberLoss>(params.lidar_huber_scale)) {}
+
+bool LidarTerms::InDegradedInterval(int64_t t_ns) const {
+  for (const auto& [a, b] : degraded_intervals_) {
+    if (t_ns >= a && t_ns <= b) return true;
+  }
+  return false;
+}
+
+int64_t LidarTerms::DegradedSince() const {
+  return degraded_intervals_.empty() ? kNoNode : degraded_intervals_.back().first;
+}
+
+void LidarTerms::Process(const LidarOdometryMeasurement& m, const Window& w, int64_t init_stamp_ns,
+                         const NodeAt& node_at, SmootherCounters* counters) {
+  if (!params_.UsesLidar()) {
+    ++counters->lidar_withheld;
+    return;
+  }
+  if (m.stamp_prev_ns < init_stamp_ns) {
+    ++counters->before_init_dropped;
+    return;
+  }
+  if (m.stamp_prev_ns < w.OldestNs()) {
+    ++counters->lidar_too_old_dropped;
+    return;
+  }
+  if (InDegradedInterval(m.stamp_ns) || (degraded_ && m.stamp_ns >= DegradedSince())) {
+    ++counters->lidar_withheld;
+    return;
+  }
+  // One odometry source relates each interval once: a factor overlapping one already in the
+  // window (a second LiDAR bridge, or a replayed duplicate) would count the same motion twice
+  // or contradict it. The first one fused is kept; consecutive scans only share an end point.
+  for (const auto& l : entries_) {
+    if (m.stamp_prev_ns < l->m.stamp_ns && l->m.stamp_prev_ns < m.stamp_ns) {
+      ++counters->lidar_dropped_overlap;
+      return;
+    }
+  }
+  if (m.stamp_ns < w.NewestNs()) ++counters->lidar_late_inserted;
+  Node* n0 = node_at(m.stamp_prev_ns);
+  Node* n1 = node_at(m.stamp_ns);
+  if (n0 == n1) {  // kPerImu snapping both ends to one node: nothing to relate
+    ++counters->lidar_invalid;
+    return;
+  }
+  auto e = std::make_unique<Entry>();
+  e->m = m;
+  e->t0_ns = n0->t_ns;
+  e->t1_ns = n1->t_ns;
+  e->factor = MakeLidarFactor(m.T_prev_curr, m.covariance * params_.lidar_cov_scale);
+  if (!e->factor) {  // covariance not SPD
+    ++counters->lidar_invalid;
+    return;
+  }
+  ++n0->lidar_refs;
+  ++n1->lidar_refs;
+  entries_.push_back(std::move(e));
+  ++counters->lidar_used;
+}
+
+void LidarTerms::SetDegraded(bool degraded, int64_t stamp_ns, SmootherCounters* counters) {
+  if (degraded == degraded_) return;
+  degraded_ = degraded;
+  if (degraded) {
+    degraded_intervals_.push_back({stamp_ns, std::numeric_limits<int64_t>::max()});
+    for (auto& l : entries_) {
+      if (l->m.stamp_ns >= stamp_ns && !l->withheld) {
+        l->withheld = true;
+        ++counters->lidar_withheld;
+      }
+    }
+  } else if (!degraded_intervals_.empty()) {
+    degraded_intervals_.back().second = stamp_ns;
+  }
+}
+
+void LidarTerms::Collect(const Window& w, std::vector<Term>* out) const {
+  for (const auto& l : entries_) {
+    if (l->withheld) continue;
+    Node& a = w.At(l->t0_ns);
+    Node& b = w.At(l->t1_ns);
+    out->push_back({l->factor.get(), huber_.get(), params_.lidar_huber_scale, {a.pose, b.pose}, l->t0_ns});
+  }
+}
+
+void LidarTerms::OnNodeMarginalised(int64_t t_ns, const Window& w) {
+  for (auto& l : entries_) {
+    if (l->t0_ns == t_ns || l->t1_ns == t_ns) {
+      if (Node* n = w.Find(l->t0_ns)) --n->lidar_refs;
+      if (Node* n = w.Find(l->t1_ns)) --n->lidar_refs;
+    }
+  }
+  entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
+                                [t_ns](const std::unique_ptr<Entry>& l) {
+                                  return l->t0_ns == t_ns || l->t1_ns == t_ns;
+                                }),
+                 entries_.end());
+}
+
+}  // namespace roamer::estimation

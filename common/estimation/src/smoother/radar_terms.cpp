@@ -1,0 +1,74 @@
+// Radar velocity factors (radar_velocity_factors.h): radar beams (~63 Hz) get no node of their
+// own; each is tied to its exact time through the partial preintegration from the preceding node
+// (ImuPartialDelta), with ω the gyro interpolated at the beam time. The factor is rebuilt when
+// the preceding node changed (a node inserted between) or its bias moved past the thresholds.
+#include <algorithm>
+
+#include "roamer/estimation/smoother_factor_glue.h"
+#include "terms.h"
+
+namespace roamer::estimation {
+
+RadarTerms::RadarTerms(const SmootherParams& params)
+    : params_(params), huber_(std::make_unique<ceres::HuberLoss>(params.radar_huber_scale)) {}
+
+void RadarTerms::Process(const RadarVelocityMeasurement& m, const Window& w, int64_t init_stamp_ns,
+                         SmootherCounters* counters) {
+  if (!params_.UsesRadar()) return;
+  if (m.stamp_ns < init_stamp_ns) {
+    ++counters->before_init_dropped;
+    return;
+  }
+  if (m.stamp_ns < w.OldestNs()) {
+    ++counters->radar_too_old_dropped;
+    return;
+  }
+  if (m.stamp_ns < w.NewestNs()) ++counters->radar_late_inserted;
+  auto e = std::make_unique<Entry>();
+  e->m = m;
+  entries_.push_back(std::move(e));
+  ++counters->radar_used;
+}
+
+void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const ImuNoiseParams& noise,
+                         const Pose3& T_imu_radar, double gravity_mps2) {
+  for (auto& r : entries_) {
+    Node* n = w.AtOrBefore(r->m.stamp_ns);
+    if (n == nullptr) {
+      r->factor.reset();
+      continue;
+    }
+    const bool bias_moved = (n->ba() - r->bias_lin_a).norm() > params_.repropagate_accel_bias_mps2 ||
+                            (n->bg() - r->bias_lin_g).norm() > params_.repropagate_gyro_bias_radps;
+    if (r->factor && r->node_t_ns == n->t_ns && !bias_moved) continue;
+    r->node_t_ns = n->t_ns;
+    r->bias_lin_a = n->ba();
+    r->bias_lin_g = n->bg();
+    ImuPreintegration pre(n->ba(), n->bg(), noise);
+    imu.Segments(n->t_ns, r->m.stamp_ns,
+                 [&pre](const Vec3& acc, const Vec3& w_radps, double dt) { pre.Integrate(acc, w_radps, dt); });
+    const ImuPartialDelta partial = ImuPartialDelta::From(pre);
+    Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
+    imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
+    r->factor = MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
+                                params_.radar_sigma_mps, gravity_mps2);
+  }
+}
+
+void RadarTerms::Collect(const Window& w, std::vector<Term>* out) const {
+  for (const auto& r : entries_) {
+    if (!r->factor) continue;
+    Node& n = w.At(r->node_t_ns);
+    out->push_back({r->factor.get(), huber_.get(), params_.radar_huber_scale, {n.pose, n.vel, n.bias}, r->node_t_ns});
+  }
+}
+
+void RadarTerms::OnNodeMarginalised(int64_t t_ns) {
+  entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
+                                [t_ns](const std::unique_ptr<Entry>& r) {
+                                  return r->node_t_ns == t_ns || r->m.stamp_ns < t_ns;
+                                }),
+                 entries_.end());
+}
+
+}  // namespace roamer::estimation

@@ -1,0 +1,166 @@
+#pragma once
+// The smoother's terms, one class (and one .cpp) per measurement kind. Each turns its buffered
+// measurements into residual blocks on the window's nodes:
+//   Process(m, ...)   the one place a measurement is fused (kept as an entry) or rejected (counted);
+//   Refresh(...)      brings the entries' cost functions up to date with the node set and biases;
+//   Collect(...)      appends its residual blocks (Term) for the solve, marginalisation, covariance;
+//   OnNode*(t)        forgets what was tied to a node that left the window.
+// The cost functions are owned here and borrowed by ceres::Problem (DO_NOT_TAKE_OWNERSHIP) and by
+// the marginalisation (smoother_factor_glue.h). Internal to roamer_estimation.
+#include <ceres/loss_function.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "roamer/core/measurements.h"
+#include "roamer/core/vehicle.h"
+#include "roamer/estimation/imu_preintegration.h"
+#include "roamer/estimation/smoother.h"
+#include "roamer/estimation/smoother_imu_buffer.h"
+#include "roamer/estimation/smoother_params.h"
+#include "window.h"
+
+namespace roamer::estimation {
+
+struct InitialState;
+
+/// IMU preintegration between consecutive nodes (imu_terms.cpp).
+class ImuTerms {
+ public:
+  /// One factor per pair of consecutive nodes; rebuilt when the end node changed, re-propagated
+  /// when the start node's bias moved past the params' thresholds.
+  void Refresh(const Window& w, const SmootherImuBuffer& imu, const ImuNoiseParams& noise,
+               const SmootherParams& params, double gravity_mps2, SmootherCounters* counters);
+  void Collect(const Window& w, std::vector<Term>* out) const;
+  void OnNodeRemoved(int64_t t_ns) { edges_.erase(t_ns); }
+
+ private:
+  struct Edge {
+    int64_t t_end_ns = kNoNode;
+    std::unique_ptr<ImuPreintegration> pre;
+    std::unique_ptr<ceres::CostFunction> factor;
+  };
+  std::map<int64_t, Edge> edges_;  ///< keyed by start node time
+};
+
+/// LiDAR relative poses between the nodes at the scan times, Huber (lidar_terms.cpp).
+class LidarTerms {
+ public:
+  /// Returns the node a scan time is tied to (created if needed).
+  using NodeAt = std::function<Node*(int64_t)>;
+  explicit LidarTerms(const SmootherParams& params);
+
+  void Process(const LidarOdometryMeasurement& m, const Window& w, int64_t init_stamp_ns,
+               const NodeAt& node_at, SmootherCounters* counters);
+  /// Degraded from stamp on (withholds the factors already in the window whose scan end is at or
+  /// after it), or recovered at stamp.
+  void SetDegraded(bool degraded, int64_t stamp_ns, SmootherCounters* counters);
+  bool degraded() const { return degraded_; }
+  void Collect(const Window& w, std::vector<Term>* out) const;
+  /// Drops the factors tied to the marginalised node t (and their node references).
+  void OnNodeMarginalised(int64_t t_ns, const Window& w);
+
+ private:
+  bool InDegradedInterval(int64_t t_ns) const;
+  int64_t DegradedSince() const;
+
+  struct Entry {
+    LidarOdometryMeasurement m;
+    int64_t t0_ns = 0, t1_ns = 0;  ///< node times (= scan times, or snapped for kPerImu)
+    bool withheld = false;
+    std::unique_ptr<ceres::CostFunction> factor;
+  };
+  const SmootherParams& params_;
+  std::unique_ptr<ceres::LossFunction> huber_;
+  bool degraded_ = false;
+  std::vector<std::pair<int64_t, int64_t>> degraded_intervals_;  ///< [since, until]
+  std::vector<std::unique_ptr<Entry>> entries_;
+};
+
+/// Radar speeds, each on the node preceding the beam through the partial preintegration to the
+/// beam time, Huber (radar_terms.cpp).
+class RadarTerms {
+ public:
+  explicit RadarTerms(const SmootherParams& params);
+
+  void Process(const RadarVelocityMeasurement& m, const Window& w, int64_t init_stamp_ns,
+               SmootherCounters* counters);
+  void Refresh(const Window& w, const SmootherImuBuffer& imu, const ImuNoiseParams& noise,
+               const Pose3& T_imu_radar, double gravity_mps2);
+  void Collect(const Window& w, std::vector<Term>* out) const;
+  /// Drops the beams on or before the marginalised node t.
+  void OnNodeMarginalised(int64_t t_ns);
+
+ private:
+  struct Entry {
+    RadarVelocityMeasurement m;
+    int64_t node_t_ns = kNoNode;  ///< preceding node the factor is built on
+    Vec3 bias_lin_a = Vec3::Zero(), bias_lin_g = Vec3::Zero();
+    std::unique_ptr<ceres::CostFunction> factor;
+  };
+  const SmootherParams& params_;
+  std::unique_ptr<ceres::LossFunction> huber_;
+  std::vector<std::unique_ptr<Entry>> entries_;
+};
+
+/// Standstill: zero velocity on each still node, zero relative motion between consecutive still
+/// nodes (standstill_terms.cpp). Which nodes are still is decided when they are created.
+class StandstillTerms {
+ public:
+  void Refresh(const Window& w, const StandstillParams& params);
+  void Collect(const Window& w, std::vector<Term>* out) const;
+  void OnNodeRemoved(int64_t t_ns) {
+    zero_motion_.erase(t_ns);
+    zero_velocity_.erase(t_ns);
+  }
+
+ private:
+  struct ZeroMotionEdge {
+    int64_t t_end_ns = kNoNode;
+    std::unique_ptr<ceres::CostFunction> factor;
+  };
+  std::map<int64_t, ZeroMotionEdge> zero_motion_;
+  std::map<int64_t, std::unique_ptr<ceres::CostFunction>> zero_velocity_;  ///< per still node
+};
+
+/// The initial priors on the first node (tilt; velocity and bias), marginalised with it, and the
+/// gauge anchor on the oldest node (prior_terms.cpp).
+///
+/// The anchor holds the oldest node's position and yaw at that node's values when it became the
+/// oldest; it is never marginalised (the prior carries no gauge, marginalization.h). Its
+/// absolute pose covariance is the one that node had when it was the newest: the window's
+/// covariance is relative to the anchor, and the output adds the anchor's position and yaw
+/// uncertainty back (AddAnchorUncertainty).
+class PriorTerms {
+ public:
+  /// The initial priors of a start on its first node.
+  void Place(const InitialState& s);
+  void Collect(const Window& w, std::vector<Term>* out) const;
+  void OnNodeMarginalised(int64_t t_ns);
+
+  /// Moves the anchor to the oldest node when that changed.
+  void UpdateAnchor(const Window& w);
+  void ResetAnchor() { anchor_ = Anchor{}; }
+  /// The anchor's residual block (after UpdateAnchor).
+  Term AnchorTerm(const Window& w) const;
+  /// Adds the anchor's position and yaw uncertainty to node n's covariance relative to it.
+  void AddAnchorUncertainty(const Node& n, Mat6* rot_pos, Mat3* vel) const;
+
+ private:
+  struct Anchor {
+    int64_t node_t_ns = kNoNode;
+    Pose3 T;
+    Mat6 abs_cov = Mat6::Zero();  ///< [δθ; δp]
+    std::unique_ptr<ceres::CostFunction> factor;
+  };
+  int64_t node_t_ns_ = kNoNode;
+  std::unique_ptr<ceres::CostFunction> pose_;           ///< tilt, on the pose block
+  std::unique_ptr<ceres::CostFunction> velocity_bias_;  ///< on (velocity, bias)
+  Anchor anchor_;
+};
+
+}  // namespace roamer::estimation
