@@ -39,24 +39,19 @@ FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
   state_writer_ = ctx.participant().CreateWriter<msg::StatePubSubType>(transport::kTopicState, transport::kStateWriter);
   smoothed_writer_ = ctx.participant().CreateWriter<msg::StatePubSubType>(transport::kTopicStateSmoothed,
                                                                           transport::kStateWriter);
-  propagator_ = std::make_unique<estimation::StatePropagator>(ctx.vehicle().imu);
+  predictor_ = std::make_unique<estimation::OutputPredictor>(ctx.vehicle().imu);
   smoother_->SetStateCallback([this](const estimation::EstimatorState& s) {
     if (!p_.output_thread) {
       Publish(s);
       return;
     }
-    std::lock_guard<std::mutex> l(out_mu_);
-    out_mode_ = static_cast<uint8_t>(s.mode);
-    out_flags_ = s.flags & ~static_cast<uint32_t>(estimation::kFlagSmoothed);
+    predictor_->SetStatus(s.mode, s.flags);
   });
   smoother_->SetSmoothedCallback([this](const estimation::SmoothedOutput& o) {
     msg::State m;
     fusion::ToMsg(o.state, smoothed_seq_++, &m);
     if (!smoothed_writer_->Write(m)) ++write_failures_;
-    if (p_.output_thread) {
-      std::lock_guard<std::mutex> l(out_mu_);
-      base_ = o.state;
-    }
+    if (p_.output_thread) predictor_->SetBase(o.state);
   });
 
   auto& p = ctx.participant();
@@ -114,49 +109,9 @@ void FusionSmootherNode::Publish(const estimation::EstimatorState& s) {
   state_out_.Tick();
 }
 
-// Strapdown from the newest optimised node with each IMU sample (zero-order hold: sample k's
-// values over [t_k, t_k+1]), restarted whenever a newer node arrives, re-integrating the samples
-// since that node. The solver thread never blocks this path.
+// The solver thread never blocks this path (estimation::OutputPredictor).
 void FusionSmootherNode::PublishPropagated(const ImuSample& s) {
-  std::optional<estimation::EstimatorState> out;
-  {
-    std::lock_guard<std::mutex> l(out_mu_);
-    if (!s.accel_mps2.allFinite() || !s.gyro_radps.allFinite()) return;
-    if (!out_imu_.empty() && s.stamp_ns <= out_imu_.back().stamp_ns) return;  // smoother counts it
-    out_imu_.push_back(s);
-    while (out_imu_.size() > 1600) out_imu_.pop_front();  // 4 s at 400 Hz
-    if (base_) {
-      const estimation::EstimatorState b = *base_;
-      base_.reset();
-      if (b.stamp_ns >= out_imu_.front().stamp_ns && b.stamp_ns <= s.stamp_ns) {
-        propagator_->Reset(b);
-        out_last_stamp_ns_ = b.stamp_ns;
-        // The sample in force at the node's time, then every later one up to s.
-        size_t k = 0;
-        while (k + 1 < out_imu_.size() && out_imu_[k + 1].stamp_ns <= b.stamp_ns) ++k;
-        for (size_t j = k; j + 1 < out_imu_.size(); ++j) {
-          const int64_t t0 = std::max(out_imu_[j].stamp_ns, out_last_stamp_ns_);
-          const int64_t t1 = out_imu_[j + 1].stamp_ns;
-          if (t1 > t0) propagator_->Integrate(out_imu_[j].accel_mps2, out_imu_[j].gyro_radps, (t1 - t0) * 1e-9);
-          out_last_stamp_ns_ = t1;
-        }
-        propagator_->set_stamp(s.stamp_ns);
-        out_ready_ = true;
-      }
-    } else if (out_ready_ && out_imu_.size() >= 2) {
-      const ImuSample& prev = out_imu_[out_imu_.size() - 2];
-      const int64_t t0 = std::max(prev.stamp_ns, out_last_stamp_ns_);
-      if (s.stamp_ns > t0) propagator_->Integrate(prev.accel_mps2, prev.gyro_radps, (s.stamp_ns - t0) * 1e-9);
-      out_last_stamp_ns_ = s.stamp_ns;
-      propagator_->set_stamp(s.stamp_ns);
-    }
-    if (!out_ready_) return;
-    out = propagator_->state();
-    out->mode = static_cast<estimation::OutputMode>(out_mode_);
-    out->flags = out_flags_;
-    out->omega_imu_radps = s.gyro_radps - out->gyro_bias_radps;
-  }
-  Publish(*out);
+  if (const auto out = predictor_->Predict(s)) Publish(*out);
 }
 
 void FusionSmootherNode::Push(InputEvent e) {
@@ -197,8 +152,8 @@ void FusionSmootherNode::Feed(const InputEvent& e) {
     return;
   }
   input_log_.Write(e);
+  smoother_->AddEvent(e);
   if (const auto* imu = std::get_if<ImuSample>(&e)) {
-    smoother_->AddImu(*imu);
     newest_imu_ns_ = std::max(newest_imu_ns_, imu->stamp_ns);
     if (!init_logged_ && smoother_->initialised()) {
       init_logged_ = true;
@@ -225,16 +180,6 @@ void FusionSmootherNode::Feed(const InputEvent& e) {
           service::LogWarn("state backup rejected by the smoother: waiting for a standstill");
       }
       pending_prior_.reset();
-    }
-  } else if (const auto* l = std::get_if<LidarOdometryMeasurement>(&e)) {
-    smoother_->AddLidar(*l);
-  } else if (const auto* r = std::get_if<RadarVelocityMeasurement>(&e)) {
-    smoother_->AddRadar(*r);
-  } else if (const auto* a = std::get_if<SensorStatusEvent>(&e)) {
-    switch (a->kind) {
-      case SensorStatusEvent::Kind::kLidarAvailable: smoother_->SetLidarAvailable(a->value); break;
-      case SensorStatusEvent::Kind::kLidarDegraded: smoother_->SetLidarDegraded(a->value, a->stamp_ns); break;
-      case SensorStatusEvent::Kind::kRadarAvailable: smoother_->SetRadarAvailable(a->value); break;
     }
   }
 }

@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "roamer/estimation/smoother.h"
-#include "roamer/estimation/state_propagator.h"
+#include "roamer/estimation/output_predictor.h"
 #include "roamer/formats/input_log.h"
 #include "roamer/service/service.h"
 #include "roamer_msgs/HealthPubSubTypes.h"
@@ -68,15 +68,8 @@ class FusionSmootherNode : public service::Node {
   uint64_t dropped_bad_lidar_msg_ = 0, dropped_bad_prior_ = 0, write_failures_ = 0;
   service::RateMeter imu_in_, state_out_, lidar_in_, radar_in_;
 
-  // Output path (output_thread): the newest smoothed node, the IMU samples since, a propagator.
-  std::mutex out_mu_;
-  std::unique_ptr<estimation::StatePropagator> propagator_;
-  std::optional<estimation::EstimatorState> base_;   // newest smoothed node not yet applied
-  std::deque<ImuSample> out_imu_;                    // recent IMU samples (for re-propagation)
-  bool out_ready_ = false;
-  uint8_t out_mode_ = 0;
-  uint32_t out_flags_ = 0;
-  int64_t out_last_stamp_ns_ = 0;
+  // Output path (output_thread): the library's predictor, fed by the solver thread.
+  std::unique_ptr<estimation::OutputPredictor> predictor_;
   std::mutex pub_mu_;
 
   std::unique_ptr<transport::Writer<msg::StatePubSubType>> state_writer_, smoothed_writer_;

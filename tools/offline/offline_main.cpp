@@ -192,18 +192,19 @@ int Run(Options o) {
       if (auto s = rec.Open(record); !s) throw std::runtime_error(s.reason);
     }
     int64_t first_ns = 0, last_ns = 0;
-    // Restart emulation: 0 = not asked / done, 1 = waiting for T, 2 = inputs lost until T + G.
-    int restart_phase = restart_at_s >= 0.0 ? 1 : 0;
+    // Restart emulation: kWaiting for T, then kDown (inputs lost) until T + G, then kNone.
+    enum class RestartPhase { kNone, kWaiting, kDown };
+    RestartPhase restart_phase = restart_at_s >= 0.0 ? RestartPhase::kWaiting : RestartPhase::kNone;
     std::optional<estimation::EstimatorState> backup;
     const auto t0 = std::chrono::steady_clock::now();
     for (const auto& e : events) {
-      if (restart_phase != 0) {
+      if (restart_phase != RestartPhase::kNone) {
         const auto* imu = std::get_if<ImuSample>(&e);
-        if (restart_phase == 1 && imu && first_ns && imu->stamp_ns >= first_ns + SecondsToNs(restart_at_s)) {
+        if (restart_phase == RestartPhase::kWaiting && imu && first_ns && imu->stamp_ns >= first_ns + SecondsToNs(restart_at_s)) {
           backup = smoother->LatestState();
           smoother.reset();
           make_smoother();
-          restart_phase = 2;
+          restart_phase = RestartPhase::kDown;
           if (!quiet && backup)
             std::fprintf(stderr, "roamer_offline: smoother restarted at %.3f s from its state at %.3f s (|v| %.2f m/s)\n",
                          NsToSeconds(imu->stamp_ns - first_ns), NsToSeconds(backup->stamp_ns - first_ns),
@@ -216,9 +217,9 @@ int Run(Options o) {
                          std::sqrt(backup->velocity_covariance_world(0, 0)), std::sqrt(backup->velocity_covariance_world(1, 1)),
                          std::sqrt(backup->velocity_covariance_world(2, 2)));
         }
-        if (restart_phase == 2) {
+        if (restart_phase == RestartPhase::kDown) {
           if (!imu || imu->stamp_ns < first_ns + SecondsToNs(restart_at_s + restart_gap_s)) continue;
-          restart_phase = 0;
+          restart_phase = RestartPhase::kNone;
           if (restart_no_prior) backup.reset();
           if (backup) {
             rec.Write(formats::InputEvent(estimation::ToPriorEvent(*backup)));
@@ -230,19 +231,8 @@ int Run(Options o) {
       if (const auto* imu = std::get_if<ImuSample>(&e)) {
         if (!first_ns) first_ns = imu->stamp_ns;
         last_ns = imu->stamp_ns;
-        smoother->AddImu(*imu);
-      } else if (const auto* l = std::get_if<LidarOdometryMeasurement>(&e)) {
-        smoother->AddLidar(*l);
-      } else if (const auto* r = std::get_if<RadarVelocityMeasurement>(&e)) {
-        smoother->AddRadar(*r);
-      } else if (const auto* a = std::get_if<formats::SensorStatusEvent>(&e)) {
-        using K = formats::SensorStatusEvent::Kind;
-        if (a->kind == K::kLidarAvailable) smoother->SetLidarAvailable(a->value);
-        else if (a->kind == K::kLidarDegraded) smoother->SetLidarDegraded(a->value, a->stamp_ns);
-        else smoother->SetRadarAvailable(a->value);
-      } else if (const auto* p = std::get_if<formats::PriorStateEvent>(&e)) {
-        smoother->InitialiseFromState(estimation::FromPriorEvent(*p));
       }
+      smoother->AddEvent(e);
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     writer.Close();
