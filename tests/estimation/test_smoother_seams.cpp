@@ -88,7 +88,8 @@ TEST(OutputPredictor, RebasesOnlyOnCoveredNodes) {
   pred.SetBase(wrong);
   const auto a = pred.Predict(d.imu[601]);
   ASSERT_TRUE(a.has_value());
-  EXPECT_LT((a->T_world_imu.p - d.truth[601].T_world_imu.p).norm(), 1e-2);
+  EXPECT_EQ(a->stamp_ns, d.imu[601].stamp_ns);  // advanced by this sample, not left behind
+  EXPECT_LT((a->T_world_imu.p - d.truth[601].T_world_imu.p).norm(), 1e-3);
   EstimatorState moved = TruthState(d, 590);
   moved.T_world_imu.p += Vec3(5, 0, 0);
   pred.SetBase(moved);
