@@ -609,7 +609,7 @@ SmootherStatus FixedLagSmoother::status() const {
   s.input_backlog = I.degradation.backlog();
   s.behind_s = I.degradation.behind_s();
   s.degradation = I.degradation.level();
-  s.window_nodes = static_cast<int>(I.nodes.size());
+  s.window_nodes = static_cast<int>(I.window.size());
   s.pending = static_cast<uint32_t>(I.pending.size());
   s.flags = I.initialised ? I.Flags() & (kFlagRadarFused | kFlagLidarFused | kFlagBehind | kFlagEstimatorDegraded) : 0u;
   return s;
