@@ -3,6 +3,10 @@ service:
   domain_id: 0              # DDS domain (ROAMER_DOMAIN_ID or --domain override it)
   health_period_s: 1.0      # ServiceHealth heartbeat period on roamer/health
   log_level: info           # optional: debug | info | warn | error
+  realtime:                 # optional: thread scheduling per role (README "Real time"); not permitted → one log line, runs on
+    lock_memory: false         # mlockall(MCL_CURRENT|MCL_FUTURE) where permitted (CAP_IPC_LOCK or LimitMEMLOCK=infinity)
+    dds:  {policy: other, priority: 0, nice: 0, cpus: []}  # Fast DDS receive/event threads: background (no latency path here)
+    main: {policy: other, priority: 0, nice: 0, cpus: []}  # sensor state machines, state backup
 
 supervisor:
   publish_period_s: 0.05       # SensorStatus at 20 Hz, and at every change

@@ -1,4 +1,9 @@
+# Thread scheduling, affinity and memory locking per thread role: no DDS, unit-tested alone.
+roamer_library(roamer_realtime
+  SOURCES src/realtime.cpp
+  PUBLIC_LIBS roamer_config_core)
+
 # The one skeleton every service main uses: config, signals, systemd notify/watchdog, health.
 roamer_library(roamer_service
   SOURCES src/service.cpp src/systemd_notify.cpp src/log.cpp
-  PUBLIC_LIBS roamer_transport roamer_config_core roamer_core PkgConfig::SYSTEMD)
+  PUBLIC_LIBS roamer_transport roamer_config_core roamer_core roamer_realtime PkgConfig::SYSTEMD)

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 
 #include "roamer/config/vehicle_yaml.h"
 #include "roamer/service/log.h"
+#include "roamer/service/realtime.h"
 #include "roamer/service/systemd_notify.h"
 #include "roamer/service/writer_tracker.h"
 #include "roamer/transport/topics.h"
@@ -193,6 +195,29 @@ void PublishHealth(transport::Writer<msg::ServiceHealthPubSubType>& w, const std
   w.Write(m);
 }
 
+/// The realtime block plus ROAMER_CPU_AFFINITY (the environment file's CPU list, systemd's
+/// CPUAffinity= takes no variables): it pins every role that has no `cpus` of its own.
+RealtimeParams LoadRealtime(const config::ParamReader& svc) {
+  RealtimeParams rt = LoadRealtimeParams(svc);
+  if (const char* env = std::getenv("ROAMER_CPU_AFFINITY"); env && *env) {
+    std::vector<int> cpus;
+    std::string why;
+    if (!ParseCpuList(env, &cpus, &why)) throw config::ConfigError("ROAMER_CPU_AFFINITY: " + why);
+    if (rt.dds.cpus.empty()) rt.dds.cpus = cpus;
+    if (rt.main.cpus.empty()) rt.main.cpus = cpus;
+  }
+  return rt;
+}
+
+/// Applies one role's policy to the calling thread; a refusal is logged once and counted.
+void ApplyRole(const char* role, const ThreadPolicy& p, HealthReport* health) {
+  const ApplyResult r = ApplyToCurrentThread(p);
+  if (!r.applied) {
+    LogWarn(std::string("realtime: ") + role + " threads keep their scheduling: " + r.message);
+    health->Increment("realtime_not_permitted");
+  }
+}
+
 }  // namespace
 
 int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory& factory) {
@@ -230,6 +255,7 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
     std::string profiles;
     svc.GetOr("profiles_file", &profiles);
     if (!args.profiles.empty()) profiles = args.profiles;
+    const RealtimeParams rt = LoadRealtime(svc);
 
     if (args.print_config) {
       // Validate the node's keys too: construct nothing on the bus, just read them.
@@ -247,7 +273,28 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
     po.profiles_file = profiles;
     po.domain_id = args.domain >= 0 ? args.domain : domain_id;
     if (args.domain >= 0) ::setenv("ROAMER_DOMAIN_ID", std::to_string(args.domain).c_str(), 1);
+    ctx.health_.Set("realtime_not_permitted", 0);
+    bool locked = false;
+    if (rt.lock_memory) {
+      if (const ApplyResult r = LockMemory(); r.applied) {
+        locked = true;
+      } else {
+        LogWarn("realtime: " + r.message);
+        ctx.health_.Increment("realtime_not_permitted");
+      }
+    }
+    // Fast DDS 2.9 cannot be told how to schedule its threads; they inherit the creator's policy,
+    // so this thread takes the dds role while it creates the participant (its receive and event
+    // threads start then), and the main role afterwards (the node's threads inherit that).
+    const std::vector<int> before = ThreadIds();
+    ApplyRole("dds", rt.dds, &ctx.health_);
     ctx.participant_ = transport::Participant::Create(po);
+    ApplyRole("main", rt.main, &ctx.health_);
+    std::string threads = "main " + DescribeThread(static_cast<int>(::getpid()));
+    for (int tid : ThreadIds())
+      if (std::find(before.begin(), before.end(), tid) == before.end()) threads += "; dds " + DescribeThread(tid);
+    LogInfo("realtime: " + std::string(locked ? "memory locked" : "memory not locked") + "; threads: " +
+            threads);
     health_writer = ctx.participant_->CreateWriter<msg::ServiceHealthPubSubType>(transport::kTopicHealth,
                                                                                  transport::kHealthWriter);
     own_health_id = health_writer->Id();
