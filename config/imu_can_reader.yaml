@@ -5,8 +5,8 @@ service:
   log_level: info           # optional: debug | info | warn | error
   realtime:                 # optional: thread scheduling per role (README "Real time"); not permitted → one log line, runs on
     lock_memory: true          # mlockall(MCL_CURRENT|MCL_FUTURE) where permitted (CAP_IPC_LOCK or LimitMEMLOCK=infinity)
-    dds:  {policy: fifo, priority: 50, nice: 0, cpus: []}  # Fast DDS receive/event threads (ACKNACKs, discovery): above nothing of ours, below the CAN loop
-    main: {policy: fifo, priority: 60, nice: 0, cpus: []}  # the CAN loop: read a frame, decode, publish the IMU sample
+    dds:  {policy: fifo, priority: 50, cpus: []}          # Fast DDS receive and event threads (discovery, heartbeats): below the CAN loop
+    main: {policy: fifo, priority: 60, cpus: []}          # the CAN loop: read a frame, decode, publish the IMU sample
 
 source: socketcan           # socketcan | candump (replay a log, e.g. --set source=candump --set candump.path=...) | ros2_imu
 

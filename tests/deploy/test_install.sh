@@ -17,6 +17,23 @@ for s in radar_driver imu_can_reader lidar_bridge fusion_smoother supervisor ros
   grep -q "^WatchdogSec=" "$prefix/lib/systemd/system/$unit" || { echo "$unit: no WatchdogSec"; fail=1; }
   grep -q "^PartOf=roamer.target" "$prefix/lib/systemd/system/$unit" || { echo "$unit: not PartOf the target"; fail=1; }
   grep -q "^EnvironmentFile=-/etc/default/roamer" "$prefix/lib/systemd/system/$unit" || { echo "$unit: no /etc/default/roamer"; fail=1; }
+  # Real time (README "Real time"): the unit grants what the config's service.realtime asks for.
+  u="$prefix/lib/systemd/system/$unit"
+  cfg="$prefix/etc/roamer/$s.yaml"
+  grep -q "^CPUSchedulingPolicy=other" "$u" || { echo "$unit: no CPUSchedulingPolicy=other"; fail=1; }
+  grep -q "^SystemCallFilter=.*sched_setaffinity" "$u" || { echo "$unit: ROAMER_CPU_AFFINITY needs sched_setaffinity"; fail=1; }
+  want=$(sed -n 's/.*{policy: \(fifo\|rr\), priority: \([0-9]*\).*/\2/p' "$cfg" | sort -n | tail -1)
+  if [[ -n $want ]]; then
+    have=$(sed -n 's/^LimitRTPRIO=//p' "$u")
+    [[ -n $have && $have -ge $want ]] || { echo "$unit: LimitRTPRIO '$have' below the config's priority $want"; fail=1; }
+    grep -q "^RestrictRealtime=no" "$u" || { echo "$unit: real-time policy in the config but RestrictRealtime is not off"; fail=1; }
+    grep -q "^SystemCallFilter=.*sched_setscheduler" "$u" || { echo "$unit: sched_setscheduler filtered"; fail=1; }
+  else
+    grep -q "^RestrictRealtime=yes" "$u" || { echo "$unit: no real-time policy in the config, yet RestrictRealtime is off"; fail=1; }
+  fi
+  if grep -q "^ *lock_memory: true" "$cfg"; then
+    grep -q "^LimitMEMLOCK=infinity" "$u" || { echo "$unit: lock_memory without LimitMEMLOCK=infinity"; fail=1; }
+  fi
 done
 need lib/systemd/system/roamer.target
 need lib/systemd/system/roamer-shm-clean.service

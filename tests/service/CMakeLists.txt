@@ -8,3 +8,6 @@ roamer_test(test_service_guards SOURCES test_service_guards.cpp
   LIBS roamer_transport roamer_test_support LABELS integration TIMEOUT 120)
 add_dependencies(test_service_guards roamer_fusion_smoother roamer_supervisor roamer_radar_driver
   roamer_lidar_bridge roamer_imu_can_reader)
+# service.realtime: config block, CPU lists, applying a policy (as root also the refusal of an
+# unprivileged child). Threads only, no DDS.
+roamer_test(test_realtime SOURCES test_realtime.cpp LIBS roamer_realtime LABELS unit)

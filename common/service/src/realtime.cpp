@@ -37,8 +37,8 @@ std::pair<std::string, std::string> CheckPolicy(const ThreadPolicy& p) {
   } else if (p.priority < 1 || p.priority > 99) {
     return {"priority", std::string("must be in [1, 99] for policy ") + PolicyName(p.policy)};
   }
-  if (p.nice < -20 || p.nice > 19) return {"nice", "must be in [-20, 19]"};
-  if (p.policy != SchedPolicy::kOther && p.nice != 0)
+  if (p.nice && (*p.nice < -20 || *p.nice > 19)) return {"nice", "must be in [-20, 19]"};
+  if (p.policy != SchedPolicy::kOther && p.nice)
     return {"nice", "only applies to policy other (the kernel ignores it for fifo/rr)"};
   for (int c : p.cpus)
     if (c < 0 || c >= CPU_SETSIZE)
@@ -56,7 +56,11 @@ void LoadPolicy(const config::ParamReader& rt, const std::string& role, ThreadPo
   else if (policy == "rr") p->policy = SchedPolicy::kRr;
   else r.Fail("policy", "expected other, fifo or rr, got '" + policy + "'");
   r.GetOr("priority", &p->priority);
-  r.GetOr("nice", &p->nice);
+  if (r.Has("nice")) {
+    int nice = 0;
+    r.Get("nice", &nice);
+    p->nice = nice;
+  }
   if (r.Has("cpus")) {
     std::vector<double> cpus;
     r.Get("cpus", &cpus);
@@ -159,7 +163,11 @@ ApplyResult ApplyToCurrentThread(const ThreadPolicy& p) {
   };
   sched_param sp{};
   sp.sched_priority = p.priority;
-  if (const int e = ::pthread_setschedparam(::pthread_self(), ToNative(p.policy), &sp); e != 0) {
+  int current_policy = -1;
+  sched_param current{};
+  const bool same = ::pthread_getschedparam(::pthread_self(), &current_policy, &current) == 0 &&
+                    current_policy == ToNative(p.policy) && current.sched_priority == p.priority;
+  if (const int e = same ? 0 : ::pthread_setschedparam(::pthread_self(), ToNative(p.policy), &sp); e != 0) {
     std::string why = std::strerror(e);
     if (e == EPERM) {
       rlimit rl{};
@@ -173,11 +181,11 @@ ApplyResult ApplyToCurrentThread(const ThreadPolicy& p) {
   }
   // The nice value is per thread on Linux (setpriority on the thread id), and only matters for
   // SCHED_OTHER threads; lowering it (a higher priority) needs CAP_SYS_NICE or RLIMIT_NICE.
-  if (p.policy == SchedPolicy::kOther) {
+  if (p.policy == SchedPolicy::kOther && p.nice) {
     errno = 0;
-    const int current = ::getpriority(PRIO_PROCESS, static_cast<id_t>(Tid()));
-    if (!(errno == 0 && current == p.nice) && ::setpriority(PRIO_PROCESS, static_cast<id_t>(Tid()), p.nice) != 0)
-      fail("nice " + std::to_string(p.nice) + ": " + std::strerror(errno));
+    const int now = ::getpriority(PRIO_PROCESS, static_cast<id_t>(Tid()));
+    if (!(errno == 0 && now == *p.nice) && ::setpriority(PRIO_PROCESS, static_cast<id_t>(Tid()), *p.nice) != 0)
+      fail("nice " + std::to_string(*p.nice) + ": " + std::strerror(errno));
   }
   if (!p.cpus.empty()) {
     cpu_set_t set;

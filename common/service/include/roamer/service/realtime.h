@@ -18,14 +18,18 @@
 //
 // Config (optional `service.realtime:` map; every key optional, unknown keys are errors):
 //   lock_memory: false            mlockall(MCL_CURRENT | MCL_FUTURE)
-//   dds:  {policy: fifo, priority: 55, nice: 0, cpus: [0, 1]}
-//   main: {policy: other, priority: 0, nice: 0, cpus: []}
+//   dds:  {policy: fifo, priority: 55, cpus: [0, 1]}
+//   main: {policy: other, priority: 0, nice: 5, cpus: []}
 // policy other|fifo|rr; priority 1..99 for fifo/rr and 0 for other; nice -20..19 (other only:
-// the kernel ignores it for fifo/rr); cpus: CPU numbers (empty: leave the affinity alone).
+// the kernel ignores it for fifo/rr; absent: leave it, e.g. to the unit's Nice=); cpus: CPU numbers
+// (empty: leave the affinity alone). What a thread already has is not set again, so a sandbox that
+// filters the scheduling system calls (the units' SystemCallFilter=~@resources) only matters to a
+// service that changes something.
 //
 // Not permitted (no CAP_SYS_NICE and RLIMIT_RTPRIO below the priority; no CAP_IPC_LOCK and a
 // finite RLIMIT_MEMLOCK): one plain log line and the thread keeps its policy; the service runs.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,7 +42,7 @@ enum class SchedPolicy { kOther, kFifo, kRr };
 struct ThreadPolicy {
   SchedPolicy policy = SchedPolicy::kOther;
   int priority = 0;       ///< SCHED_FIFO/RR priority 1..99; 0 for SCHED_OTHER
-  int nice = 0;           ///< SCHED_OTHER nice value -20..19
+  std::optional<int> nice;  ///< SCHED_OTHER nice value -20..19; unset = leave it (e.g. systemd's Nice=)
   std::vector<int> cpus;  ///< CPU affinity; empty = unchanged
 };
 
@@ -67,7 +71,8 @@ struct ApplyResult {
 };
 
 /// Applies `p` to the calling thread (pthread_setschedparam, setpriority on the thread id,
-/// pthread_setaffinity_np). Each part that fails is reported; the others still apply.
+/// pthread_setaffinity_np), each only where the thread differs. Each part that fails is reported;
+/// the others still apply.
 [[nodiscard]] ApplyResult ApplyToCurrentThread(const ThreadPolicy& p);
 
 /// mlockall(MCL_CURRENT | MCL_FUTURE), only when it cannot make later allocations fail: the
