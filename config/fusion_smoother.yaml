@@ -6,7 +6,7 @@ service:
   realtime:                 # optional: thread scheduling per role (README "Real time"); not permitted → one log line, runs on
     lock_memory: true          # mlockall(MCL_CURRENT|MCL_FUTURE) where permitted (CAP_IPC_LOCK or LimitMEMLOCK=infinity)
     dds:  {policy: fifo, priority: 55, cpus: []}          # Fast DDS receive threads: the IMU listener propagates and publishes State (the output path)
-    main: {policy: other, priority: 0, cpus: []}          # the solver (Ceres), logging, heartbeat: below the output path
+    main: {policy: other, priority: 0, nice: -5, cpus: []}  # the solver (Ceres), logging, heartbeat: below the output path, above normal-priority work
 
 # The fixed-lag smoother (roamer/estimation/smoother_params.h documents each value).
 smoother:

@@ -9,7 +9,7 @@ service:
   realtime:                 # optional: thread scheduling per role (README "Real time"); not permitted → one log line, runs on
     lock_memory: false         # mlockall(MCL_CURRENT|MCL_FUTURE) where permitted (CAP_IPC_LOCK or LimitMEMLOCK=infinity)
     dds:  {policy: other, priority: 0, cpus: []}          # Fast DDS receive/event threads: background (no latency path here)
-    main: {policy: other, priority: 0, cpus: []}          # beam source and radar DSP
+    main: {policy: other, priority: 0, nice: -5, cpus: []}  # beam source and radar DSP: below the latency path, above normal-priority work
 
 radar:
   cfar:                     # 2-D CA-CFAR (paper "Filtering"; Richards ch. 6)

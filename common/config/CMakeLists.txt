@@ -7,7 +7,8 @@ roamer_library(roamer_config_core
 # libs.cmake links the core libraries whose Params they fill.
 file(GLOB ROAMER_CONFIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*_yaml.cpp)
 list(REMOVE_ITEM ROAMER_CONFIG_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle_yaml.cpp)
+# The service files' `service.realtime` block is validated by its owner, roamer_realtime (no DDS).
 roamer_library(roamer_config
   SOURCES ${ROAMER_CONFIG_SOURCES}
-  PUBLIC_LIBS roamer_config_core)
+  PUBLIC_LIBS roamer_config_core roamer_realtime)
 include(${CMAKE_CURRENT_SOURCE_DIR}/libs.cmake OPTIONAL)

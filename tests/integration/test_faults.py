@@ -62,8 +62,9 @@ def nearest(series, t, start):
     return i
 
 
-def velocity_rmse(run_dir, truth_vel, t_from, t_to):
-    est = read_csv(os.path.join(run_dir, "dds_velocity.csv"))
+def velocity_rmse(run_dir, truth_vel, t_from, t_to, name="dds_velocity.csv"):
+    """Forward-velocity RMSE of RUN_DIR/name (a service run's, or roamer_offline's velocity.csv)."""
+    est = read_csv(os.path.join(run_dir, name))
     j, se, n = 0, 0.0, 0
     for r in est:
         t = float(r["t_s"])
@@ -133,13 +134,16 @@ class Case:
         self.smoother_sets = list(smoother_sets)
 
 
-def run_case(case, build, out, rate, domain):
+def run_case(case, build, out, rate, domain, on_started=None):
+    """Runs one case; on_started(sset), if given, is called right after every process started."""
     run_dir = os.path.join(out, case.name)
     sset = orchestra.ServiceSet(build, SRC, case.dataset, run_dir, domain, rate=rate,
                                 smoother_sets=[x.replace("RUN_DIR", run_dir) for x in case.smoother_sets])
     duration = float(orchestra.manifest_value(case.dataset, "duration_s"))
     t0_data = float(orchestra.manifest_value(case.dataset, "t0_ns")) * 1e-9
     sset.start_all()
+    if on_started:
+        on_started(sset)
     fault_times = {}
     pending = sorted(case.actions, key=lambda a: a[0])
     try:

@@ -3,9 +3,13 @@
 //   PREFIX_velocity.csv  t_s,v_fwd_mps,v_lat_mps,v_vert_mps,vx_world,vy_world,vz_world,mode,flags
 //   PREFIX_arrivals.csv  host_s,stamp_s,mode  for every State (gaps, restarts)
 //   PREFIX_smoothed.tum  the smoothed newest node after every solve (roamer/state_smoothed)
+//   PREFIX_smoothed_arrivals.csv  host_s,stamp_s,state_stamp_s  per smoothed node: its arrival, its
+//                        stamp and the newest State stamp then (their difference: how far the
+//                        solver is behind the IMU-rate output)
 //   PREFIX_status.csv    host_s,stamp_s,sensor,state,since_s,reason  at every change of a sensor's state
 // until SIGINT/SIGTERM or --seconds. Used by the demo and by the fault-injection tests, which read
 // these files to measure detection times, gaps and errors against the truth.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -48,7 +52,8 @@ int Run(const Options& o) {
   FILE* arr = std::fopen((prefix + "_arrivals.csv").c_str(), "w");
   FILE* st = std::fopen((prefix + "_status.csv").c_str(), "w");
   FILE* sm = std::fopen((prefix + "_smoothed.tum").c_str(), "w");
-  if (!tum || !vel || !arr || !st || !sm) {
+  FILE* sma = std::fopen((prefix + "_smoothed_arrivals.csv").c_str(), "w");
+  if (!tum || !vel || !arr || !st || !sm || !sma) {
     std::fprintf(stderr, "roamer_state_logger: cannot write %s.*\n", prefix.c_str());
     return 1;
   }
@@ -56,7 +61,9 @@ int Run(const Options& o) {
   std::fprintf(vel, "t_s,v_fwd_mps,v_lat_mps,v_vert_mps,vx_world,vy_world,vz_world,mode,flags\n");
   std::fprintf(arr, "host_s,stamp_s,mode\n");
   std::fprintf(st, "host_s,stamp_s,sensor,state,since_s,reason\n");
+  std::fprintf(sma, "host_s,stamp_s,state_stamp_s\n");
   std::mutex mu;
+  double newest_state_s = 0.0;
   std::map<std::string, int> last_state;
   size_t n_states = 0;
   try {
@@ -70,6 +77,7 @@ int Run(const Options& o) {
           const double t = s.header().stamp_ns() * 1e-9;
           std::fprintf(arr, "%.6f,%.6f,%u\n", meta.reception_ns * 1e-9, t, s.mode());
           ++n_states;
+          newest_state_s = std::max(newest_state_s, t);
           if (s.mode() == 0) return;  // initialising: no estimate yet
           const auto& pp = s.p_world_imu_m();
           const auto& q = s.q_world_imu_xyzw();
@@ -81,8 +89,9 @@ int Run(const Options& o) {
         });
     auto smr = p->CreateReader<roamer::msg::StatePubSubType>(
         roamer::transport::kTopicStateSmoothed, roamer::transport::kStateReader,
-        [&](const roamer::msg::State& s, const roamer::transport::SampleMeta&) {
+        [&](const roamer::msg::State& s, const roamer::transport::SampleMeta& meta) {
           std::lock_guard<std::mutex> l(mu);
+          std::fprintf(sma, "%.6f,%.6f,%.6f\n", meta.reception_ns * 1e-9, s.header().stamp_ns() * 1e-9, newest_state_s);
           const auto& pp = s.p_world_imu_m();
           const auto& q = s.q_world_imu_xyzw();
           std::fprintf(sm, "%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", s.header().stamp_ns() * 1e-9, pp[0], pp[1], pp[2],
@@ -117,7 +126,7 @@ int Run(const Options& o) {
     std::fprintf(stderr, "roamer_state_logger: %s\n", e.what());
     return 1;
   }
-  for (FILE* f : {tum, vel, arr, st, sm}) std::fclose(f);
+  for (FILE* f : {tum, vel, arr, st, sm, sma}) std::fclose(f);
   std::fprintf(stderr, "roamer_state_logger: %zu states\n", n_states);
   return 0;
 }

@@ -3,7 +3,11 @@
 sampled, to show that nothing grows (CPU per solve, RSS, queues).
 
   tools/soak/soak.py --build BUILD --dataset DIR --out DIR [--minutes 30] [--rate 1]
-                     [--period-s 10] [--domain N]
+                     [--period-s 10] [--domain N] [--source TREE]
+
+--source: the tree whose config/ and deploy/profiles/ the services read (default: this checkout);
+with --build pointing at a copy of the binaries, a snapshot keeps the soak on one version while
+the checkout changes.
 
 The five services run as processes on a private DDS domain (tools/demo/orchestra.py). The drive is
 replayed at `rate`; when it ends, the service set is stopped and started again on the same drive
@@ -131,8 +135,9 @@ def main():
     ap.add_argument("--rate", type=float, default=1.0)
     ap.add_argument("--period-s", type=float, default=10.0)
     ap.add_argument("--domain", type=int, default=190)
+    ap.add_argument("--source", default=SRC)
     a = ap.parse_args()
-    a.build, a.dataset, a.out = (os.path.abspath(x) for x in (a.build, a.dataset, a.out))
+    a.build, a.dataset, a.out, a.source = (os.path.abspath(x) for x in (a.build, a.dataset, a.out, a.source))
     if a.minutes <= 0 or a.period_s <= 0 or a.rate <= 0:
         ap.error("--minutes, --period-s and --rate must be positive")
     os.makedirs(a.out, exist_ok=True)
@@ -146,7 +151,7 @@ def main():
         w.writerow(["t_s", "loop", "service", "pid", "cpu_pct", "rss_kb"])
         loop = 0
         while time.time() < t_stop:
-            sset = orchestra.ServiceSet(a.build, SRC, a.dataset, os.path.join(a.out, "loop%03d" % loop), a.domain,
+            sset = orchestra.ServiceSet(a.build, a.source, a.dataset, os.path.join(a.out, "loop%03d" % loop), a.domain,
                                         rate=a.rate)
             sset.start_all()
             print("[soak] loop %d started (%.1f min in)" % (loop, (time.time() - t_start) / 60.0), flush=True)

@@ -1,4 +1,5 @@
 #include "roamer/config/imu_can_yaml.h"
+#include "roamer/service/realtime.h"
 
 #include <cerrno>
 #include <cstdlib>
@@ -156,6 +157,7 @@ ImuCanReaderParams LoadImuCanReaderFile(const std::string& path) {
     svc.GetOr("health_period_s", &health_period_s);
     svc.GetOr("log_level", &text);
     svc.GetOr("profiles_file", &text);
+    (void)service::LoadRealtimeParams(svc);
   }
   r.Finish();
   return p;

@@ -1,4 +1,5 @@
 #include "roamer/config/lidar_yaml.h"
+#include "roamer/service/realtime.h"
 
 #include "roamer/config/vehicle_yaml.h"
 
@@ -165,6 +166,7 @@ LidarBridgeParams LoadLidarBridgeFile(const std::string& path, const std::string
     svc.GetOr("health_period_s", &period_s);
     svc.GetOr("log_level", &text);
     svc.GetOr("profiles_file", &text);
+    (void)service::LoadRealtimeParams(svc);
   }
   r.Finish();
   return p;

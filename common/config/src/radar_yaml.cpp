@@ -1,4 +1,5 @@
 #include "roamer/config/radar_yaml.h"
+#include "roamer/service/realtime.h"
 
 namespace roamer::config {
 
@@ -141,6 +142,7 @@ RadarDriverParams LoadRadarDriverFile(const std::string& path) {
     s.GetOr("domain_id", &i);
     s.GetOr("health_period_s", &d);
     s.GetOr("log_level", &str);
+    (void)service::LoadRealtimeParams(s);
   }
   r.Finish();
   return p;
