@@ -4,7 +4,9 @@ sampled, to show that nothing grows (CPU per solve, RSS, queues).
 
   tools/soak/soak.py --build BUILD --dataset DIR --out DIR [--minutes 30] [--rate 1]
                      [--period-s 10] [--domain N] [--source TREE]
+  tools/soak/soak.py --out DIR --replot
 
+--replot: no run; summarise and plot OUT/soak.csv of an earlier run.
 --source: the tree whose config/ and deploy/profiles/ the services read (default: this checkout);
 with --build pointing at a copy of the binaries, a snapshot keeps the soak on one version while
 the checkout changes.
@@ -128,15 +130,22 @@ def plot(rows, path):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--dataset", required=True)
+    ap.add_argument("--build")
+    ap.add_argument("--dataset")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--replot", action="store_true")
     ap.add_argument("--minutes", type=float, default=30.0)
     ap.add_argument("--rate", type=float, default=1.0)
     ap.add_argument("--period-s", type=float, default=10.0)
     ap.add_argument("--domain", type=int, default=190)
     ap.add_argument("--source", default=SRC)
     a = ap.parse_args()
+    if a.replot:
+        rows = read_rows(os.path.join(a.out, "soak.csv"))
+        report(rows, a.out, a.minutes, a.rate, max([r["loop"] for r in rows], default=-1) + 1, time.time())
+        return
+    if not a.build or not a.dataset:
+        ap.error("--build and --dataset are required (unless --replot)")
     a.build, a.dataset, a.out, a.source = (os.path.abspath(x) for x in (a.build, a.dataset, a.out, a.source))
     if a.minutes <= 0 or a.period_s <= 0 or a.rate <= 0:
         ap.error("--minutes, --period-s and --rate must be positive")
@@ -195,10 +204,23 @@ def main():
             finally:
                 sset.stop_all()
             loop += 1
+    report(rows, a.out, a.minutes, a.rate, loop, t_start)
+
+
+def read_rows(path):
+    rows = []
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            rows.append({"t_s": float(r["t_s"]), "loop": int(r["loop"]), "service": r["service"],
+                         "pid": int(r["pid"]), "cpu_pct": float(r["cpu_pct"]), "rss_kb": int(r["rss_kb"])})
+    return rows
+
+
+def report(rows, out, minutes, rate, loops, t_start):
     summary = summarise(rows)
-    with open(os.path.join(a.out, "soak.json"), "w") as f:
-        json.dump({"minutes": a.minutes, "rate": a.rate, "loops": loop, "services": summary}, f, indent=2)
-    plotted = plot(rows, os.path.join(a.out, "soak.png"))
+    with open(os.path.join(out, "soak.json"), "w") as f:
+        json.dump({"minutes": minutes, "rate": rate, "loops": loops, "services": summary}, f, indent=2)
+    plotted = plot(rows, os.path.join(out, "soak.png"))
     print("\n%-16s %8s %12s %14s %10s %10s %11s %11s" % ("service", "cpu%", "cpu%/h", "rss kB/h", "cpu% 1st5",
                                                           "cpu% last5", "rss 1st5", "rss last5"))
     for name, s in summary.items():
@@ -208,9 +230,9 @@ def main():
             name, fmt(s["cpu_mean_pct"], "%.1f"), fmt(s["cpu_slope_pct_per_h"], "%+.2f"),
             fmt(s["rss_slope_kb_per_h"], "%+.0f"), fmt(s["cpu_first5_pct"], "%.1f"), fmt(s["cpu_last5_pct"], "%.1f"),
             fmt(s["rss_first5_kb"], "%.0f"), fmt(s["rss_last5_kb"], "%.0f")))
-    print("\n[soak] %d loops over %.1f min; %s%s" % (loop, (time.time() - t_start) / 60.0, csv_path,
+    t_total = max((r["t_s"] for r in rows), default=0.0)
+    print("\n[soak] %d loops over %.1f min; %s%s" % (loops, t_total / 60.0, os.path.join(out, "soak.csv"),
                                                      ", soak.png" if plotted else ""))
-
 
 if __name__ == "__main__":
     main()
