@@ -11,7 +11,8 @@ probe − the publish_stamp_ns of the IMU sample it was propagated to: the IMU r
 stamp right after it read and decoded the CAN frame, just before its DDS write, so the figure is
 CAN frame decoded → State at a subscriber in another process, both ends CLOCK_REALTIME of one
 host. The first 10 s (discovery, initialisation) are skipped. CPU per service: utime+stime over
-the run from /proc/PID/stat (% of one core); RSS: VmRSS at the end.
+the run from /proc/PID/stat (% of one core); RSS: VmRSS at the end. The probe runs at SCHED_FIFO 50
+(all its threads, chrt -a) where permitted, as a planner would.
 
 The radar driver synthesises its beams (simulation source): its CPU includes the synthesis, which
 a vehicle's driver does not do; the line "live set without synthesis" subtracts nothing — it is
@@ -20,6 +21,7 @@ the sum of the other four services, and the radar driver is printed apart.
 import argparse
 import json
 import os
+import subprocess
 import sys
 import time
 
@@ -46,6 +48,9 @@ def run(build, dataset, out, drive_s, domain, hog):
                                                  os.path.join(run_dir, "latency"), "--seconds", "%g" % (drive_s + 6.0),
                                                  "--skip", "16"], sset.env, os.path.join(run_dir, "latency_probe.log"))
         try:
+            # The probe is the subscriber a planner would be: on a real-time policy too, or its own
+            # starvation is measured (test_load.subscriber_on_latency_policy does it for the logger).
+            probe_policy = fifo_all_threads(probe)
             orchestra.sleep_until(sset.h0)
             first = {n: (time.time(), soak.proc_cpu_ticks(p.p.pid)) for n, p in sset.procs.items()
                      if n in orchestra.SERVICES}
@@ -71,7 +76,16 @@ def run(build, dataset, out, drive_s, domain, hog):
         for line in f:
             if line.startswith("{"):
                 lat = json.loads(line)
-    return {"condition": "hog" if hog else "idle", "latency": lat, "cpu_pct": cpu, "rss_kb": rss}
+    return {"condition": "hog" if hog else "idle", "latency": lat, "cpu_pct": cpu, "rss_kb": rss,
+            "probe_policy": probe_policy, "load_average_1min_at_end": os.getloadavg()[0]}
+
+
+def fifo_all_threads(proc, priority=test_load.SUBSCRIBER_FIFO_PRIORITY):
+    t_end = time.time() + 5.0
+    while time.time() < t_end and len(os.listdir("/proc/%d/task" % proc.p.pid)) < 3:
+        time.sleep(0.05)
+    r = subprocess.run(["chrt", "-a", "-f", "-p", str(priority), str(proc.p.pid)], capture_output=True, text=True)
+    return "SCHED_FIFO %d" % priority if r.returncode == 0 else "SCHED_OTHER (chrt refused: %s)" % r.stderr.strip()
 
 
 def main():
@@ -91,8 +105,9 @@ def main():
         json.dump(results, f, indent=2)
     for r in results:
         lat = r["latency"] or {}
-        print("%s: IMU→State latency p50 %s ms, p99 %s ms, max %s ms (%s States)" % (
-            r["condition"], lat.get("p50_ms"), lat.get("p99_ms"), lat.get("max_ms"), lat.get("states")))
+        print("%s: IMU→State latency p50 %s ms, p99 %s ms, max %s ms (%s States; probe %s; load average %.1f)" % (
+            r["condition"], lat.get("p50_ms"), lat.get("p99_ms"), lat.get("max_ms"), lat.get("states"),
+            r["probe_policy"], r["load_average_1min_at_end"]))
         for n in orchestra.SERVICES:
             if n in r["cpu_pct"]:
                 print("  %-16s CPU %5.1f %%   RSS %6.1f MiB" % (n, r["cpu_pct"][n], (r["rss_kb"][n] or 0) / 1024.0))
