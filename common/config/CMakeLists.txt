@@ -1,13 +1,22 @@
 # YAML → Params loaders. Core libraries never parse files; these libraries (service/tool layer) do.
-# roamer_config_core: the strict reader and the vehicle file (all the service skeleton needs).
+# Each area has its own small loader target that links only that area, so a tool needing one
+# loader builds only what it loads (the scenario loader does not bring Ceres, the smoother's does
+# not bring the simulator).
+# roamer_config_core: the strict reader, the table loader (param_table_yaml.h) and the vehicle file.
 roamer_library(roamer_config_core
   SOURCES src/param_reader.cpp src/vehicle_yaml.cpp
   PUBLIC_LIBS roamer_core yaml-cpp)
-# roamer_config: every area's loader (src/<area>_yaml.cpp + include/roamer/config/<area>_yaml.h);
-# libs.cmake links the core libraries whose Params they fill.
-file(GLOB ROAMER_CONFIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*_yaml.cpp)
-list(REMOVE_ITEM ROAMER_CONFIG_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle_yaml.cpp)
-roamer_library(roamer_config
-  SOURCES ${ROAMER_CONFIG_SOURCES}
-  PUBLIC_LIBS roamer_config_core)
-include(${CMAKE_CURRENT_SOURCE_DIR}/libs.cmake OPTIONAL)
+roamer_library(roamer_config_estimation SOURCES src/estimation_yaml.cpp
+  PUBLIC_LIBS roamer_config_core roamer_estimation)
+roamer_library(roamer_config_lidar SOURCES src/lidar_yaml.cpp
+  PUBLIC_LIBS roamer_config_core roamer_lidar)
+roamer_library(roamer_config_radar SOURCES src/radar_yaml.cpp
+  PUBLIC_LIBS roamer_config_core roamer_radar)
+roamer_library(roamer_config_can SOURCES src/imu_can_yaml.cpp
+  PUBLIC_LIBS roamer_config_core roamer_can)
+roamer_library(roamer_config_sim SOURCES src/radar_sim_yaml.cpp src/scenario_yaml.cpp
+  PUBLIC_LIBS roamer_config_core roamer_sim)
+# Every area's loader at once: for the YAML fuzzer and tests that span areas, never for a service.
+add_library(roamer_config INTERFACE)
+target_link_libraries(roamer_config INTERFACE roamer_config_estimation roamer_config_lidar
+  roamer_config_radar roamer_config_can roamer_config_sim)

@@ -52,7 +52,7 @@ TEST(PrintConfig, ValidatesTheNodeKeys) {
   EXPECT_NE(r.log.find("key 'smoother.lag_s'"), std::string::npos) << r.log;
   r = PrintConfig("fusion_smoother", {"--set", "smoother.lag_s=1e9"});
   EXPECT_EQ(r.code, 1) << r.log;
-  EXPECT_NE(r.log.find("lag_s: must be <= 30 s"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("key 'smoother.lag_s': must be in (0, 30] s, got 1000000000"), std::string::npos) << r.log;
   r = PrintConfig("fusion_smoother", {"--set", "smoother.bogus=1"});
   EXPECT_EQ(r.code, 1) << r.log;
   EXPECT_NE(r.log.find("unknown key(s): smoother.bogus"), std::string::npos) << r.log;

@@ -4,12 +4,12 @@ get_filename_component(ROAMER_SIM_REPO ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUT
 roamer_test(test_sim
   SOURCES test_scenario_yaml.cpp test_drive.cpp test_imu_model.cpp test_lidar_odometry_model.cpp
           test_dataset.cpp
-  LIBS roamer_dataset_writer roamer_config
+  LIBS roamer_dataset_writer roamer_config_sim
   LABELS unit TIMEOUT 180)
 
 roamer_test(test_sim_imu_integration
   SOURCES test_imu_integration.cpp
-  LIBS roamer_sim roamer_config
+  LIBS roamer_sim roamer_config_sim
   LABELS accuracy TIMEOUT 120)
 
 # Dataset fixtures for every test that needs a drive: declare

@@ -22,6 +22,6 @@ roamer_test(test_sim_radar
   LABELS unit)
 roamer_benchmark(bench_beam_synthesis SOURCES bench_beam_synthesis.cpp LIBS ${ROAMER_SIM_RADAR_LIBS})
 
-# The YAML loader (common/config/src/radar_sim_yaml.cpp) lives in roamer_config, which links
+# The YAML loader (common/config/src/radar_sim_yaml.cpp) lives in roamer_config_sim, which links
 # roamer_sim: a separate executable so it never links the interim library beside roamer_sim.
-roamer_test(test_radar_sim_yaml SOURCES test_radar_sim_yaml.cpp LIBS roamer_config LABELS unit)
+roamer_test(test_radar_sim_yaml SOURCES test_radar_sim_yaml.cpp LIBS roamer_config_sim LABELS unit)

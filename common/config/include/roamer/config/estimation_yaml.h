@@ -5,9 +5,9 @@
 
 namespace roamer::config {
 
-/// Fills SmootherParams from a reader rooted at the `smoother:` map; every key is optional (the
-/// in-class defaults hold) except none; enum values are checked; Validate() failures throw
-/// ConfigError naming the key. The caller Finish()es the reader.
+/// Fills SmootherParams from a reader rooted at the `smoother:` map through SmootherParamTable():
+/// every key optional (the in-class defaults hold), ranges and enum names checked, Validate()
+/// failures thrown as ConfigError naming the key. The caller Finish()es the reader.
 estimation::SmootherParams LoadSmoother(const ParamReader& r);
 
 }  // namespace roamer::config

@@ -1,16 +1,19 @@
 #pragma once
 // Parameters of the fixed-lag smoother and its helpers (in-class defaults = config/fusion_smoother.yaml).
-// Filled by roamer/config/estimation_yaml.h; the core never parses files.
+// Each key, unit, range and description is stated once, in the tables of smoother_params.cpp
+// (SmootherParamTable); roamer/config/estimation_yaml.h fills the struct from YAML through them.
 #include <cstdint>
 #include <string>
+#include <utility>
 
+#include "roamer/core/param_table.h"
 #include "roamer/core/status.h"
 #include "roamer/estimation/estimator_state.h"
 
 namespace roamer::estimation {
 
-/// In-motion initialisation from radar without any prior state (issue 8: a smoother restarted with
-/// no state backup while the vehicle moves). See InMotionInitializer.
+/// In-motion initialisation from radar without any prior state (a smoother restarted with no state
+/// backup while the vehicle moves). See InMotionInitializer.
 struct InMotionInitParams {
   bool enabled = true;                  ///< only in modes that fuse radar
   double window_s = 0.6;                ///< beams and IMU samples used [s] (a sweep is ~0.3 s)
@@ -138,4 +141,37 @@ const char* ToString(NodePolicy p);
 const char* ToString(RadarFactorType t);
 const char* ToString(LinearSolver s);
 
+/// Every parameter of each struct (key, member, unit, range, doc), keys relative to its map.
+const ParamTable<InMotionInitParams>& InMotionInitParamTable();
+const ParamTable<InitializerParams>& InitializerParamTable();
+const ParamTable<StandstillParams>& StandstillParamTable();
+/// SmootherParams' own rows followed by init.* and standstill.*: the whole `smoother:` map.
+const ParamTable<SmootherParams>& SmootherParamTable();
+
 }  // namespace roamer::estimation
+
+namespace roamer {
+// The names of the smoother's enums, in this one place (config files, CLI, logs, JSON).
+template <>
+struct EnumNames<estimation::FusionMode> {
+  static constexpr std::pair<estimation::FusionMode, const char*> kValues[] = {
+      {estimation::FusionMode::kLI, "LI"}, {estimation::FusionMode::kRI, "RI"}, {estimation::FusionMode::kLRI, "LRI"}};
+};
+template <>
+struct EnumNames<estimation::RadarFactorType> {
+  static constexpr std::pair<estimation::RadarFactorType, const char*> kValues[] = {
+      {estimation::RadarFactorType::kForward, "forward"}, {estimation::RadarFactorType::kRadial, "radial"}};
+};
+template <>
+struct EnumNames<estimation::NodePolicy> {
+  static constexpr std::pair<estimation::NodePolicy, const char*> kValues[] = {
+      {estimation::NodePolicy::kGrid, "grid"}, {estimation::NodePolicy::kPerImu, "per_imu"}};
+};
+template <>
+struct EnumNames<estimation::LinearSolver> {
+  static constexpr std::pair<estimation::LinearSolver, const char*> kValues[] = {
+      {estimation::LinearSolver::kDenseSchur, "dense_schur"},
+      {estimation::LinearSolver::kSparseNormalCholesky, "sparse_normal_cholesky"},
+      {estimation::LinearSolver::kDenseQr, "dense_qr"}};
+};
+}  // namespace roamer
