@@ -252,25 +252,11 @@ void FusionSmootherNode::Spin() {
 void FusionSmootherNode::UpdateHealth(int64_t now_ns) {
   auto& h = ctx_.health();
   const auto& c = smoother_->counters();
-  h.Set("imu_received", c.imu_received);
-  h.Set("imu_dropped_invalid", c.imu_dropped_invalid);
-  h.Set("imu_dropped_out_of_order", c.imu_dropped_out_of_order);
-  h.Set("imu_dropped_clipped", c.imu_dropped_clipped);
-  h.Set("imu_gaps", c.imu_gaps);
-  h.Set("lidar_received", c.lidar_received);
-  h.Set("lidar_used", c.lidar_used);
-  h.Set("lidar_late_inserted", c.lidar_late_inserted);
-  h.Set("lidar_too_old_dropped", c.lidar_too_old_dropped);
-  h.Set("lidar_withheld", c.lidar_withheld);
-  h.Set("lidar_invalid", c.lidar_invalid + dropped_bad_lidar_msg_);
-  h.Set("lidar_dropped_overlap", c.lidar_dropped_overlap);
-  h.Set("radar_received", c.radar_received);
-  h.Set("radar_used", c.radar_used);
-  h.Set("radar_not_valid", c.radar_not_valid);
-  h.Set("radar_too_old_dropped", c.radar_too_old_dropped);
-  h.Set("radar_invalid", c.radar_invalid);
-  h.Set("solves", c.solves);
-  h.Set("solve_failures", c.solve_failures);
+  // Every count of the core (its visitor forgets none); malformed LiDAR messages dropped here,
+  // before the core, count as the core's invalid ones.
+  c.ForEachCounter([&](const char* name, uint64_t value) {
+    h.Set(name, std::string(name) == "lidar_invalid" ? value + dropped_bad_lidar_msg_ : value);
+  });
   h.Set("max_solve_us", static_cast<uint64_t>(c.max_solve_time_s * 1e6));
   h.Set("last_solve_us", static_cast<uint64_t>(c.last_solve_time_s * 1e6));
   h.Set("window_nodes", static_cast<uint64_t>(smoother_->window_nodes()));

@@ -15,8 +15,6 @@
 namespace roamer {
 namespace {
 
-// How long a finished replay keeps the writer alive so reliable readers get the tail.
-constexpr int64_t kLingerAfterEndNs = 1'000'000'000;
 // No sample for this long while the source runs: degraded.
 constexpr int64_t kSilentNs = 200'000'000;
 // Messages held between the ROS 2 callback and Spin(): 2.5 s at 400 Hz.
@@ -83,7 +81,7 @@ ImuCanReaderNode::ImuCanReaderNode(service::Context& ctx) : ctx_(ctx) {
     auto s = std::make_unique<can::CandumpReplaySource>(params_.candump);
     if (Status st = s->Open(); !st) throw std::runtime_error(st.reason);
     source_ = std::move(s);
-    waiting_for_readers_ = params_.wait_for_subscribers_s > 0.0;
+    gate_ = service::ReplayGate({params_.wait_for_subscribers_s, params_.stop_at_end}, transport::HostNowNs());
   }
   pipeline_ = std::make_unique<can::XsensImuPipeline>(params_.xsens, params_.clock, ctx.vehicle().imu);
   writer_ = ctx.participant().CreateWriter<msg::ImuPubSubType>(transport::kTopicImu,
@@ -137,23 +135,13 @@ void ImuCanReaderNode::Spin() {
     return;
   }
   const int64_t now = transport::HostNowNs();
-  if (waiting_for_readers_) {
-    // A replay would otherwise start before discovery and its first samples would go nowhere.
-    if (writer_->MatchedReaders() > 0 ||
-        now - start_ns_ > SecondsToNs(params_.wait_for_subscribers_s)) {
-      waiting_for_readers_ = false;
-      service::LogInfo("replay starts, " + std::to_string(writer_->MatchedReaders()) +
-                       " reader(s) matched");
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      return;
-    }
+  // A replay would otherwise start before discovery and its first samples would go nowhere.
+  const service::ReplayPhase phase = gate_.Poll(now, writer_->MatchedReaders());
+  if (phase == service::ReplayPhase::kStart) {
+    service::LogInfo("replay starts, " + std::to_string(writer_->MatchedReaders()) + " reader(s) matched");
   }
-  if (ended_ns_ != 0) {
-    // A replay that could not publish because the config contradicts the data is a failure.
-    const bool rejected = pipeline_->clock_state() == can::ClockState::kRejected;
-    if (params_.stop_at_end && now - ended_ns_ > kLingerAfterEndNs)
-      ctx_.RequestStop(rejected ? 2 : 0);
+  if (phase == service::ReplayPhase::kHold || gate_.ended()) {
+    if (const auto code = gate_.StopNow(now)) ctx_.RequestStop(*code);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return;
   }
@@ -182,7 +170,8 @@ void ImuCanReaderNode::Spin() {
   }
   if (r.outcome == can::ReadOutcome::kEndOfStream) {
     pipeline_->Flush();
-    ended_ns_ = transport::HostNowNs();
+    // A replay that could not publish because the config contradicts the data is a failure.
+    gate_.End(transport::HostNowNs(), pipeline_->clock_state() == can::ClockState::kRejected ? 2 : 0);
     const auto& c = pipeline_->counters();
     service::LogInfo("end of the CAN log: " + std::to_string(source_->counters().frames) +
                      " frames, " + std::to_string(c.published) + " samples published, " +
@@ -266,12 +255,12 @@ void ImuCanReaderNode::UpdateHealth(int64_t now_ns) {
         static_cast<uint64_t>(std::llround(std::abs(pipeline_->drift_ppm()) * 1e3)));
   if (pipeline_->clock_state() == can::ClockState::kRejected) {
     h.SetDegraded("config contradicts data: " + pipeline_->clock_reason().substr(0, 100));
-  } else if (ended_ns_ != 0) {
+  } else if (gate_.ended()) {
     h.SetRunning("replay finished");
   } else if (s.bus_off > 0 && now_ns - last_output_ns_ > kSilentNs) {
     h.SetDegraded("CAN bus-off, no IMU samples");
   } else if (now_ns - (last_output_ns_ ? last_output_ns_ : start_ns_) > kSilentNs &&
-             !waiting_for_readers_) {
+             !gate_.holding()) {
     h.SetDegraded(
         "no IMU samples for " +
         std::to_string(NsToSeconds(now_ns - (last_output_ns_ ? last_output_ns_ : start_ns_))) +

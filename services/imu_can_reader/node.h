@@ -13,6 +13,7 @@
 #include "roamer/can/ros2_imu_pipeline.h"
 #include "roamer/can/xsens_imu_pipeline.h"
 #include "roamer/config/imu_can_yaml.h"
+#include "roamer/service/replay_gate.h"
 #include "roamer/service/service.h"
 #include "roamer_msgs/ImuPubSubTypes.h"
 #include "ros2_msgs/sensor_msgsPubSubTypes.h"
@@ -46,9 +47,8 @@ class ImuCanReaderNode : public service::Node {
   service::RateMeter frame_rate_;
   service::RateMeter output_rate_;
   int64_t start_ns_ = 0;
-  int64_t ended_ns_ = 0;
   int64_t last_output_ns_ = 0;
-  bool waiting_for_readers_ = false;
+  service::ReplayGate gate_;  // candump replay only
   can::ClockState logged_state_ = can::ClockState::kStarting;
   uint64_t logged_resets_ = 0;
 

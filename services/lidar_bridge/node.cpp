@@ -15,17 +15,10 @@
 namespace roamer {
 
 namespace {
-std::string DirOf(const std::string& path) {
-  const size_t s = path.rfind('/');
-  return s == std::string::npos ? "." : path.substr(0, s);
-}
-// How long a finished file replay keeps the writer alive so reliable readers get the tail.
-constexpr int64_t kLingerAfterEndNs = 1'000'000'000;
-constexpr int64_t kSettleNs = 500'000'000;
 }  // namespace
 
 LidarBridgeNode::LidarBridgeNode(service::Context& ctx) : ctx_(ctx) {
-  params_ = config::LoadLidarBridge(ctx.config(), ctx.vehicle(), DirOf(ctx.config_path()));
+  params_ = config::LoadLidarBridge(ctx.config(), ctx.vehicle(), config::DirOf(ctx.config_path()));
   // Chain ids must differ across restarts of this process (README "Chains"): seed them from the
   // host clock in milliseconds; each reset adds 1.
   params_.chain.first_chain_id = static_cast<uint32_t>(transport::HostNowNs() / 1'000'000);
@@ -43,7 +36,7 @@ LidarBridgeNode::LidarBridgeNode(service::Context& ctx) : ctx_(ctx) {
   writer_ = ctx.participant().CreateWriter<msg::LidarOdometryPubSubType>(
       transport::kTopicLidarOdometry, transport::kLidarWriter);
   start_ns_ = transport::HostNowNs();
-  waiting_for_readers_ = params_.wait_for_subscribers_s > 0.0;
+  gate_ = service::ReplayGate({params_.wait_for_subscribers_s, params_.stop_at_end}, start_ns_);
   service::LogInfo(
       "source: " + source_->Describe() + "; covariance " +
       lidar::ToString(params_.chain.covariance_mode) +
@@ -75,25 +68,13 @@ void LidarBridgeNode::Handle(const lidar::LidarPoseSample& pose) {
 
 void LidarBridgeNode::Spin() {
   const int64_t now = transport::HostNowNs();
-  if (waiting_for_readers_) {
-    // A replay would otherwise start before discovery and its first samples would go nowhere.
-    // The writer seeing a match does not mean the reader has matched the writer yet: settle
-    // kSettleNs after the first match (as roamer_mcap replay does), or the first samples can
-    // fall out of the KEEP_LAST history before the reader asks for them.
-    const bool matched = writer_->MatchedReaders() > 0;
-    if (matched && matched_ns_ == 0) matched_ns_ = now;
-    const bool settled = matched && now - matched_ns_ >= kSettleNs;
-    if (settled || now - start_ns_ > SecondsToNs(params_.wait_for_subscribers_s)) {
-      waiting_for_readers_ = false;
-      service::LogInfo("replay starts, " + std::to_string(writer_->MatchedReaders()) +
-                       " reader(s) matched");
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      return;
-    }
+  // A replay would otherwise start before discovery and its first samples would go nowhere.
+  const service::ReplayPhase phase = gate_.Poll(now, writer_->MatchedReaders());
+  if (phase == service::ReplayPhase::kStart) {
+    service::LogInfo("replay starts, " + std::to_string(writer_->MatchedReaders()) + " reader(s) matched");
   }
-  if (ended_ns_ != 0) {
-    if (params_.exit_at_end && now - ended_ns_ > kLingerAfterEndNs) ctx_.RequestStop(end_exit_code_);
+  if (phase == service::ReplayPhase::kHold || gate_.ended()) {
+    if (const auto code = gate_.StopNow(now)) ctx_.RequestStop(*code);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return;
   }
@@ -104,7 +85,6 @@ void LidarBridgeNode::Spin() {
     const lidar::PollStatus st = source_->Next(&pose, n == 0 ? 20 : 0);
     if (st == lidar::PollStatus::kTimeout) break;
     if (st == lidar::PollStatus::kEnd) {
-      ended_ns_ = transport::HostNowNs();
       const lidar::SourceStats& ss = source_->stats();
       std::string rejected;
       for (const auto& [reason, n] : ss.rejected) rejected += ", " + std::to_string(n) + " " + reason;
@@ -112,12 +92,14 @@ void LidarBridgeNode::Spin() {
                        std::to_string(chain_->counters().factors) + " factors, " +
                        std::to_string(ss.rejected_total()) + " lines rejected" + rejected);
       // A file that is mostly unusable is a failed replay, not a short one: exit 2 at the end.
+      int end_exit_code = 0;
       if (ss.rejected_total() > ss.poses) {
         service::LogError("the pose file is mostly unusable: " + std::to_string(ss.rejected_total()) +
                           " of " + std::to_string(ss.inputs) + " data lines rejected (last: " +
                           ss.last_error + ")");
-        end_exit_code_ = 2;
+        end_exit_code = 2;
       }
+      gate_.End(transport::HostNowNs(), end_exit_code);
       break;
     }
     if (st == lidar::PollStatus::kError)
@@ -165,7 +147,7 @@ void LidarBridgeNode::UpdateHealth(int64_t now_ns) {
   }
   // Degraded when the odometry has been silent for longer than a gap the chain would break on.
   const int64_t silent_ns = now_ns - (last_input_ns_ ? last_input_ns_ : start_ns_);
-  if (ended_ns_ != 0) {
+  if (gate_.ended()) {
     h.SetRunning("replay finished");
   } else if (silent_ns > SecondsToNs(params_.chain.max_gap_s)) {
     h.SetDegraded("no LiDAR odometry input for " + std::to_string(NsToSeconds(silent_ns)) + " s");

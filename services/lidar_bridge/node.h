@@ -9,6 +9,7 @@
 #include "roamer/config/lidar_yaml.h"
 #include "roamer/lidar/chain.h"
 #include "roamer/lidar/pose_source.h"
+#include "roamer/service/replay_gate.h"
 #include "roamer/service/service.h"
 #include "roamer_msgs/LidarOdometryPubSubTypes.h"
 
@@ -38,10 +39,7 @@ class LidarBridgeNode : public service::Node {
   uint64_t write_failed_ = 0;
   int64_t start_ns_ = 0;
   int64_t last_input_ns_ = 0;  // host time of the last pose from the source
-  int end_exit_code_ = 0;  // exit code once a finite replay ended
-  int64_t ended_ns_ = 0;       // host time the file source ended (0 = not yet)
-  int64_t matched_ns_ = 0;     // host time a reader first matched (0 = not yet)
-  bool waiting_for_readers_ = false;
+  service::ReplayGate gate_;
   std::string last_logged_error_;
 };
 

@@ -13,12 +13,6 @@
 namespace roamer {
 
 namespace {
-std::string DirOf(const std::string& path) {
-  const size_t s = path.rfind('/');
-  return s == std::string::npos ? "." : path.substr(0, s);
-}
-// A finished finite source keeps the writer alive this long so reliable readers get the tail.
-constexpr int64_t kLingerAfterEndNs = 1'000'000'000;
 constexpr int kPollTimeoutMs = 20;  // Spin() must return within ~50 ms (watchdog)
 
 const RadarRejectReason kReasons[] = {
@@ -28,7 +22,8 @@ const RadarRejectReason kReasons[] = {
 }  // namespace
 
 RadarDriverNode::RadarDriverNode(service::Context& ctx) : ctx_(ctx) {
-  params_ = config::LoadRadarDriver(ctx.config(), DirOf(ctx.config_path()));
+  params_ = config::LoadRadarDriver(ctx.config(), config::DirOf(ctx.config_path()));
+  gate_ = service::ReplayGate({0.0, params_.source.stop_at_end}, transport::HostNowNs());
   const RadarWaveform& wf = ctx.vehicle().radar_waveform;
   if (params_.source.kind == radar::BeamSourceKind::kPointCloud) {
     auto pc = radar_driver::PointCloudSource::Open(params_.source);
@@ -148,10 +143,9 @@ void RadarDriverNode::SpinPointCloud() {
       continue;
     }
     if (r == radar_driver::PollResult::kEnd) {
-      if (params_.source.stop_at_end) {
+      if (gate_.stop_at_end()) {
         service::LogInfo("source finished after " + std::to_string(ctx_.health().Get("beams")) + " scans");
-        ended_ = true;
-        end_ns_ = transport::HostNowNs();
+        gate_.End(transport::HostNowNs());
       } else {
         std::this_thread::sleep_for(std::chrono::milliseconds(kPollTimeoutMs));
       }
@@ -161,8 +155,8 @@ void RadarDriverNode::SpinPointCloud() {
 }
 
 void RadarDriverNode::Spin() {
-  if (ended_) {
-    if (transport::HostNowNs() - end_ns_ > kLingerAfterEndNs) ctx_.RequestStop(0);
+  if (gate_.ended()) {
+    if (const auto code = gate_.StopNow(transport::HostNowNs())) ctx_.RequestStop(*code);
     std::this_thread::sleep_for(std::chrono::milliseconds(kPollTimeoutMs));
     return;
   }
@@ -192,11 +186,10 @@ void RadarDriverNode::Spin() {
         service::LogWarn(why);
         continue;
       case radar_driver::PollResult::kEnd:
-        if (params_.source.stop_at_end) {
+        if (gate_.stop_at_end()) {
           service::LogInfo("source finished after " + std::to_string(ctx_.health().Get("beams")) +
                            " beams");
-          ended_ = true;
-          end_ns_ = transport::HostNowNs();
+          gate_.End(transport::HostNowNs());
         } else {
           std::this_thread::sleep_for(std::chrono::milliseconds(kPollTimeoutMs));
         }

@@ -16,6 +16,7 @@
 #include "roamer/config/radar_yaml.h"
 #include "roamer/radar/beam_processor.h"
 #include "roamer/radar/beam_validator.h"
+#include "roamer/service/replay_gate.h"
 #include "roamer/service/service.h"
 #include "roamer_msgs/RadarVelocityPubSubTypes.h"
 
@@ -47,8 +48,7 @@ class RadarDriverNode : public service::Node {
   uint32_t out_seq_ = 0;
   service::RateMeter beam_rate_, accepted_rate_;
   std::vector<float> period_ms_;  ///< processing times since the last heartbeat
-  bool ended_ = false;
-  int64_t end_ns_ = 0;
+  service::ReplayGate gate_;  // finite sources: the stop after the end
 };
 
 }  // namespace roamer

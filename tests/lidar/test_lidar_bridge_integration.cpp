@@ -79,7 +79,7 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
          "--set", "source.file.rate_factor=25", "--set", "bridge.wait_for_subscribers_s=15"},
         {{"ROAMER_DOMAIN_ID", std::to_string(domain)}},
         std::string(ROAMER_BINARY_DIR) + "/test_lidar_bridge.log");
-    exit_code = bridge.Wait(60.0);  // exits 0 by itself after the last pose (exit_at_end)
+    exit_code = bridge.Wait(60.0);  // exits 0 by itself after the last pose (stop_at_end)
     log = bridge.ReadLog();
   }  // the ChildProcess destructor kills the bridge if it is still running (also on failure)
   ASSERT_EQ(exit_code, 0) << log;

@@ -18,7 +18,7 @@ VehicleParams Vehicle() { return LoadVehicleFile(kConfigDir + "/vehicle.yaml"); 
 const char* kFixture = R"(
 bridge:
   wait_for_subscribers_s: 2.0
-  exit_at_end: false
+  stop_at_end: false
 source:
   type: udp
   file:
@@ -63,7 +63,7 @@ TEST(LidarYaml, FixtureRoundTrip) {
   r.Finish();
   EXPECT_EQ(p.source.type, lidar::LidarSourceType::kUdp);
   EXPECT_DOUBLE_EQ(p.wait_for_subscribers_s, 2.0);
-  EXPECT_FALSE(p.exit_at_end);
+  EXPECT_FALSE(p.stop_at_end);
   EXPECT_EQ(p.source.file.path, "/base/poses.tum");
   EXPECT_EQ(p.source.file.mode, lidar::ReplayMode::kRate);
   EXPECT_DOUBLE_EQ(p.source.file.rate_factor, 4.0);

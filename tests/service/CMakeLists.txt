@@ -3,6 +3,7 @@ roamer_executable(roamer_test_service SOURCES test_service_main.cpp LIBS roamer_
 roamer_test(test_service_notify SOURCES test_notify.cpp LIBS roamer_test_support LABELS integration TIMEOUT 60)
 add_dependencies(test_service_notify roamer_test_service)
 roamer_test(test_writer_tracker SOURCES test_writer_tracker.cpp LIBS roamer_service LABELS unit)
+roamer_test(test_replay_gate SOURCES test_replay_gate.cpp LIBS roamer_service LABELS unit)
 # The real services' --print-config (no bus) and duplicate-instance reports (private domain).
 roamer_test(test_service_guards SOURCES test_service_guards.cpp
   LIBS roamer_transport roamer_test_support LABELS integration TIMEOUT 120)

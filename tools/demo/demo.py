@@ -29,12 +29,16 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import orchestra  # noqa: E402
 
 SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# The paper's LiDAR dropout (Sec. IV-C): dataset time [s] of its start and end, used by the offline
+# dropout runs, the DDS run's SIGKILL/restart of the bridge, the tables and the plots.
+DROPOUT_START_S, DROPOUT_END_S = 50.0, 80.0
+DROPOUT_ARGS = ["--dropout", "%g" % DROPOUT_START_S, "%g" % DROPOUT_END_S]
 OFFLINE_RUNS = [
     ("LI", ["--mode", "LI"]),
     ("RI", ["--mode", "RI", "--radar-factor", "forward"]),
     ("LRI", ["--mode", "LRI", "--radar-factor", "forward"]),
-    ("Dropout-LI", ["--mode", "LI", "--dropout", "50", "80"]),
-    ("Dropout-LRI", ["--mode", "LRI", "--radar-factor", "forward", "--dropout", "50", "80"]),
+    ("Dropout-LI", ["--mode", "LI"] + DROPOUT_ARGS),
+    ("Dropout-LRI", ["--mode", "LRI", "--radar-factor", "forward"] + DROPOUT_ARGS),
     ("RI-3D", ["--mode", "RI", "--radar-factor", "radial"]),
     ("LRI-3D", ["--mode", "LRI", "--radar-factor", "radial"]),
 ]
@@ -122,7 +126,7 @@ def provision(out, logs):
 
 
 def dds_run(build, ds, out, logs, rate, domain, security_dir=None):
-    """The paper's dropout as a process fault: SIGKILL the bridge at 50 s, restart it at 80 s."""
+    """The paper's dropout as a process fault: SIGKILL the bridge at its start, restart it at its end."""
     run_dir = os.path.join(out, "dds_run")
     shutil.rmtree(run_dir, ignore_errors=True)
     topics = ["roamer/imu", "roamer/radar_velocity", "roamer/lidar_odometry", "roamer/state", "roamer/state_smoothed",
@@ -132,7 +136,7 @@ def dds_run(build, ds, out, logs, rate, domain, security_dir=None):
     duration = float(manifest_value(ds, "duration_s"))
     sset.start_all()
     try:
-        t_kill, t_restart = sset.host_time_of(50.0), sset.host_time_of(80.0)
+        t_kill, t_restart = sset.host_time_of(DROPOUT_START_S), sset.host_time_of(DROPOUT_END_S)
         t_end = sset.host_time_of(duration) + 3.0
         killed = restarted = False
         last_print = 0
@@ -231,9 +235,9 @@ def main():
     faults = {}
     if not a.skip_dds:
         security_dir = provision(out, logs) if a.secure else None
-        progress(3, total, "DDS run%s: 5 services on domain %d at %.1fx real time, LiDAR bridge SIGKILL at 50 s, "
-                 "restart at 80 s" % (" (secure profile, identities in %s)" % security_dir if a.secure else "",
-                                     a.domain, a.rate))
+        progress(3, total, "DDS run%s: 5 services on domain %d at %.1fx real time, LiDAR bridge SIGKILL at %g s, "
+                 "restart at %g s" % (" (secure profile, identities in %s)" % security_dir if a.secure else "",
+                                     a.domain, a.rate, DROPOUT_START_S, DROPOUT_END_S))
         faults = dds_run(a.build, ds, out, logs, a.rate, a.domain, security_dir)
     progress(4, total, "offline runner: " + ", ".join(n for n, _ in OFFLINE_RUNS))
 
@@ -270,9 +274,11 @@ def main():
         table("Forward velocity error, normal operating conditions (paper Table 3: LI 0.159, RI 0.180, LRI 0.162 m/s)",
               [(n, runs[n]) for n in ["LI", "RI", "LRI", "RI-3D", "LRI-3D"]],
               [("RMSE [m/s]", "vel_fwd_rmse_mps"), ("Std. Dev. [m/s]", "vel_fwd_std_mps")]),
-        table("Transform RPE with 10 m delta, with dropout 50-80 s (paper Table 4: Dropout-LI 1.661, Dropout-LRI 0.405)",
+        table("Transform RPE with 10 m delta, with dropout %g-%g s (paper Table 4: Dropout-LI 1.661, Dropout-LRI 0.405)"
+              % (DROPOUT_START_S, DROPOUT_END_S),
               dropout_rows, [("RMSE [-]", "rpe10_full_rmse"), ("Std. Dev. [-]", "rpe10_full_std")]),
-        table("Forward velocity error, with dropout 50-80 s (paper Table 5: Dropout-LI 0.185, Dropout-LRI 0.162 m/s)",
+        table("Forward velocity error, with dropout %g-%g s (paper Table 5: Dropout-LI 0.185, Dropout-LRI 0.162 m/s)"
+              % (DROPOUT_START_S, DROPOUT_END_S),
               dropout_rows, [("RMSE [m/s]", "vel_fwd_rmse_mps"), ("Std. Dev. [m/s]", "vel_fwd_std_mps")]),
         table("All runs", list(runs.items()), [(k, k) for k in METRIC_KEYS]),
         "**Radar** beams %s, accepted %s, accepted RMS error %s m/s, outlier rate %s" % (
@@ -286,7 +292,7 @@ def main():
         f.write(md + "\n")
     print("\n" + md + "\n", flush=True)
     progress(6, total, "plots")
-    run(["/usr/bin/python3", os.path.join(SRC, "tools/plot/roamer_plots.py"), out, "--dropout", "50", "80"],
+    run(["/usr/bin/python3", os.path.join(SRC, "tools/plot/roamer_plots.py"), out] + DROPOUT_ARGS,
         os.path.join(logs, "plots.log"), "plots")
     print("[demo] done in %.0f s: results in %s (metrics.json, metrics.md, plots/, recording.mcap, logs/)" %
           (time.time() - t0, out), flush=True)

@@ -18,7 +18,7 @@
 // DIR/run.json (counters, solve-time percentiles, real-time factor).
 // --replay-inputs feeds an input log recorded by the smoother service (node.record_inputs) instead
 // of the dataset: the same inputs in the same order give the same estimate as the service.
-// --restart-at emulates a smoother killed at speed and restarted (issue 8) without DDS: at T_S
+// --restart-at emulates a smoother killed at speed and restarted without DDS: at T_S
 // seconds after the first IMU sample the newest IMU-rate state (with its covariance) is kept as the
 // supervisor's backup would be, the smoother is destroyed, every input of the next G_S seconds
 // (default 0.6: kill, RestartSec, start-up) is lost, and a new smoother starts from that state
@@ -65,9 +65,9 @@ struct Options {
 void AddOptions(CLI::App& app, Options* o) {
   app.add_option("--dataset", o->in.dataset_dir, "dataset folder written by roamer_sim");
   app.add_option("--out", o->out_dir, "output folder (created)")->required();
-  app.add_option("--mode", o->mode, "factors: overrides smoother.mode")->check(CLI::IsMember({"LI", "RI", "LRI"}));
+  app.add_option("--mode", o->mode, "factors: overrides smoother.mode")->check(CLI::IsMember(EnumNameList<estimation::FusionMode>()));
   app.add_option("--radar-factor", o->radar_factor, "overrides smoother.radar_factor")
-      ->check(CLI::IsMember({"forward", "radial"}));
+      ->check(CLI::IsMember(EnumNameList<estimation::RadarFactorType>()));
   app.add_option("--dropout", o->dropout_s, "withhold LiDAR factors in [START_S, END_S] (dataset time)")
       ->expected(2)
       ->type_name("START_S END_S")
@@ -253,7 +253,7 @@ int Run(Options o) {
     const auto& c = smoother->counters();
     nlohmann::ordered_json run;
     run["mode"] = estimation::ToString(sp.mode);
-    run["radar_factor"] = sp.radar_factor == estimation::RadarFactorType::kRadial ? "radial" : "forward";
+    run["radar_factor"] = EnumName(sp.radar_factor);
     run["lidar_dropout"] = in.lidar_dropout;
     run["states"] = states;
     run["data_s"] = data_s;

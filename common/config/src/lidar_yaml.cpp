@@ -4,20 +4,6 @@
 
 namespace roamer::config {
 
-namespace {
-
-std::string DirOf(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
-std::string Resolve(const std::string& base_dir, const std::string& p) {
-  if (p.empty() || p[0] == '/' || base_dir.empty()) return p;
-  return base_dir + "/" + p;
-}
-
-}  // namespace
-
 Status LidarBridgeParams::Validate() const {
   if (Status s = source.Validate(); !s) return Status::Error("source." + s.reason);
   if (Status s = chain.Validate(); !s) return s;
@@ -33,7 +19,7 @@ LidarBridgeParams LoadLidarBridge(const ParamReader& r, const VehicleParams& veh
   if (r.Has("bridge")) {
     const ParamReader b = r.Child("bridge");
     b.GetOr("wait_for_subscribers_s", &p.wait_for_subscribers_s);
-    b.GetOr("exit_at_end", &p.exit_at_end);
+    b.GetOr("stop_at_end", &p.stop_at_end);
     if (!(p.wait_for_subscribers_s >= 0.0 && p.wait_for_subscribers_s <= 600.0))
       b.Fail("wait_for_subscribers_s", "must be in [0, 600]");
   }
@@ -54,7 +40,7 @@ LidarBridgeParams LoadLidarBridge(const ParamReader& r, const VehicleParams& veh
   if (src.Has("file")) {
     const ParamReader f = src.Child("file");
     f.GetOr("path", &p.source.file.path);
-    p.source.file.path = Resolve(base_dir, p.source.file.path);
+    p.source.file.path = ResolvePath(base_dir, p.source.file.path);
     std::string mode = "realtime";
     f.GetOr("mode", &mode);
     if (mode == "realtime") {

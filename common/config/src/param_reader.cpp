@@ -329,6 +329,16 @@ std::vector<std::pair<std::string, std::string>> ParamReader::Effective() const 
   return shared_->effective;
 }
 
+std::string DirOf(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+std::string ResolvePath(const std::string& base_dir, const std::string& p) {
+  if (p.empty() || p[0] == '/' || base_dir.empty()) return p;
+  return base_dir + "/" + p;
+}
+
 std::string FormatEffective(const ParamReader& r) {
   std::ostringstream os;
   for (const auto& [k, v] : r.Effective()) os << "  " << k << " = " << v << "\n";

@@ -2,20 +2,6 @@
 
 namespace roamer::config {
 
-namespace {
-
-std::string Resolve(const std::string& base_dir, const std::string& p) {
-  if (p.empty() || p[0] == '/' || base_dir.empty()) return p;
-  return base_dir + "/" + p;
-}
-
-std::string DirOf(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
-}  // namespace
-
 Status RadarDriverParams::Validate() const {
   if (auto s = processing.Validate(); !s) return s;
   return source.Validate();
@@ -88,8 +74,8 @@ radar::RadarSourceParams LoadRadarSource(const ParamReader& s, const std::string
   s.GetOr("tcp_bind_address", &p.tcp_bind_address);
   s.GetOr("tcp_port", &p.tcp_port);
   s.GetOr("tcp_idle_timeout_s", &p.tcp_idle_timeout_s);
-  p.dataset_dir = Resolve(base_dir, p.dataset_dir);
-  p.beam_file = Resolve(base_dir, p.beam_file);
+  p.dataset_dir = ResolvePath(base_dir, p.dataset_dir);
+  p.beam_file = ResolvePath(base_dir, p.beam_file);
   if (auto st = p.Validate(); !st) s.Fail("", st.reason);
   return p;
 }

@@ -154,11 +154,6 @@ std::string DefaultConfigPath(const std::string& name) {
   return "/etc/roamer/" + name + ".yaml";
 }
 
-std::string DirOf(const std::string& path) {
-  const size_t s = path.rfind('/');
-  return s == std::string::npos ? "." : path.substr(0, s);
-}
-
 LogLevel ParseLevel(const config::ParamReader& r, const std::string& s) {
   if (s == "debug") return LogLevel::kDebug;
   if (s == "info") return LogLevel::kInfo;
@@ -216,7 +211,7 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
     ctx.config_path_ = args.config.empty() ? DefaultConfigPath(info.name) : args.config;
     ctx.config_ = std::make_unique<config::ParamReader>(config::ParamReader::FromFile(ctx.config_path_));
     for (const auto& [k, v] : args.sets) ctx.config_->Override(k, v);
-    ctx.vehicle_path_ = args.vehicle.empty() ? DirOf(ctx.config_path_) + "/vehicle.yaml" : args.vehicle;
+    ctx.vehicle_path_ = args.vehicle.empty() ? config::DirOf(ctx.config_path_) + "/vehicle.yaml" : args.vehicle;
     ctx.vehicle_ = config::LoadVehicleFile(ctx.vehicle_path_);
 
     const config::ParamReader svc = ctx.config_->Child("service");

@@ -9,7 +9,7 @@ service:
 
 bridge:                            # optional
   wait_for_subscribers_s: 0.0      # replay: wait up to this for a matched reader first [s]
-  exit_at_end: true                # file source: stop the service (exit 0) after the last pose
+  stop_at_end: true                # file source: stop the service (exit 0) after the last pose
 
 source:
   type: tum_file                   # tum_file | udp

@@ -14,7 +14,7 @@ struct LidarBridgeParams {
   lidar::LidarSourceParams source;  ///< where poses come from
   lidar::LidarChainParams chain;    ///< chain, covariance, withholding; T_imu_lidar from vehicle
   double wait_for_subscribers_s = 0.0;  ///< before replaying, wait this long for a reader [s]
-  bool exit_at_end = true;              ///< file source: the service stops after the last pose
+  bool stop_at_end = true;              ///< file source: the service stops after the last pose
   Status Validate() const;
 };
 

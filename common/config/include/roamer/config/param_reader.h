@@ -106,4 +106,10 @@ class ParamReader {
 /// Formats effective values one per line ("  key = value") for start-up logs.
 std::string FormatEffective(const ParamReader& r);
 
+/// The folder of a file path ("." for a bare name): a config file's relative paths (its dataset,
+/// the vehicle file beside it) are relative to it.
+std::string DirOf(const std::string& path);
+/// `p` resolved against `base_dir`; an empty or absolute `p`, or an empty `base_dir`, unchanged.
+std::string ResolvePath(const std::string& base_dir, const std::string& p);
+
 }  // namespace roamer::config

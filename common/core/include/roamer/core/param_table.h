@@ -92,6 +92,14 @@ std::string EnumChoices() {
   return s;
 }
 
+/// The names alone, in order (for a command line's choices).
+template <class E>
+std::vector<std::string> EnumNameList() {
+  std::vector<std::string> v;
+  for (const auto& [value, name] : EnumNames<E>::kValues) v.emplace_back(name);
+  return v;
+}
+
 /// An enum member seen as text (its EnumNames).
 template <class P>
 struct EnumRef {

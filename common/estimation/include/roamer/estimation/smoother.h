@@ -93,7 +93,42 @@ struct SmootherCounters {
   double max_solve_time_s = 0.0;
   double total_solve_time_s = 0.0;
   double last_covariance_time_s = 0.0;
+
+  /// Calls v(name, value) for every count above (uint64_t), so that an exporter (the health topic,
+  /// a JSON summary) forgets none; the solve times are not counts and are exported by name.
+  template <class V>
+  void ForEachCounter(V&& v) const {
+    v("imu_received", imu_received);
+    v("imu_dropped_invalid", imu_dropped_invalid);
+    v("imu_dropped_out_of_order", imu_dropped_out_of_order);
+    v("imu_dropped_clipped", imu_dropped_clipped);
+    v("imu_gaps", imu_gaps);
+    v("lidar_received", lidar_received);
+    v("lidar_used", lidar_used);
+    v("lidar_late_inserted", lidar_late_inserted);
+    v("lidar_too_old_dropped", lidar_too_old_dropped);
+    v("lidar_withheld", lidar_withheld);
+    v("lidar_invalid", lidar_invalid);
+    v("lidar_dropped_overlap", lidar_dropped_overlap);
+    v("radar_received", radar_received);
+    v("radar_used", radar_used);
+    v("radar_not_valid", radar_not_valid);
+    v("radar_late_inserted", radar_late_inserted);
+    v("radar_too_old_dropped", radar_too_old_dropped);
+    v("radar_invalid", radar_invalid);
+    v("before_init_dropped", before_init_dropped);
+    v("nodes_created", nodes_created);
+    v("nodes_marginalised", nodes_marginalised);
+    v("marginalisation_failures", marginalisation_failures);
+    v("standstill_nodes", standstill_nodes);
+    v("solves", solves);
+    v("solve_failures", solve_failures);
+    v("repropagations", repropagations);
+  }
 };
+/// A field added above must be added to ForEachCounter too: this size (counts plus the four solve
+/// times, 8 bytes each) is the reminder.
+static_assert(sizeof(SmootherCounters) == (26 + 4) * sizeof(uint64_t), "SmootherCounters changed: update ForEachCounter");
 
 /// One optimisation's result: the smoothed newest node and the solve's cost.
 struct SmoothedOutput {
