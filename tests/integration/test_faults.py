@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Fault-injection suite (issue 8): every service as its own process on a private DDS domain,
+"""Fault-injection suite: every service as its own process on a private DDS domain,
 a simulated drive replayed through them in sync, and process faults injected:
 
   kill9_lidar   SIGKILL the LiDAR bridge at 50 s of drive time, restart it at 80 s (the paper's
@@ -32,7 +32,7 @@ SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(SRC, "tools/demo"))
 import orchestra  # noqa: E402
 
-# Goals (issue 8) and the bounds this suite asserts.
+# The fault-tolerance goals and the bounds this suite asserts.
 LIDAR_DETECT_GOAL_S = 0.3
 STATE_GAP_GOAL_S = 0.010
 SMOOTHER_RECOVERY_GOAL_S = 2.0
@@ -309,7 +309,7 @@ def main():
             if k in r:
                 v = r[k]
                 print("%-14s%-32s%s" % (r["name"], k, ("%.3f" % v) if isinstance(v, float) else v))
-    # Assertions (goals of issue 8).
+    # Assertions (the goals above).
     for r in results:
         if r["name"] == "kill9_lidar":
             chk(failures, r, "lidar_dropout_detect_s", lambda v: v is not None and v <= LIDAR_DETECT_GOAL_S)

@@ -53,7 +53,7 @@ PLACEMENT = {"radar_driver": "a", "imu_can_reader": "a", "lidar_bridge": "b", "f
              "supervisor": "c"}
 NS_PREFIX = "roamer17_"
 
-# Bounds (issue 17): as fast as for a killed process, State never stops, LiDAR back within 2 s.
+# Bounds: as fast as for a killed process, State never stops, LiDAR back within 2 s.
 LIDAR_DETECT_S = 0.3
 LIDAR_BACK_S = 2.0
 # Velocity error with LiDAR and radar (10-50 s, 80-100 s): the one-host fault suite measured 0.086

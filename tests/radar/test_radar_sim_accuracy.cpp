@@ -2,7 +2,7 @@
 // (tests/sim CMakeLists: FIXTURES_SETUP dataset_default_s1), beams synthesised by roamer_sim
 // through the driver's simulation source, processed with the shipped config/radar_driver.yaml.
 // Truth: v_d = −u(az, el)ᵀ v_R at the beam centre, v_R the radar velocity at the dwell centre.
-// Targets (issue 4): ≥ 90 % of beams accepted while driving faster than 2 m/s, RMS error of the
+// Targets: ≥ 90 % of beams accepted while driving faster than 2 m/s, RMS error of the
 // accepted radial speeds ≤ 0.2 m/s, outliers (> 3 Doppler bins off) ≤ 1 %.
 #include <gtest/gtest.h>
 

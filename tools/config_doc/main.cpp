@@ -12,6 +12,8 @@
 
 #include "roamer/config/param_table_yaml.h"
 #include "roamer/estimation/smoother_params.h"
+#include "roamer/lidar/chain.h"
+#include "roamer/radar/beam_processor.h"
 
 namespace {
 
@@ -23,6 +25,10 @@ std::string Reference() {
   std::string s;
   s += "`config/fusion_smoother.yaml`, map `smoother:` (every key optional: the default holds)\n\n";
   s += roamer::config::MarkdownTable(roamer::estimation::SmootherParamTable(), "smoother.");
+  s += "\n`config/lidar_bridge.yaml`, the odometry chain (maps `covariance:`, `chain:`, `withhold:`)\n\n";
+  s += roamer::config::MarkdownTable(roamer::lidar::LidarChainParamTable(), "");
+  s += "\n`config/radar_driver.yaml`, map `radar:` (the beam processor; every key required)\n\n";
+  s += roamer::config::MarkdownTable(roamer::radar::RadarProcessorParamTable(), "radar.");
   return s;
 }
 

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 tools/plot/roamer_plots.py DIR [--dropout 50 80] [--out DIR/plots]
 
-Reads what `tools/roamer demo` leaves in DIR (issue 9):
+Reads what `tools/roamer demo` leaves in DIR:
   DIR/truth.tum              truth pose at IMU rate (TUM: t x y z qx qy qz qw, t in s)
   DIR/truth_velocity.csv     t_s,vx_world,vy_world,vz_world,vx_body,vy_body,vz_body,wx_body,...
   DIR/<NAME>/trajectory.tum  estimate, NAME in LI RI LRI Dropout-LI Dropout-LRI RI-3D LRI-3D

@@ -1,5 +1,6 @@
 #include "roamer/config/lidar_yaml.h"
 
+#include "roamer/config/param_table_yaml.h"
 #include "roamer/config/vehicle_yaml.h"
 
 namespace roamer::config {
@@ -12,7 +13,6 @@ Status LidarBridgeParams::Validate() const {
 
 LidarBridgeParams LoadLidarBridge(const ParamReader& r, const VehicleParams& vehicle,
                                   const std::string& base_dir) {
-  using lidar::CovarianceMode;
   using lidar::LidarSourceType;
   using lidar::ReplayMode;
   LidarBridgeParams p;
@@ -86,52 +86,15 @@ LidarBridgeParams LoadLidarBridge(const ParamReader& r, const VehicleParams& veh
     src.Fail("ros2", "missing (source.type is ros2_odometry)");
   }
   c.nominal_period_s = 1.0 / vehicle.lidar_rate_hz;
-  if (r.Has("chain")) {
-    const ParamReader ch = r.Child("chain");
-    ch.GetOr("quat_unit_tol", &c.quat_unit_tol);
-    ch.GetOr("out_of_order_tol_s", &c.out_of_order_tol_s);
-    ch.GetOr("max_gap_s", &c.max_gap_s);
-    ch.GetOr("max_speed_mps", &c.max_speed_mps);
-    ch.GetOr("max_rate_radps", &c.max_rate_radps);
-    ch.GetOr("jump_margin_m", &c.jump_margin_m);
-    ch.GetOr("jump_margin_rad", &c.jump_margin_rad);
-    ch.GetOr("min_quality", &c.min_quality);
-  }
-  const ParamReader cov = r.Child("covariance");
-  std::string mode;
-  cov.Get("mode", &mode);
-  if (mode == "constant") {
-    c.covariance_mode = CovarianceMode::kConstant;
-  } else if (mode == "scaled_by_dt") {
-    c.covariance_mode = CovarianceMode::kScaledByDt;
-  } else if (mode == "from_source") {
-    c.covariance_mode = CovarianceMode::kFromSource;
-  } else {
-    cov.Fail("mode", "expected 'constant', 'scaled_by_dt' or 'from_source', got '" + mode + "'");
-  }
-  cov.Get("rot_sigma_rad", &c.rot_sigma_rad);
-  cov.Get("trans_sigma_m", &c.trans_sigma_m);
-  cov.GetOr("nominal_period_s", &c.nominal_period_s);
-  if (r.Has("withhold")) {
-    const ParamReader w = r.Child("withhold");
-    w.Get("enabled", &c.withhold_enabled);
-    w.Get("start_s", &c.withhold_start_s);
-    w.Get("end_s", &c.withhold_end_s);
-  }
+  LoadTable(r, lidar::LidarChainParamTable(), &c);
 
-  if (Status s = p.Validate(); !s) {
-    // Name the key: the reasons start with the field name ("source.file.rate_factor: ...").
-    const std::string key = s.reason.substr(0, s.reason.find(':'));
-    const std::string why = s.reason.find(": ") == std::string::npos
-                                ? s.reason
-                                : s.reason.substr(s.reason.find(": ") + 2);
-    std::string full = key;
-    if (key == "rot_sigma_rad" || key == "trans_sigma_m" || key == "nominal_period_s")
-      full = "covariance." + key;
-    else if (key.rfind("withhold", 0) != 0 && key.rfind("source", 0) != 0 && key != "T_imu_lidar")
-      full = "chain." + key;
-    r.Fail(full, why);
+  if (Status s = p.source.Validate(); !s) {
+    // The source's reasons start with its field path ("file.rate_factor: ..."), under source.
+    const size_t colon = s.reason.find(": ");
+    if (colon == std::string::npos) src.Fail("", s.reason);
+    src.Fail(s.reason.substr(0, colon), s.reason.substr(colon + 2));
   }
+  ValidateOrFail(r, c);  // the chain's reasons start with their table key
   return p;
 }
 

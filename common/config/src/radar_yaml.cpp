@@ -1,5 +1,7 @@
 #include "roamer/config/radar_yaml.h"
 
+#include "roamer/config/param_table_yaml.h"
+
 namespace roamer::config {
 
 Status RadarDriverParams::Validate() const {
@@ -9,43 +11,8 @@ Status RadarDriverParams::Validate() const {
 
 radar::RadarProcessorParams LoadRadarProcessor(const ParamReader& radar) {
   radar::RadarProcessorParams p;
-  const ParamReader cfar = radar.Child("cfar");
-  cfar.Get("guard_range", &p.cfar.guard_range);
-  cfar.Get("guard_doppler", &p.cfar.guard_doppler);
-  cfar.Get("ref_range", &p.cfar.ref_range);
-  cfar.Get("ref_doppler", &p.cfar.ref_doppler);
-  cfar.Get("pfa", &p.cfar.pfa);
-  std::string edge;
-  cfar.Get("edge", &edge);
-  if (!radar::ParseCfarEdgePolicy(edge, &p.cfar.edge))
-    cfar.Fail("edge", "expected clip or skip, got '" + edge + "'");
-  cfar.Get("min_reference_cells", &p.cfar.min_reference_cells);
-  if (auto s = p.cfar.Validate(); !s) cfar.Fail("", s.reason);
-
-  const ParamReader trim = radar.Child("trim");
-  trim.Get("min_range_m", &p.trim.min_range_m);
-  trim.Get("max_range_m", &p.trim.max_range_m);
-  trim.Get("min_radial_speed_mps", &p.trim.min_radial_speed_mps);
-  trim.Get("max_radial_speed_mps", &p.trim.max_radial_speed_mps);
-  trim.Get("zero_doppler_notch_bins", &p.trim.zero_doppler_notch_bins);
-  trim.Get("cfar_envelope_only", &p.trim.cfar_envelope_only);
-  if (auto s = p.trim.Validate(); !s) trim.Fail("", s.reason);
-
-  const ParamReader c = radar.Child("consensus");
-  c.Get("min_detections_per_pixel", &p.consensus.min_detections_per_pixel);
-  std::string tie;
-  c.Get("pixel_tie", &tie);
-  if (!radar::ParseTieRule(tie, &p.consensus.pixel_tie))
-    c.Fail("pixel_tie", "expected lowest_bin, highest_bin, largest_speed or abstain, got '" +
-                            tie + "'");
-  c.Get("pool_radius_bins", &p.consensus.pool_radius_bins);
-  c.Get("min_votes", &p.consensus.min_votes);
-  c.Get("min_pixels", &p.consensus.min_pixels);
-  c.Get("consensus_tie", &tie);
-  if (!radar::ParseTieRule(tie, &p.consensus.consensus_tie))
-    c.Fail("consensus_tie", "expected lowest_bin, highest_bin, largest_speed or abstain, got '" +
-                                tie + "'");
-  if (auto s = p.consensus.Validate(); !s) c.Fail("", s.reason);
+  LoadTable(radar, radar::RadarProcessorParamTable(), &p);
+  ValidateOrFail(radar, p);
   return p;
 }
 

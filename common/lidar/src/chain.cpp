@@ -50,51 +50,44 @@ const char* ToString(ChainStartReason r) {
   return "unknown";
 }
 
-const char* ToString(CovarianceMode m) {
-  switch (m) {
-    case CovarianceMode::kConstant:
-      return "constant";
-    case CovarianceMode::kScaledByDt:
-      return "scaled_by_dt";
-    case CovarianceMode::kFromSource:
-      return "from_source";
-  }
-  return "unknown";
-}
+const char* ToString(CovarianceMode m) { return EnumName(m); }
 
 namespace {
 using Vec4 = Eigen::Vector4d;
 Pose3 PoseOf(const LidarPoseSample& s) { return Pose3::FromQuat(s.q_odom_lidar, s.p_odom_lidar_m); }
-bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
 }  // namespace
+
+const ParamTable<LidarChainParams>& LidarChainParamTable() {
+  using P = LidarChainParams;
+  constexpr double kTwoPi = 6.283185307179586;
+  static const ParamTable<P> t = {
+      ROAMER_PARAM_REQUIRED(P, covariance_mode, "covariance.mode", "", Range::Any(), "constant, scaled by dt / nominal_period_s, or the source's own"),
+      ROAMER_PARAM_REQUIRED(P, rot_sigma_rad, "covariance.rot_sigma_rad", "rad", Range::OpenClosed(0, 1), "per-axis std of the increment's rotation (LiDAR frame, one nominal period)"),
+      ROAMER_PARAM_REQUIRED(P, trans_sigma_m, "covariance.trans_sigma_m", "m", Range::OpenClosed(0, 10), "per-axis std of the increment's translation (LiDAR frame, one nominal period)"),
+      ROAMER_PARAM(P, nominal_period_s, "covariance.nominal_period_s", "s", Range::OpenClosed(0, 10), "scan period the sigmas refer to (default: 1 / vehicle lidar_rate_hz)"),
+      ROAMER_PARAM(P, quat_unit_tol, "chain.quat_unit_tol", "", Range::OpenClosed(0, 0.1), "accepted |norm(q) - 1|; the pose is re-normalised"),
+      ROAMER_PARAM(P, out_of_order_tol_s, "chain.out_of_order_tol_s", "s", Range::Closed(0, 3600), "a stamp back by at most this is a late pose (rejected); more: a reset (new chain)"),
+      ROAMER_PARAM(P, max_gap_s, "chain.max_gap_s", "s", Range::OpenClosed(0, 3600), "a longer gap between poses starts a new chain"),
+      ROAMER_PARAM(P, max_speed_mps, "chain.max_speed_mps", "m/s", Range::OpenClosed(0, 500), "origin jump: translation > max_speed * dt + margin"),
+      ROAMER_PARAM(P, max_rate_radps, "chain.max_rate_radps", "rad/s", Range::OpenClosed(0, 100), "origin jump: rotation > max_rate * dt + margin"),
+      ROAMER_PARAM(P, jump_margin_m, "chain.jump_margin_m", "m", Range::Closed(0, 1000), "slack added to the translation bound"),
+      ROAMER_PARAM(P, jump_margin_rad, "chain.jump_margin_rad", "rad", Range::Closed(0, kTwoPi), "slack added to the rotation bound"),
+      ROAMER_PARAM(P, min_quality, "chain.min_quality", "", Range::Closed(0, 1), "poses with a lower quality are rejected"),
+      ROAMER_PARAM(P, withhold_enabled, "withhold.enabled", "", Range::Any(), "dropout emulation: no factors in [start_s, end_s]"),
+      ROAMER_PARAM(P, withhold_start_s, "withhold.start_s", "s", Range::Closed(0, 1e6), "window start after the first pose's stamp"),
+      ROAMER_PARAM(P, withhold_end_s, "withhold.end_s", "s", Range::Closed(0, 1e6), "window end after the first pose's stamp (> start_s)"),
+  };
+  return t;
+}
 
 Status LidarChainParams::Validate() const {
   const Mat3 RtR = T_imu_lidar.R.transpose() * T_imu_lidar.R;
   if (!T_imu_lidar.R.allFinite() || !T_imu_lidar.p.allFinite() ||
       (RtR - Mat3::Identity()).norm() > 1e-6 || T_imu_lidar.R.determinant() < 0.0)
     return Status::Error("T_imu_lidar: not a rigid transform");
-  if (!Positive(rot_sigma_rad)) return Status::Error("rot_sigma_rad: must be > 0");
-  if (!Positive(trans_sigma_m)) return Status::Error("trans_sigma_m: must be > 0");
-  if (!Positive(nominal_period_s)) return Status::Error("nominal_period_s: must be > 0");
-  if (!Positive(quat_unit_tol) || quat_unit_tol > 0.1)
-    return Status::Error("quat_unit_tol: must be in (0, 0.1]");
-  if (!std::isfinite(out_of_order_tol_s) || out_of_order_tol_s < 0.0)
-    return Status::Error("out_of_order_tol_s: must be >= 0");
-  if (!Positive(max_gap_s)) return Status::Error("max_gap_s: must be > 0");
-  if (!Positive(max_speed_mps)) return Status::Error("max_speed_mps: must be > 0");
-  if (!Positive(max_rate_radps)) return Status::Error("max_rate_radps: must be > 0");
-  if (!std::isfinite(jump_margin_m) || jump_margin_m < 0.0)
-    return Status::Error("jump_margin_m: must be >= 0");
-  if (!std::isfinite(jump_margin_rad) || jump_margin_rad < 0.0)
-    return Status::Error("jump_margin_rad: must be >= 0");
-  if (!std::isfinite(min_quality) || min_quality < 0.0f || min_quality > 1.0f)
-    return Status::Error("min_quality: must be in [0, 1]");
-  if (withhold_enabled) {
-    if (!std::isfinite(withhold_start_s) || withhold_start_s < 0.0)
-      return Status::Error("withhold.start_s: must be >= 0");
-    if (!std::isfinite(withhold_end_s) || withhold_end_s <= withhold_start_s)
-      return Status::Error("withhold.end_s: must be > withhold.start_s");
-  }
+  if (Status s = CheckRanges(LidarChainParamTable(), *this); !s) return s;
+  if (withhold_enabled && !(withhold_end_s > withhold_start_s))
+    return Status::Error("withhold.end_s: must be > withhold.start_s");
   return Status::Ok();
 }
 

@@ -6,31 +6,31 @@
 
 namespace roamer::radar {
 
-const char* ToString(CfarEdgePolicy p) {
-  switch (p) {
-    case CfarEdgePolicy::kClip: return "clip";
-    case CfarEdgePolicy::kSkip: return "skip";
-  }
-  return "unknown";
-}
+const char* ToString(CfarEdgePolicy p) { return EnumName(p); }
 
-bool ParseCfarEdgePolicy(const std::string& s, CfarEdgePolicy* out) {
-  if (s == "clip") { *out = CfarEdgePolicy::kClip; return true; }
-  if (s == "skip") { *out = CfarEdgePolicy::kSkip; return true; }
-  return false;
+bool ParseCfarEdgePolicy(const std::string& s, CfarEdgePolicy* out) { return EnumFromName(s, out); }
+
+const ParamTable<CfarParams>& CfarParamTable() {
+  using P = CfarParams;
+  static const ParamTable<P> t = {
+      ROAMER_PARAM_REQUIRED(P, guard_range, "guard_range", "bins", Range::Closed(0, 1024), "guard half-width along range (cell under test excluded)"),
+      ROAMER_PARAM_REQUIRED(P, guard_doppler, "guard_doppler", "bins", Range::Closed(0, 1024), "guard half-width along Doppler"),
+      ROAMER_PARAM_REQUIRED(P, ref_range, "ref_range", "bins", Range::Closed(0, 1024), "reference cells beyond the guard, each side, along range"),
+      ROAMER_PARAM_REQUIRED(P, ref_doppler, "ref_doppler", "bins", Range::Closed(0, 1024), "reference cells beyond the guard, each side, along Doppler"),
+      ROAMER_PARAM_REQUIRED(P, pfa, "pfa", "", Range::Open(0, 1), "design probability of false alarm per cell"),
+      ROAMER_PARAM_REQUIRED(P, edge, "edge", "", Range::Any(), "where the window leaves the map: clip it, or skip the cell"),
+      ROAMER_PARAM_REQUIRED(P, min_reference_cells, "min_reference_cells", "", Range::AtLeast(1), "clip: fewer reference cells than this, no detection (<= a full window's)"),
+  };
+  return t;
 }
 
 Status CfarParams::Validate() const {
-  if (guard_range < 0 || guard_doppler < 0)
-    return Status::Error("cfar guard cells must be >= 0");
-  if (ref_range < 0 || ref_doppler < 0 || (ref_range == 0 && ref_doppler == 0))
-    return Status::Error("cfar reference cells must be >= 0 and not both 0");
+  if (Status s = CheckRanges(CfarParamTable(), *this); !s) return s;
+  if (ref_range == 0 && ref_doppler == 0) return Status::Error("ref_range: ref_range and ref_doppler must not both be 0");
   if (OuterHalfRange() > 1024 || OuterHalfDoppler() > 1024)
-    return Status::Error("cfar window half-width must be <= 1024 bins");
-  if (!(pfa > 0.0 && pfa < 1.0)) return Status::Error("cfar pfa must be in (0, 1)");
-  if (min_reference_cells < 1 || min_reference_cells > FullReferenceCells())
-    return Status::Error("cfar min_reference_cells must be in [1, " +
-                         std::to_string(FullReferenceCells()) + "]");
+    return Status::Error("guard_range: window half-width (guard + ref) must be <= 1024 bins");
+  if (min_reference_cells > FullReferenceCells())
+    return Status::Error("min_reference_cells: must be in [1, " + std::to_string(FullReferenceCells()) + "]");
   return Status::Ok();
 }
 

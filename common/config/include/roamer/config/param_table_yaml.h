@@ -20,14 +20,15 @@ void LoadTable(const ParamReader& r, const ParamTable<P>& table, P* p) {
           using R = std::decay_t<decltype(ref)>;
           if constexpr (std::is_same_v<R, EnumRef<P>>) {
             std::string text = ref.get(*p);
-            if (!r.Has(row.key)) {
+            if (!row.required && !r.Has(row.key)) {
               r.GetOr(row.key, &text);  // records the default among the effective values
               return;
             }
             r.Get(row.key, &text);
             if (!ref.set(*p, text)) r.Fail(row.key, "expected one of " + ref.choices + ", got '" + text + "'");
           } else {
-            r.GetOr(row.key, &ref(*p));
+            if (row.required) r.Get(row.key, &ref(*p));
+            else r.GetOr(row.key, &ref(*p));
             const double v = ParamNumber(row, *p);
             if (row.range.Bounded() && !row.range.Contains(v)) r.Fail(row.key, RangeViolation(row, v));
           }
@@ -53,10 +54,11 @@ template <class P>
 std::string MarkdownTable(const ParamTable<P>& table, const std::string& prefix) {
   const P defaults{};
   std::string s = "| key | unit | range | default | description |\n| --- | --- | --- | --- | --- |\n";
+  // A required key's default is only what code gets without a file: the file must state it.
   for (const Param<P>& row : table) {
     std::string range = row.range.Text();
     if (const auto* e = std::get_if<EnumRef<P>>(&row.ref)) range = e->choices;
-    std::string value = ParamValueText(row, defaults);
+    std::string value = row.required ? "required" : ParamValueText(row, defaults);
     s += "| `" + prefix + row.key + "` | " + row.unit + " | " + range + " | " + value + " | " + row.doc + " |\n";
   }
   return s;

@@ -112,7 +112,7 @@ struct EnumRef {
 /// ("" for none), the allowed range (numbers only) and a one-line description.
 template <class P>
 struct Param {
-  using Ref = std::variant<std::function<double&(P&)>, std::function<int&(P&)>,
+  using Ref = std::variant<std::function<double&(P&)>, std::function<float&(P&)>, std::function<int&(P&)>,
                            std::function<int64_t&(P&)>, std::function<uint32_t&(P&)>,
                            std::function<bool&(P&)>, std::function<std::string&(P&)>, EnumRef<P>>;
   std::string key;
@@ -121,6 +121,7 @@ struct Param {
   Range range;
   std::string doc;
   Ref ref;
+  bool required = false;  ///< the file must state it (the default is only a fallback for code)
 };
 
 template <class P>
@@ -129,7 +130,7 @@ using ParamTable = std::vector<Param<P>>;
 template <class P, class F>
 Param<P> MakeParam(std::string key, std::string member, std::string unit, Range range, std::string doc, F f) {
   using T = std::remove_reference_t<decltype(f(std::declval<P&>()))>;
-  Param<P> row{std::move(key), std::move(member), std::move(unit), range, std::move(doc), {}};
+  Param<P> row{std::move(key), std::move(member), std::move(unit), range, std::move(doc), {}, false};
   if constexpr (std::is_enum_v<T>) {
     row.ref = EnumRef<P>{[f](P& p) { return std::string(EnumName(f(p))); },
                          [f](P& p, const std::string& text) { return EnumFromName(text, &f(p)); },
@@ -145,13 +146,22 @@ Param<P> MakeParam(std::string key, std::string member, std::string unit, Range 
   ::roamer::MakeParam<P>(key, #member, unit, range, doc,                                   \
                          [](P& p_) -> decltype(std::declval<P&>().member)& { return p_.member; })
 
+/// The same, for a key every file must state.
+#define ROAMER_PARAM_REQUIRED(P, member, key, unit, range, doc) \
+  ::roamer::Required(ROAMER_PARAM(P, member, key, unit, range, doc))
+template <class P>
+Param<P> Required(Param<P> row) {
+  row.required = true;
+  return row;
+}
+
 /// The rows of a sub-struct's table as rows of its owner: keys get `key_prefix` ("init."), member
 /// paths `member_prefix` ("init.").
 template <class P, class S, class F>
 void AppendNested(ParamTable<P>* out, const ParamTable<S>& sub, const std::string& key_prefix,
                   const std::string& member_prefix, F sub_of) {
   for (const Param<S>& s : sub) {
-    Param<P> row{key_prefix + s.key, member_prefix + s.member, s.unit, s.range, s.doc, {}};
+    Param<P> row{key_prefix + s.key, member_prefix + s.member, s.unit, s.range, s.doc, {}, s.required};
     std::visit(
         [&](const auto& ref) {
           using R = std::decay_t<decltype(ref)>;
@@ -183,7 +193,7 @@ std::string ParamValueText(const Param<P>& row, const P& p) {
           const T& v = ref(m);
           if constexpr (std::is_same_v<T, bool>) return v ? "true" : "false";
           else if constexpr (std::is_same_v<T, std::string>) return "'" + v + "'";
-          else if constexpr (std::is_same_v<T, double>) return Range::Num(v);
+          else if constexpr (std::is_floating_point_v<T>) return Range::Num(v);
           else return std::to_string(v);
         }
       },

@@ -107,9 +107,10 @@ struct SmootherParams {
   // Robust losses (paper, "Implementation Details": Huber on LiDAR and radar).
   /// Huber threshold on the whitened 6-d LiDAR residual NORM [σ]. An inlier's norm is χ with 6
   /// degrees of freedom (mean ≈ √6 ≈ 2.45), so the threshold must scale with the dimension:
-  /// 3.55 = √χ²₆(0.95) keeps 95 % of inliers at full weight. The former 1.0 down-weighted nearly
-  /// every inlier by ~1/|r|; a disturbance then raised all residuals, lowered their weights
-  /// further and the LI estimate ran away from the LiDAR (default_s1 LI: v_fwd RMSE 0.98 m/s).
+  /// 3.55 = √χ²₆(0.95) keeps 95 % of inliers at full weight. A threshold of 1.0 down-weights nearly
+  /// every inlier by ~1/|r|; a disturbance then raises all residuals, lowers their weights
+  /// further and the LI estimate runs away from the LiDAR (measured, default_s1 LI: v_fwd RMSE
+  /// 0.98 m/s).
   double lidar_huber_scale = 3.55;
   double radar_huber_scale = 1.0;       ///< on the whitened scalar residual [σ]
   double radar_sigma_mps = 0.1;         ///< radar speed noise [m/s]

@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "roamer/core/param_table.h"
 #include "roamer/core/measurements.h"
 #include "roamer/core/status.h"
 #include "roamer/lidar/lidar_types.h"
@@ -69,6 +70,11 @@ struct LidarChainParams {
                                     ///< the start time so ids differ across bridge restarts)
   Status Validate() const;
 };
+
+/// Every file-set parameter of LidarChainParams (key, member, unit, range, doc), keys relative to
+/// the bridge file (config/lidar_bridge.yaml: covariance.*, chain.*, withhold.*). T_imu_lidar comes
+/// from the vehicle file, first_chain_id from the service.
+const ParamTable<LidarChainParams>& LidarChainParamTable();
 
 /// Running totals for the health topic.
 struct ChainCounters {
@@ -130,3 +136,13 @@ class LidarOdometryChain {
 };
 
 }  // namespace roamer::lidar
+
+namespace roamer {
+template <>
+struct EnumNames<lidar::CovarianceMode> {
+  static constexpr std::pair<lidar::CovarianceMode, const char*> kValues[] = {
+      {lidar::CovarianceMode::kConstant, "constant"},
+      {lidar::CovarianceMode::kScaledByDt, "scaled_by_dt"},
+      {lidar::CovarianceMode::kFromSource, "from_source"}};
+};
+}  // namespace roamer

@@ -71,6 +71,12 @@ struct RadarProcessorParams {
   Status Validate() const;
 };
 
+/// Every parameter (key, member, unit, range, doc), keys relative to their map: `trim:`,
+/// `consensus:`, and for the whole processor `cfar.*`, `trim.*`, `consensus.*` (the `radar:` map).
+const ParamTable<TrimParams>& TrimParamTable();
+const ParamTable<ConsensusParams>& ConsensusParamTable();
+const ParamTable<RadarProcessorParams>& RadarProcessorParamTable();
+
 /// What one pixel contributed (for the render tool and tests).
 struct PixelDetail {
   int detections_in_envelope = 0;  ///< CFAR detections inside the envelope
@@ -124,3 +130,12 @@ PixelDetail ChooseColumn(const ConsensusParams& p, const int* counts, int k0, in
                          int n_doppler);
 
 }  // namespace roamer::radar
+
+namespace roamer {
+template <>
+struct EnumNames<radar::TieRule> {
+  static constexpr std::pair<radar::TieRule, const char*> kValues[] = {
+      {radar::TieRule::kLowestBin, "lowest_bin"}, {radar::TieRule::kHighestBin, "highest_bin"},
+      {radar::TieRule::kLargestSpeed, "largest_speed"}, {radar::TieRule::kAbstain, "abstain"}};
+};
+}  // namespace roamer

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "roamer/core/param_table.h"
 #include "roamer/core/status.h"
 
 namespace roamer::radar {
@@ -54,7 +55,7 @@ struct CfarParams {
     return (2 * OuterHalfRange() + 1) * (2 * OuterHalfDoppler() + 1) -
            (2 * guard_range + 1) * (2 * guard_doppler + 1);
   }
-  Status Validate() const;
+  Status Validate() const;  ///< CfarParamTable's ranges, then the window as a whole
 };
 
 /// α = N (P_FA^(−1/N) − 1), evaluated as N·expm1(−ln P_FA / N) to keep precision for large N.
@@ -104,4 +105,15 @@ class CaCfar {
 int CaCfarDirect(const CfarParams& params, const float* map, int n_range, int n_doppler,
                  const CellRect& roi, uint8_t* det);
 
+/// Every parameter of CfarParams (key, member, unit, range, doc), keys relative to `cfar:`.
+const ParamTable<CfarParams>& CfarParamTable();
+
 }  // namespace roamer::radar
+
+namespace roamer {
+template <>
+struct EnumNames<radar::CfarEdgePolicy> {
+  static constexpr std::pair<radar::CfarEdgePolicy, const char*> kValues[] = {
+      {radar::CfarEdgePolicy::kClip, "clip"}, {radar::CfarEdgePolicy::kSkip, "skip"}};
+};
+}  // namespace roamer
