@@ -10,10 +10,7 @@
 
 namespace roamer::fusion {
 
-ImuSample FromMsg(const msg::Imu& m);
-/// false if the quaternion is not unit (the sample is dropped and counted by the caller).
-bool FromMsg(const msg::LidarOdometry& m, LidarOdometryMeasurement* out);
-RadarVelocityMeasurement FromMsg(const msg::RadarVelocity& m);
+// Imu, LidarOdometry and RadarVelocity samples: roamer/convert/convert.h (every subscriber's).
 /// State → prior for a restart in motion; false if not finite or not a unit quaternion.
 bool FromMsg(const msg::State& m, formats::PriorStateEvent* out);
 void ToMsg(const estimation::EstimatorState& s, uint32_t seq, msg::State* out);

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "converter.h"
+#include "roamer/convert/convert.h"
 #include "roamer/config/estimation_yaml.h"
 #include "roamer/estimation/prior_event.h"
 #include "roamer/service/log.h"
@@ -63,7 +64,7 @@ FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
   imu_reader_ = p.CreateReader<msg::ImuPubSubType>(transport::kTopicImu, transport::kImuReader,
       [this](const msg::Imu& m, const transport::SampleMeta&) {
         imu_in_.Tick();
-        const ImuSample s = fusion::FromMsg(m);
+        const ImuSample s = convert::FromMsg(m);
         Push(s);
         if (p_.output_thread) PublishPropagated(s);
       });
@@ -71,11 +72,11 @@ FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
       [this](const msg::LidarOdometry& m, const transport::SampleMeta&) {
         lidar_in_.Tick();
         LidarOdometryMeasurement l;
-        if (fusion::FromMsg(m, &l)) Push(l);
+        if (convert::FromMsg(m, &l)) Push(l);
         else ++dropped_bad_lidar_msg_;
       });
   radar_reader_ = p.CreateReader<msg::RadarVelocityPubSubType>(transport::kTopicRadarVelocity, transport::kRadarReader,
-      [this](const msg::RadarVelocity& m, const transport::SampleMeta&) { radar_in_.Tick(); Push(fusion::FromMsg(m)); });
+      [this](const msg::RadarVelocity& m, const transport::SampleMeta&) { radar_in_.Tick(); Push(convert::FromMsg(m)); });
   if (p_.follow_sensor_status) {
     status_reader_ = p.CreateReader<msg::SensorStatusPubSubType>(transport::kTopicSensorStatus, transport::kStatusReader,
         [this](const msg::SensorStatus& m, const transport::SampleMeta&) { OnSensorStatus(m); });

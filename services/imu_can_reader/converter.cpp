@@ -16,18 +16,6 @@ msg::Imu ToMsg(const can::ImuOutput& o, uint32_t seq) {
   return m;
 }
 
-ImuSample FromMsg(const msg::Imu& m) {
-  ImuSample s;
-  s.stamp_ns = m.header().stamp_ns();
-  s.seq = m.header().seq();
-  for (int i = 0; i < 3; ++i) {
-    s.accel_mps2[i] = m.accel_mps2()[i];
-    s.gyro_radps[i] = m.gyro_radps()[i];
-  }
-  s.status = m.status();
-  return s;
-}
-
 can::Ros2ImuInput FromRos2(const sensor_msgs::msg::dds_::Imu_& m, int64_t receive_ns) {
   can::Ros2ImuInput in;
   in.stamp_sec = m.header().stamp().sec();

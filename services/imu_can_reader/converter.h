@@ -11,8 +11,6 @@ namespace roamer::imu_can_reader {
 
 /// Core sample → topic sample (header: stamp = mapped sample time, publish time now, frame "imu").
 msg::Imu ToMsg(const can::ImuOutput& o, uint32_t seq);
-/// Topic sample → core sample (for subscribers and tests).
-ImuSample FromMsg(const msg::Imu& m);
 /// ROS 2 sensor_msgs/Imu → the pipeline's plain input (a copy; `receive_ns`: host arrival time).
 can::Ros2ImuInput FromRos2(const sensor_msgs::msg::dds_::Imu_& m, int64_t receive_ns);
 

@@ -18,22 +18,6 @@ msg::LidarOdometry ToMsg(const LidarOdometryMeasurement& m, uint32_t seq) {
   return out;
 }
 
-LidarOdometryMeasurement FromMsg(const msg::LidarOdometry& m) {
-  LidarOdometryMeasurement out;
-  out.stamp_ns = m.header().stamp_ns();
-  out.seq = m.header().seq();
-  out.stamp_prev_ns = m.stamp_prev_ns();
-  out.chain_id = m.chain_id();
-  const auto& q = m.q_prev_curr_xyzw();
-  out.T_prev_curr =
-      Pose3::FromQuat(Quat(q[3], q[0], q[1], q[2]),
-                      Vec3(m.p_prev_curr_m()[0], m.p_prev_curr_m()[1], m.p_prev_curr_m()[2]));
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c < 6; ++c) out.covariance(r, c) = m.covariance()[6 * r + c];
-  out.quality = m.quality();
-  return out;
-}
-
 lidar::Ros2OdometryInput FromRos2(const nav_msgs::msg::dds_::Odometry_& m) {
   lidar::Ros2OdometryInput in;
   in.stamp_sec = m.header().stamp().sec();

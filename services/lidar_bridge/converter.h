@@ -11,8 +11,6 @@ namespace roamer::lidar_bridge {
 
 /// Core measurement → topic sample (header: stamp = current scan time, frame "imu", `seq`).
 msg::LidarOdometry ToMsg(const LidarOdometryMeasurement& m, uint32_t seq);
-/// Topic sample → core measurement (used by subscribers and tests); the quaternion is normalised.
-LidarOdometryMeasurement FromMsg(const msg::LidarOdometry& m);
 /// ROS 2 nav_msgs/Odometry → the converter's plain input (a copy, nothing checked yet).
 lidar::Ros2OdometryInput FromRos2(const nav_msgs::msg::dds_::Odometry_& m);
 

@@ -20,24 +20,6 @@ msg::RadarVelocity ToMsg(const RadarVelocityMeasurement& m, uint32_t seq, float 
   return out;
 }
 
-RadarVelocityMeasurement FromMsg(const msg::RadarVelocity& in) {
-  RadarVelocityMeasurement m;
-  m.stamp_ns = in.header().stamp_ns();
-  m.seq = in.header().seq();
-  m.azimuth_rad = in.azimuth_rad();
-  m.elevation_rad = in.elevation_rad();
-  m.radial_speed_mps = in.radial_speed_mps();
-  m.forward_speed_mps = in.forward_speed_mps();
-  m.doppler_bin = in.doppler_bin();
-  m.votes = in.votes();
-  m.pixels_with_detections = in.pixels_with_detections();
-  m.valid = in.valid();
-  m.reason = in.reject_reason() <= static_cast<uint8_t>(RadarRejectReason::kNoDetections)
-                 ? static_cast<RadarRejectReason>(in.reject_reason())
-                 : RadarRejectReason::kMalformed;
-  return m;
-}
-
 static_assert(msg::RADAR_OK == static_cast<uint8_t>(RadarRejectReason::kNone) &&
                   msg::RADAR_MALFORMED == static_cast<uint8_t>(RadarRejectReason::kMalformed) &&
                   msg::RADAR_OUT_OF_ORDER == static_cast<uint8_t>(RadarRejectReason::kOutOfOrder) &&

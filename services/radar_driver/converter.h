@@ -9,7 +9,5 @@ namespace roamer::radar_driver {
 
 /// Core measurement → topic sample (header: stamp = dwell centre, frame "radar", writer `seq`).
 msg::RadarVelocity ToMsg(const RadarVelocityMeasurement& m, uint32_t seq, float processing_ms);
-/// Topic sample → core measurement (for subscribers and tests).
-RadarVelocityMeasurement FromMsg(const msg::RadarVelocity& m);
 
 }  // namespace roamer::radar_driver

@@ -8,8 +8,8 @@ roamer_test(test_lidar
 # The real service process on a private DDS domain, replaying the simulated default drive; the
 # subscriber compares every relative factor with the truth.
 roamer_test(test_lidar_bridge_integration
-  SOURCES test_lidar_bridge_integration.cpp ${CMAKE_SOURCE_DIR}/services/lidar_bridge/converter.cpp
-  LIBS roamer_service roamer_lidar roamer_eval roamer_config_lidar roamer_test_support
+  SOURCES test_lidar_bridge_integration.cpp
+  LIBS roamer_service roamer_msg_convert roamer_lidar roamer_eval roamer_config_lidar roamer_test_support
   LABELS integration TIMEOUT 120)
 add_dependencies(test_lidar_bridge_integration roamer_lidar_bridge)
 set_tests_properties(test_lidar_bridge_integration PROPERTIES FIXTURES_REQUIRED dataset_default_s1)

@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "../../services/lidar_bridge/converter.h"
+#include "roamer/convert/convert.h"
 #include "roamer/config/lidar_yaml.h"
 #include "roamer/eval/metrics.h"
 #include "roamer/formats/tum.h"
@@ -64,7 +64,9 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
       transport::kTopicLidarOdometry, transport::kLidarReader,
       [&](const msg::LidarOdometry& m, const transport::SampleMeta&) {
         std::lock_guard<std::mutex> l(mu);
-        got.push_back(lidar_bridge::FromMsg(m));
+        LidarOdometryMeasurement meas;
+        EXPECT_TRUE(convert::FromMsg(m, &meas)) << "non-unit quaternion in seq " << m.header().seq();
+        got.push_back(meas);
       });
 
   // ×25 of real time: the ~110 s drive takes ~5 s, still paced (not as fast as possible).
@@ -223,7 +225,9 @@ TEST(LidarBridgeIntegration, UdpInputThroughTheService) {
       transport::kTopicLidarOdometry, transport::kLidarReader,
       [&](const msg::LidarOdometry& m, const transport::SampleMeta&) {
         std::lock_guard<std::mutex> l(mu);
-        got.push_back(lidar_bridge::FromMsg(m));
+        LidarOdometryMeasurement meas;
+        EXPECT_TRUE(convert::FromMsg(m, &meas)) << "non-unit quaternion in seq " << m.header().seq();
+        got.push_back(meas);
       },
       ev);
   test::ChildProcess bridge(
