@@ -2,6 +2,8 @@
 // one row per parameter drives loading, ranges, enum names, required keys and the reference.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "roamer/config/param_table_yaml.h"
 
 namespace roamer {
@@ -103,7 +105,7 @@ TEST(ParamTable, BadValuesNameTheKey) {
             "fixture: key 'colour': expected one of red, green, got 'blue'");
   EXPECT_EQ(ErrorOf("inner: {gain: 11}\nlimits: {limit_m: 1}\n"),
             "fixture: key 'inner.gain': must be in (0, 10], got 11");
-  EXPECT_EQ(ErrorOf(""), "fixture: key 'limits.limit_m': missing key");
+  EXPECT_EQ(ErrorOf("count: 4\n"), "fixture: key 'limits.limit_m': missing key");
   EXPECT_EQ(ErrorOf("count: 7\nenabled: false\nlimits: {limit_m: 1}\n"),
             "fixture: key 'count': must be <= 5 when disabled");
   EXPECT_NE(ErrorOf("limits: {limit_m: 1}\nbogus: 1\n").find("unknown key(s): bogus"), std::string::npos);
@@ -118,6 +120,9 @@ TEST(ParamTable, CheckRangesNamesTheKey) {
   o = Outer{};
   o.period_s = std::nan("");
   EXPECT_FALSE(o.Validate());
+  EXPECT_TRUE(Inner{}.Validate());
+  const Inner bad{11.0, 0.5f};
+  EXPECT_EQ(bad.Validate().reason, "gain: must be in (0, 10], got 11");
 }
 
 // GIVEN the table WHEN rendered THEN each row states key, unit, range or choices, default, doc.
