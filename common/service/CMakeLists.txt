@@ -5,5 +5,5 @@ roamer_library(roamer_realtime
 
 # The one skeleton every service main uses: config, signals, systemd notify/watchdog, health.
 roamer_library(roamer_service
-  SOURCES src/service.cpp src/systemd_notify.cpp src/log.cpp
+  SOURCES src/service.cpp src/systemd_notify.cpp src/log.cpp src/replay_gate.cpp
   PUBLIC_LIBS roamer_transport roamer_config_core roamer_core roamer_realtime PkgConfig::SYSTEMD)

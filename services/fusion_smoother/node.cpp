@@ -4,6 +4,7 @@
 #include <variant>
 
 #include "converter.h"
+#include "roamer/convert/convert.h"
 #include "roamer/config/estimation_yaml.h"
 #include "roamer/estimation/prior_event.h"
 #include "roamer/service/log.h"
@@ -65,7 +66,7 @@ FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
   imu_reader_ = p.CreateReader<msg::ImuPubSubType>(transport::kTopicImu, transport::kImuReader,
       [this](const msg::Imu& m, const transport::SampleMeta&) {
         imu_in_.Tick();
-        const ImuSample s = fusion::FromMsg(m);
+        const ImuSample s = convert::FromMsg(m);
         Push(s);
         if (p_.output_thread) PublishPropagated(s);
       });
@@ -73,11 +74,11 @@ FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {
       [this](const msg::LidarOdometry& m, const transport::SampleMeta&) {
         lidar_in_.Tick();
         LidarOdometryMeasurement l;
-        if (fusion::FromMsg(m, &l)) Push(l);
+        if (convert::FromMsg(m, &l)) Push(l);
         else ++dropped_bad_lidar_msg_;
       });
   radar_reader_ = p.CreateReader<msg::RadarVelocityPubSubType>(transport::kTopicRadarVelocity, transport::kRadarReader,
-      [this](const msg::RadarVelocity& m, const transport::SampleMeta&) { radar_in_.Tick(); Push(fusion::FromMsg(m)); });
+      [this](const msg::RadarVelocity& m, const transport::SampleMeta&) { radar_in_.Tick(); Push(convert::FromMsg(m)); });
   if (p_.follow_sensor_status) {
     status_reader_ = p.CreateReader<msg::SensorStatusPubSubType>(transport::kTopicSensorStatus, transport::kStatusReader,
         [this](const msg::SensorStatus& m, const transport::SampleMeta&) { OnSensorStatus(m); });
@@ -299,25 +300,11 @@ void FusionSmootherNode::PublishStatus() {
 void FusionSmootherNode::UpdateHealth(int64_t now_ns) {
   auto& h = ctx_.health();
   const auto& c = smoother_->counters();
-  h.Set("imu_received", c.imu_received);
-  h.Set("imu_dropped_invalid", c.imu_dropped_invalid);
-  h.Set("imu_dropped_out_of_order", c.imu_dropped_out_of_order);
-  h.Set("imu_dropped_clipped", c.imu_dropped_clipped);
-  h.Set("imu_gaps", c.imu_gaps);
-  h.Set("lidar_received", c.lidar_received);
-  h.Set("lidar_used", c.lidar_used);
-  h.Set("lidar_late_inserted", c.lidar_late_inserted);
-  h.Set("lidar_too_old_dropped", c.lidar_too_old_dropped);
-  h.Set("lidar_withheld", c.lidar_withheld);
-  h.Set("lidar_invalid", c.lidar_invalid + dropped_bad_lidar_msg_);
-  h.Set("lidar_dropped_overlap", c.lidar_dropped_overlap);
-  h.Set("radar_received", c.radar_received);
-  h.Set("radar_used", c.radar_used);
-  h.Set("radar_not_valid", c.radar_not_valid);
-  h.Set("radar_too_old_dropped", c.radar_too_old_dropped);
-  h.Set("radar_invalid", c.radar_invalid);
-  h.Set("solves", c.solves);
-  h.Set("solve_failures", c.solve_failures);
+  // Every count of the core (its visitor forgets none); malformed LiDAR messages dropped here,
+  // before the core, count as the core's invalid ones.
+  c.ForEachCounter([&](const char* name, uint64_t value) {
+    h.Set(name, std::string(name) == "lidar_invalid" ? value + dropped_bad_lidar_msg_ : value);
+  });
   h.Set("max_solve_us", static_cast<uint64_t>(c.max_solve_time_s * 1e6));
   h.Set("last_solve_us", static_cast<uint64_t>(c.last_solve_time_s * 1e6));
   h.Set("window_nodes", static_cast<uint64_t>(smoother_->window_nodes()));
@@ -328,8 +315,6 @@ void FusionSmootherNode::UpdateHealth(int64_t now_ns) {
   h.Set("queue_dropped_radar", queue_dropped_radar_.load());
   h.Set("queue_dropped_other", queue_dropped_other_.load());
   h.Set("input_queue", static_cast<uint64_t>(queue_len_.load()));
-  h.Set("radar_decimated", c.radar_decimated);
-  h.Set("solves_skipped", c.solves_skipped);
   h.SetRate("imu_in_hz", imu_in_.Sample(now_ns));
   h.SetRate("state_out_hz", state_out_.Sample(now_ns));
   h.SetRate("lidar_in_hz", lidar_in_.Sample(now_ns));

@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "../../services/lidar_bridge/converter.h"
+#include "roamer/convert/convert.h"
 #include "roamer/config/lidar_yaml.h"
 #include "roamer/eval/metrics.h"
 #include "roamer/formats/tum.h"
@@ -64,7 +64,9 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
       transport::kTopicLidarOdometry, transport::kLidarReader,
       [&](const msg::LidarOdometry& m, const transport::SampleMeta&) {
         std::lock_guard<std::mutex> l(mu);
-        got.push_back(lidar_bridge::FromMsg(m));
+        LidarOdometryMeasurement meas;
+        EXPECT_TRUE(convert::FromMsg(m, &meas)) << "non-unit quaternion in seq " << m.header().seq();
+        got.push_back(meas);
       });
 
   // ×25 of real time: the ~110 s drive takes ~5 s, still paced (not as fast as possible).
@@ -79,7 +81,7 @@ TEST(LidarBridgeIntegration, ReplayedDriveMatchesTruthRelativeMotion) {
          "--set", "source.file.rate_factor=25", "--set", "bridge.wait_for_subscribers_s=15"},
         {{"ROAMER_DOMAIN_ID", std::to_string(domain)}},
         std::string(ROAMER_BINARY_DIR) + "/test_lidar_bridge.log");
-    exit_code = bridge.Wait(60.0);  // exits 0 by itself after the last pose (exit_at_end)
+    exit_code = bridge.Wait(60.0);  // exits 0 by itself after the last pose (stop_at_end)
     log = bridge.ReadLog();
   }  // the ChildProcess destructor kills the bridge if it is still running (also on failure)
   ASSERT_EQ(exit_code, 0) << log;
@@ -223,7 +225,9 @@ TEST(LidarBridgeIntegration, UdpInputThroughTheService) {
       transport::kTopicLidarOdometry, transport::kLidarReader,
       [&](const msg::LidarOdometry& m, const transport::SampleMeta&) {
         std::lock_guard<std::mutex> l(mu);
-        got.push_back(lidar_bridge::FromMsg(m));
+        LidarOdometryMeasurement meas;
+        EXPECT_TRUE(convert::FromMsg(m, &meas)) << "non-unit quaternion in seq " << m.header().seq();
+        got.push_back(meas);
       },
       ev);
   test::ChildProcess bridge(

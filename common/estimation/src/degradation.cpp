@@ -5,6 +5,7 @@
 #include <string>
 
 #include "roamer/core/time.h"
+#include "roamer/estimation/smoother_params.h"
 
 namespace roamer::estimation {
 
@@ -18,18 +19,7 @@ const char* ToString(DegradationLevel l) {
   return "?";
 }
 
-Status DegradationParams::Validate() const {
-  auto bad = [](const char* key, const char* why) { return Status::Error(std::string(key) + ": " + why); };
-  if (!(solve_budget_s >= 0.0 && solve_budget_s <= 10.0)) return bad("solve_budget_s", "must be in [0, 10]");
-  if (max_backlog < 1 || max_backlog > 1000000) return bad("max_backlog", "must be in [1, 1000000]");
-  if (!(max_behind_s > 0.0 && max_behind_s <= 10.0)) return bad("max_behind_s", "must be in (0, 10]");
-  if (!(raise_after_s >= 0.0 && raise_after_s <= 60.0)) return bad("raise_after_s", "must be in [0, 60]");
-  if (!(lower_after_s > 0.0 && lower_after_s <= 600.0)) return bad("lower_after_s", "must be in (0, 600]");
-  if (reduced_iterations < 1 || reduced_iterations > 100) return bad("reduced_iterations", "must be in [1, 100]");
-  if (solve_every_nodes < 2 || solve_every_nodes > 10) return bad("solve_every_nodes", "must be in [2, 10]");
-  if (radar_keep_one_in < 2 || radar_keep_one_in > 100) return bad("radar_keep_one_in", "must be in [2, 100]");
-  return Status::Ok();
-}
+Status DegradationParams::Validate() const { return CheckRanges(DegradationParamTable(), *this); }
 
 void DegradationController::SetLoad(uint32_t backlog, double behind_s) {
   backlog_ = backlog;
