@@ -218,7 +218,10 @@ def main():
     cases = [
         (tf.Case("hog_1x", default, [(50.0, "kill", "lidar_bridge"), (80.0, "start", "lidar_bridge")], check_hog,
                  end_s=100.0), 1.0),
-        (tf.Case("overload", default, [], check_overload, end_s=60.0), a.overload_rate),
+        # Overloaded on purpose whatever the machine's speed: a node per IMU sample (the paper's
+        # design, ~1x real time on one core here) replayed at 4x with the hog.
+        (tf.Case("overload", default, [], check_overload, end_s=60.0,
+                 smoother_sets=["smoother.node_policy=per_imu"]), a.overload_rate),
     ]
     for i, (c, rate) in enumerate(cases):
         if only and c.name not in only:

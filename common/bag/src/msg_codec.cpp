@@ -208,7 +208,17 @@ class Encoder {
     *u = 0;
     if (v == nullptr) return true;
     switch (v->kind) {
-      case Value::Kind::kFloat: *d = v->f; *i = static_cast<int64_t>(v->f); *u = static_cast<uint64_t>(v->f); return true;
+      case Value::Kind::kFloat: {
+        // A float converts to an integer only where it is representable (outside that the cast is
+        // undefined); a negative one wraps into the unsigned field as a negative integer does.
+        const double f = v->f;
+        *d = f;
+        const bool in_i64 = f >= -9223372036854775808.0 && f < 9223372036854775808.0;
+        *i = in_i64 ? static_cast<int64_t>(f) : 0;
+        *u = (f >= 0.0 && f < 18446744073709551616.0) ? static_cast<uint64_t>(f)
+                                                      : static_cast<uint64_t>(*i);
+        return true;
+      }
       case Value::Kind::kInt: *d = static_cast<double>(v->i); *i = v->i; *u = static_cast<uint64_t>(v->i); return true;
       case Value::Kind::kUint:
       case Value::Kind::kBool: *d = static_cast<double>(v->u); *i = static_cast<int64_t>(v->u); *u = v->u; return true;
