@@ -33,6 +33,10 @@ Status ParseTumLine(const std::string& line, TumPose* out, bool* is_data, double
   for (int k = 0; k < 8; ++k)
     if (!std::isfinite(v[k])) return Status::Error("non-finite value in field " + std::to_string(k + 1));
   if (v[0] < 0.0) return Status::Error("negative time");
+  // An odometry position is metres from its start: beyond 1e7 m (a quarter of the Earth's
+  // circumference) it is a corrupt line, not a drive.
+  for (int k = 1; k <= 3; ++k)
+    if (std::abs(v[k]) > 1e7) return Status::Error("position field " + std::to_string(k + 1) + " beyond 1e7 m");
   // Stamps are int64 nanoseconds: 9.2e9 s (year 2262) is the last one that fits.
   if (v[0] >= 9.2e9) return Status::Error("time beyond the int64 nanosecond range (year 2262)");
   Quat q(v[7], v[4], v[5], v[6]);
