@@ -49,8 +49,8 @@ def run(build, dataset, out, drive_s, domain, hog):
                                                  "--skip", "16"], sset.env, os.path.join(run_dir, "latency_probe.log"))
         try:
             # The probe is the subscriber a planner would be: on a real-time policy too, or its own
-            # starvation is measured (test_load.subscriber_on_latency_policy does it for the logger).
-            probe_policy = fifo_all_threads(probe)
+            # starvation is measured (test_load.fifo_all_threads).
+            probe_policy = test_load.fifo_all_threads(probe)
             orchestra.sleep_until(sset.h0)
             first = {n: (time.time(), soak.proc_cpu_ticks(p.p.pid)) for n, p in sset.procs.items()
                      if n in orchestra.SERVICES}
@@ -78,14 +78,6 @@ def run(build, dataset, out, drive_s, domain, hog):
                 lat = json.loads(line)
     return {"condition": "hog" if hog else "idle", "latency": lat, "cpu_pct": cpu, "rss_kb": rss,
             "probe_policy": probe_policy, "load_average_1min_at_end": os.getloadavg()[0]}
-
-
-def fifo_all_threads(proc, priority=test_load.SUBSCRIBER_FIFO_PRIORITY):
-    t_end = time.time() + 5.0
-    while time.time() < t_end and len(os.listdir("/proc/%d/task" % proc.p.pid)) < 3:
-        time.sleep(0.05)
-    r = subprocess.run(["chrt", "-a", "-f", "-p", str(priority), str(proc.p.pid)], capture_output=True, text=True)
-    return "SCHED_FIFO %d" % priority if r.returncode == 0 else "SCHED_OTHER (chrt refused: %s)" % r.stderr.strip()
 
 
 def main():

@@ -113,18 +113,20 @@ class Hog:
 SUBSCRIBER_FIFO_PRIORITY = 50
 
 
+def fifo_all_threads(proc, priority=SUBSCRIBER_FIFO_PRIORITY):
+    """SCHED_FIFO for every thread of a subscriber process (chrt -a) once its participant's threads
+    exist (at most 5 s); returns the policy it got."""
+    t_end = time.time() + 5.0
+    while time.time() < t_end and len(os.listdir("/proc/%d/task" % proc.p.pid)) < 3:
+        time.sleep(0.05)
+    r = subprocess.run(["chrt", "-a", "-f", "-p", str(priority), str(proc.p.pid)], capture_output=True, text=True)
+    return "SCHED_FIFO %d" % priority if r.returncode == 0 else "SCHED_OTHER (chrt refused: %s)" % r.stderr.strip()
+
+
 def subscriber_on_latency_policy(sset):
     """The State subscriber (the logger) plays the planner: on a vehicle it runs with a real-time
-    policy too, or its own starvation would be measured as State gaps. Every thread of it gets
-    SCHED_FIFO (chrt -a) once its participant exists; returns what it got."""
-    p = sset.procs["state_logger"]
-    t_end = time.time() + 5.0
-    while time.time() < t_end and len(os.listdir("/proc/%d/task" % p.p.pid)) < 3:
-        time.sleep(0.05)
-    r = subprocess.run(["chrt", "-a", "-f", "-p", str(SUBSCRIBER_FIFO_PRIORITY), str(p.p.pid)],
-                       capture_output=True, text=True)
-    sset.subscriber_policy = ("SCHED_FIFO %d" % SUBSCRIBER_FIFO_PRIORITY if r.returncode == 0
-                              else "SCHED_OTHER (chrt refused: %s)" % r.stderr.strip())
+    policy too, or its own starvation would be measured as State gaps."""
+    sset.subscriber_policy = fifo_all_threads(sset.procs["state_logger"])
 
 
 def run_loaded(case, build, out, rate, domain):

@@ -241,7 +241,10 @@ TEST(EstimatorStatus, IsPublishedAndSaysWhatWasFused) {
     m.accel_mps2({0.0, 0.0, 9.80665});
     m.gyro_radps({0.0, 0.0, 0.0});
     (void)imu->Write(m);
-    if (k % 40 == 39) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // A live IMU's clock: sample k goes out at its own stamp (400 Hz), as the reader would send it;
+    // the assertions below wait for what the smoother reports, not for time.
+    const int64_t due_ns = t0 + (k + 1) * 2'500'000LL - transport::HostNowNs();
+    if (due_ns > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(due_ns));
   }
   ASSERT_TRUE(WaitFor(is_initialised, 20.0)) << smoother.ReadLog();
   ASSERT_TRUE(WaitFor([&] {
