@@ -45,26 +45,11 @@ void SensorMonitor::OnMessage(int64_t now_ns, int64_t stamp_ns) {
                                 static_cast<int64_t>(p_.timeout_s * 1e9);
   last_stamp_ns_ = stamp_ns;
   if (!late) {
-    if (state_ == SensorHealth::kLate) {
-      // Counts towards OK like RECOVERING (below, through OnMessage(now)).
-      const int64_t timeout_ns = static_cast<int64_t>(p_.timeout_s * 1e9);
-      const bool timely = last_msg_ns_ >= 0 && now_ns - last_msg_ns_ <= timeout_ns;
-      last_msg_ns_ = now_ns;
-      alive_ = true;
-      ++window_count_;
-      if (window_start_ns_ < 0) window_start_ns_ = now_ns;
-      consecutive_ = timely ? consecutive_ + 1 : 1;
-      if (!degraded_ && consecutive_ >= p_.recover_count) Enter(SensorHealth::kOk, now_ns, "");
-      return;
-    }
-    OnMessage(now_ns);
+    OnMessage(now_ns);  // from LATE too: counts towards OK like RECOVERING
     return;
   }
   // Late: a sample, so not silent; counted for the rate; no progress towards OK.
-  last_msg_ns_ = now_ns;
-  alive_ = true;
-  ++window_count_;
-  if (window_start_ns_ < 0) window_start_ns_ = now_ns;
+  (void)CountArrival(now_ns);
   consecutive_ = 0;
   if (degraded_) return;
   if (from_the_silence) late_was_silence_ = true;
@@ -75,14 +60,18 @@ void SensorMonitor::OnMessage(int64_t now_ns, int64_t stamp_ns) {
   Enter(SensorHealth::kLate, now_ns, buf);
 }
 
-void SensorMonitor::OnMessage(int64_t now_ns) {
+bool SensorMonitor::CountArrival(int64_t now_ns) {
   const int64_t timeout_ns = static_cast<int64_t>(p_.timeout_s * 1e9);
   const bool timely = last_msg_ns_ >= 0 && now_ns - last_msg_ns_ <= timeout_ns;
   last_msg_ns_ = now_ns;
   alive_ = true;
   ++window_count_;
   if (window_start_ns_ < 0) window_start_ns_ = now_ns;
-  consecutive_ = timely ? consecutive_ + 1 : 1;
+  return timely;
+}
+
+void SensorMonitor::OnMessage(int64_t now_ns) {
+  consecutive_ = CountArrival(now_ns) ? consecutive_ + 1 : 1;
   if (degraded_) return;  // content says wrong: stays DEGRADED until cleared
   switch (state_) {
     case SensorHealth::kUnknown:
@@ -93,6 +82,7 @@ void SensorMonitor::OnMessage(int64_t now_ns) {
       Enter(SensorHealth::kRecovering, now_ns, "messages again");
       break;
     case SensorHealth::kRecovering:
+    case SensorHealth::kLate:
       if (consecutive_ >= p_.recover_count) Enter(SensorHealth::kOk, now_ns, "");
       break;
     default:

@@ -79,6 +79,8 @@ class SensorMonitor {
   uint64_t silent_count() const { return silent_count_; }
 
  private:
+  /// Books one arrival (time, liveliness, rate window); true if within timeout_s of the previous.
+  bool CountArrival(int64_t now_ns);
   void Enter(SensorHealth s, int64_t now_ns, std::string reason);
 
   std::string name_;
