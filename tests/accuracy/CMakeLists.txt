@@ -1,4 +1,4 @@
-# Accuracy regressions on fixed-seed simulated drives (issue 5, issue 9): the offline runner's
+# Accuracy regressions on fixed-seed simulated drives: the offline runner's
 # configurations checked for the paper's pattern with honest bounds. Datasets come from the
 # simulator fixtures (tests/sim), radar passes from the fixtures below.
 foreach(seed 1 2)

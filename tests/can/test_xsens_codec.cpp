@@ -1,4 +1,4 @@
-// Xsens single-frame encoding/decoding against hand-made frames and the worked example.
+// Xsens single-frame encoding/decoding against hand-made frames and a worked example decoded by hand.
 #include <gtest/gtest.h>
 
 #include "roamer/can/candump.h"
@@ -15,7 +15,7 @@ TimedFrame MustParse(const std::string& line) {
 }
 
 TEST(XsensCodec, WorkedExampleAcceleration) {
-  // GIVEN the worked example frame 034#0000FF0009CF
+  // GIVEN the worked example frame 034#0000FF0009CF
   const TimedFrame tf = MustParse("(1700000000.000100) can0 034#0000FF0009CF");
   const XsensCanConfig cfg;
   // WHEN it is classified and decoded

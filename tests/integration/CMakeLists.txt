@@ -1,5 +1,5 @@
 # The fault-injection suite: all five services as processes on a private DDS domain, a simulated
-# drive replayed through them, process faults injected (issue 8). Serial: it measures timing.
+# drive replayed through them, process faults injected. Serial: it measures timing.
 add_test(NAME fault_injection
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.py --build ${CMAKE_BINARY_DIR}
           --datasets ${CMAKE_BINARY_DIR}/datasets --out ${CMAKE_BINARY_DIR}/faults --rate 1.25)
@@ -7,7 +7,7 @@ set_tests_properties(fault_injection PROPERTIES LABELS integration TIMEOUT 1200 
   FIXTURES_REQUIRED "dataset_default_s1;dataset_lidar_degraded_s1")
 
 # The service set on three hosts (network namespaces joined by a bridge) over Fast DDS discovery
-# servers: a link cut, the primary discovery server killed, a service restarted (issue 17). Root
+# servers: a link cut, the primary discovery server killed, a service restarted. Root
 # only; skipped (exit 77) where network namespaces are not permitted. Serial: it measures timing.
 add_test(NAME multihost_discovery_server
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_multihost.py --build ${CMAKE_BINARY_DIR}
