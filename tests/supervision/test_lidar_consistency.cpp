@@ -1,18 +1,19 @@
 #include <gtest/gtest.h>
 
+#include "roamer/core/time.h"
 #include "roamer/supervision/lidar_consistency.h"
 
 using namespace roamer::supervision;
 
 namespace {
-constexpr int64_t kMs = 1000000;
+using roamer::kNsPerMs;
 // Feeds `seconds` of a vehicle at `v_true` whose LiDAR reports `lidar_scale` of its motion.
 void Drive(LidarConsistency* c, int64_t* t, double seconds, double v_true, double lidar_scale,
            bool radar = true) {
   const int steps = static_cast<int>(seconds * 100);
   for (int i = 0; i < steps; ++i) {
-    *t += 10 * kMs;
-    if (i % 10 == 0) c->AddLidarStep(*t - 100 * kMs, *t, v_true * lidar_scale * 0.1);
+    *t += 10 * kNsPerMs;
+    if (i % 10 == 0) c->AddLidarStep(*t - 100 * kNsPerMs, *t, v_true * lidar_scale * 0.1);
     if (radar && i % 2 == 0) c->AddRadarForwardSpeed(*t, v_true + ((i / 2) % 3 - 1) * 0.1);
     c->AddEstimatorForwardSpeed(*t, v_true);
     c->Evaluate(*t);

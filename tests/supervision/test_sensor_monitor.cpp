@@ -1,18 +1,19 @@
 #include <gtest/gtest.h>
 
+#include "roamer/core/time.h"
 #include "roamer/supervision/sensor_monitor.h"
 
 using namespace roamer::supervision;
 
 namespace {
-constexpr int64_t kMs = 1000000;
+using roamer::kNsPerMs;
 struct LidarFeed {
   SensorMonitor m{"lidar", SensorMonitorParams{0.25, 5, 1.0}};
   int64_t t = 0;
   // Runs n LiDAR periods of 100 ms with ticks every 10 ms; messages only if `publish`.
   void Run(int periods, bool publish) {
     for (int i = 0; i < periods * 10; ++i) {
-      t += 10 * kMs;
+      t += 10 * kNsPerMs;
       if (publish && i % 10 == 0) m.OnMessage(t);
       m.Tick(t);
     }
@@ -25,12 +26,12 @@ TEST(SensorMonitor, OkThenDropoutWithinTimeoutThenRecoveringThenOk) {
   f.Run(12, true);
   EXPECT_EQ(f.m.state(), SensorHealth::kOk);
   EXPECT_NEAR(f.m.rate_hz(), 10.0, 1.0);
-  const int64_t last_msg = f.t - 90 * kMs;  // last message was at the start of the last period
+  const int64_t last_msg = f.t - 90 * kNsPerMs;  // last message was at the start of the last period
   f.Run(3, false);
   ASSERT_EQ(f.m.state(), SensorHealth::kDropout);
   // Detected within one tick after the 0.25 s timeout.
-  EXPECT_LE(f.m.since_ns() - last_msg, 260 * kMs);
-  EXPECT_GT(f.m.since_ns() - last_msg, 250 * kMs);
+  EXPECT_LE(f.m.since_ns() - last_msg, 260 * kNsPerMs);
+  EXPECT_GT(f.m.since_ns() - last_msg, 250 * kNsPerMs);
   f.Run(1, true);
   EXPECT_EQ(f.m.state(), SensorHealth::kRecovering);
   f.Run(5, true);
@@ -77,7 +78,7 @@ struct StampedFeed {
   int64_t t = 0;
   void Run(int ms, bool publish, int64_t lag_ns) {
     for (int i = 0; i < ms / 5; ++i) {
-      t += 5 * kMs;
+      t += 5 * kNsPerMs;
       if (publish && i % 2 == 0) m.OnMessage(t, t - lag_ns);
       m.Tick(t);
     }
@@ -87,10 +88,10 @@ struct StampedFeed {
 
 TEST(SensorMonitorLate, LateButArrivingSamplesAreLateNotDropoutAndRecover) {
   StampedFeed f;
-  f.Run(500, true, 20 * kMs);
+  f.Run(500, true, 20 * kNsPerMs);
   ASSERT_EQ(f.m.state(), SensorHealth::kOk);
   // GIVEN the samples keep arriving but 0.6 s after their sample time (a starved driver)
-  f.Run(500, true, 600 * kMs);
+  f.Run(500, true, 600 * kNsPerMs);
   // THEN the sensor is late, not a dropout, and its lag is reported
   EXPECT_EQ(f.m.state(), SensorHealth::kLate);
   EXPECT_NEAR(f.m.lag_s(), 0.6, 1e-9);
@@ -98,16 +99,16 @@ TEST(SensorMonitorLate, LateButArrivingSamplesAreLateNotDropoutAndRecover) {
   EXPECT_EQ(f.m.late_count(), 1u);
   EXPECT_NE(f.m.reason().find("after their sample time"), std::string::npos);
   // WHEN they are on time again THEN OK after recover_count timely messages
-  f.Run(200, true, 20 * kMs);
+  f.Run(200, true, 20 * kNsPerMs);
   EXPECT_EQ(f.m.state(), SensorHealth::kOk);
 }
 
 TEST(SensorMonitorLate, ALateSensorGoingQuietIsSilentOnlyAfterTheSilentTimeout) {
   StampedFeed f;
-  f.Run(300, true, 20 * kMs);
-  f.Run(300, true, 600 * kMs);
+  f.Run(300, true, 20 * kNsPerMs);
+  f.Run(300, true, 600 * kNsPerMs);
   ASSERT_EQ(f.m.state(), SensorHealth::kLate);
-  const int64_t last = f.t - 5 * kMs;
+  const int64_t last = f.t - 5 * kNsPerMs;
   // GIVEN nothing arrives any more: beyond timeout_s (0.2 s) it stays late ...
   f.Run(600, false, 0);
   EXPECT_EQ(f.m.state(), SensorHealth::kLate);
@@ -115,46 +116,46 @@ TEST(SensorMonitorLate, ALateSensorGoingQuietIsSilentOnlyAfterTheSilentTimeout) 
   // ... and beyond silent_timeout_s (1 s) it is a dropout (silent)
   f.Run(500, false, 0);
   ASSERT_EQ(f.m.state(), SensorHealth::kDropout);
-  EXPECT_GT(f.m.since_ns() - last, 1000 * kMs);
-  EXPECT_LE(f.m.since_ns() - last, 1010 * kMs);
+  EXPECT_GT(f.m.since_ns() - last, 1000 * kNsPerMs);
+  EXPECT_LE(f.m.since_ns() - last, 1010 * kNsPerMs);
   EXPECT_EQ(f.m.silent_count(), 1u);
   EXPECT_NE(f.m.reason().find("silent"), std::string::npos);
 }
 
 TEST(SensorMonitorLate, AnOnTimeSensorGoingQuietIsStillADropoutAtTimeout) {
   StampedFeed f;
-  f.Run(500, true, 20 * kMs);
-  const int64_t last = f.t - 5 * kMs;
+  f.Run(500, true, 20 * kNsPerMs);
+  const int64_t last = f.t - 5 * kNsPerMs;
   f.Run(300, false, 0);
   ASSERT_EQ(f.m.state(), SensorHealth::kDropout);
-  EXPECT_LE(f.m.since_ns() - last, 210 * kMs);
+  EXPECT_LE(f.m.since_ns() - last, 210 * kNsPerMs);
   EXPECT_EQ(f.m.late_count(), 0u);
 }
 
 TEST(SensorMonitorLate, OnAStarvedHostSilenceIsLateFirst) {
   StampedFeed f;
-  f.Run(500, true, 20 * kMs);
+  f.Run(500, true, 20 * kNsPerMs);
   // GIVEN the caller says the host is starved (its own loop ran late) and nothing arrives for 0.5 s
   f.m.SetHostStarved(true);
   f.Run(500, false, 0);
   EXPECT_EQ(f.m.state(), SensorHealth::kLate);
   EXPECT_NE(f.m.reason().find("host starved"), std::string::npos);
   // WHEN the delayed burst arrives (sampled during the silence) THEN late, then OK once on time
-  f.Run(100, true, 450 * kMs);
+  f.Run(100, true, 450 * kNsPerMs);
   EXPECT_EQ(f.m.state(), SensorHealth::kLate);
   f.m.SetHostStarved(false);
-  f.Run(200, true, 20 * kMs);
+  f.Run(200, true, 20 * kNsPerMs);
   EXPECT_EQ(f.m.state(), SensorHealth::kOk);
   EXPECT_EQ(f.m.silent_count(), 0u);
 }
 
 TEST(SensorMonitorLate, SamplesFromTheSilenceTurnADropoutIntoLate) {
   StampedFeed f;
-  f.Run(500, true, 20 * kMs);
+  f.Run(500, true, 20 * kNsPerMs);
   f.Run(600, false, 0);
   ASSERT_EQ(f.m.state(), SensorHealth::kDropout);
   // The "silence" was a 0.5 s delay: its samples (sampled after the last one before it) arrive now
-  f.Run(20, true, 500 * kMs);
+  f.Run(20, true, 500 * kNsPerMs);
   EXPECT_EQ(f.m.state(), SensorHealth::kLate);
   EXPECT_NE(f.m.reason().find("the silence was lateness"), std::string::npos);
 }

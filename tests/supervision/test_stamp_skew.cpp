@@ -7,12 +7,13 @@
 #include <utility>
 #include <vector>
 
+#include "roamer/core/time.h"
 #include "roamer/supervision/stamp_skew.h"
 
 using namespace roamer::supervision;
 
 namespace {
-constexpr int64_t kMs = 1000000;
+using roamer::kNsPerMs;
 
 // 4 s of LiDAR: true latency 100 ms ± 20 ms (fixed seed), stamps offset by `clock_offset_ms` (the
 // stamp host's clock minus the IMU host's), and one 900 ms straggler a second (retransmissions).
@@ -21,19 +22,19 @@ constexpr int64_t kMs = 1000000;
 StampSkew Feed(double clock_offset_ms, int64_t* now, int* in_window = nullptr) {
   StampSkew s("lidar", StampSkewParams{});
   std::mt19937 rng(7);
-  std::uniform_int_distribution<int64_t> jitter(-20 * kMs, 20 * kMs);
+  std::uniform_int_distribution<int64_t> jitter(-20 * kNsPerMs, 20 * kNsPerMs);
   std::vector<std::pair<int64_t, int64_t>> arrival_stamp;
   for (int i = 0; i < 40; ++i) {
-    const int64_t t_sample = i * 100 * kMs;
-    const int64_t arrival = t_sample + 100 * kMs + jitter(rng) + (i % 10 == 5 ? 800 * kMs : 0);
-    arrival_stamp.emplace_back(arrival, t_sample + static_cast<int64_t>(clock_offset_ms * kMs));
+    const int64_t t_sample = i * 100 * kNsPerMs;
+    const int64_t arrival = t_sample + 100 * kNsPerMs + jitter(rng) + (i % 10 == 5 ? 800 * kNsPerMs : 0);
+    arrival_stamp.emplace_back(arrival, t_sample + static_cast<int64_t>(clock_offset_ms * kNsPerMs));
   }
   std::sort(arrival_stamp.begin(), arrival_stamp.end());
   for (const auto& [arrival, stamp] : arrival_stamp) s.Add(stamp, arrival);
   *now = arrival_stamp.back().first;
   if (in_window) {
     *in_window = 0;
-    for (const auto& a : arrival_stamp) *in_window += a.first >= *now - 2000 * kMs;
+    for (const auto& a : arrival_stamp) *in_window += a.first >= *now - 2000 * kNsPerMs;
   }
   return s;
 }
@@ -77,10 +78,10 @@ TEST(StampSkew, ClockBehindBeyondTheLatencyBoundIsFlagged) {
 TEST(StampSkew, NoVerdictWithoutEnoughRecentSamples) {
   int64_t now = 0;
   auto s = Feed(250.0, &now);
-  EXPECT_FALSE(s.Evaluate(now + 10'000 * kMs));  // 10 s later the window is empty (a dropout)
+  EXPECT_FALSE(s.Evaluate(now + 10'000 * kNsPerMs));  // 10 s later the window is empty (a dropout)
   StampSkew fresh("radar", StampSkewParams{});
-  fresh.Add(0, 10 * kMs);
-  EXPECT_FALSE(fresh.Evaluate(10 * kMs));
+  fresh.Add(0, 10 * kNsPerMs);
+  EXPECT_FALSE(fresh.Evaluate(10 * kNsPerMs));
 }
 
 TEST(StampSkew, ParamsValidation) {

@@ -8,23 +8,9 @@
 #include <thread>
 
 #include "roamer/can/candump.h"
+#include "roamer/core/time.h"
 
 namespace roamer::can {
-namespace {
-
-int64_t MonotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
-}
-
-int64_t RealtimeNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
-}
-
-}  // namespace
 
 Status CandumpReplayParams::Validate() const {
   if (path.empty()) return Status::Error("path is empty");
@@ -101,7 +87,7 @@ ReadResult CandumpReplaySource::Read(std::vector<TimedFrame>* out, int timeout_m
     const Status st = Open();
     if (!st) return {ReadOutcome::kFatal, st.reason};
   }
-  const int64_t deadline = MonotonicNs() + static_cast<int64_t>(timeout_ms) * 1'000'000LL;
+  const int64_t deadline = MonotonicNowNs() + static_cast<int64_t>(timeout_ms) * 1'000'000LL;
   const size_t before = out->size();
   // Bounded batch, so a fast replay still returns to the caller's stop check regularly.
   constexpr size_t kMaxBatch = 4096;
@@ -113,20 +99,20 @@ ReadResult CandumpReplaySource::Read(std::vector<TimedFrame>* out, int timeout_m
     if (!started_) {
       started_ = true;
       start_log_ns_ = pending_.stamp_ns;
-      start_mono_ns_ = MonotonicNs();
+      start_mono_ns_ = MonotonicNowNs();
       if (p_.start_at_unix_s > 0.0) {
         // Anchor: log time first + offset is due at start_at_unix_s (host realtime clock).
         start_log_ns_ = first_log_ns_ + static_cast<int64_t>(p_.start_offset_s * 1e9);
-        start_mono_ns_ += static_cast<int64_t>(p_.start_at_unix_s * 1e9) - RealtimeNs();
+        start_mono_ns_ += static_cast<int64_t>(p_.start_at_unix_s * 1e9) - RealtimeNowNs();
       }
-      if (p_.restamp_to_now) restamp_shift_ns_ = RealtimeNs() - start_log_ns_;
+      if (p_.restamp_to_now) restamp_shift_ns_ = RealtimeNowNs() - start_log_ns_;
     }
     if (p_.rate_factor > 0.0) {
       // Due time on the monotonic clock; a stamp that went backwards is due at once.
       const double log_elapsed_s =
           std::max<int64_t>(0, pending_.stamp_ns - start_log_ns_) * 1e-9 / p_.rate_factor;
       const int64_t due = start_mono_ns_ + static_cast<int64_t>(log_elapsed_s * 1e9);
-      const int64_t now = MonotonicNs();
+      const int64_t now = MonotonicNowNs();
       if (due > now) {
         if (out->size() > before) break;  // hand over what is due first
         if (due > deadline) {

@@ -15,6 +15,8 @@
 #include <cstring>
 #include <thread>
 
+#include "roamer/core/time.h"
+
 namespace roamer::can {
 namespace {
 
@@ -52,12 +54,6 @@ std::string ErrnoText(int e) {
 
 bool IsInterfaceGone(int e) {
   return e == ENETDOWN || e == ENODEV || e == ENXIO || e == ENETUNREACH;
-}
-
-int64_t RealtimeNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
 }
 
 }  // namespace
@@ -109,11 +105,7 @@ void SocketCanSource::Close() {
   have_ovfl_ = false;
 }
 
-int64_t SocketCanSource::MonotonicNs() const {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
-}
+int64_t SocketCanSource::MonotonicNs() const { return MonotonicNowNs(); }
 
 Status SocketCanSource::Open() {
   Close();
@@ -266,7 +258,7 @@ ReadResult SocketCanSource::Read(std::vector<TimedFrame>* out, int timeout_ms) {
         last_ovfl_ = dropped;
       }
     }
-    if (stamp_ns == 0) stamp_ns = RealtimeNs();
+    if (stamp_ns == 0) stamp_ns = RealtimeNowNs();
     TimedFrame tf;
     tf.stamp_ns = stamp_ns;
     tf.iface = p_.interface;

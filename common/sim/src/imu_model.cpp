@@ -10,8 +10,6 @@ namespace {
 
 constexpr double kTickS = 1e-4;  // SampleTimeFine tick
 
-Vec3 NormalVec(RandomStream* r, double sigma) { return Vec3(r->Normal(sigma), r->Normal(sigma), r->Normal(sigma)); }
-
 // One structural ringing excited by a terrain shock.
 struct Shock {
   double t0_s;

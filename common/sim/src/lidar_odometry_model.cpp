@@ -9,8 +9,6 @@
 namespace roamer::sim {
 namespace {
 
-Vec3 NormalVec(RandomStream* r, double sigma) { return Vec3(r->Normal(sigma), r->Normal(sigma), r->Normal(sigma)); }
-
 Mat3 Rz(double a) {
   Mat3 R;
   R << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <numeric>
 
+#include "roamer/core/units.h"
 #include "roamer/sim/radar_beam_synthesizer.h"
 #include "roamer/sim/random.h"
 
 namespace roamer::sim {
 
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 
 int Poisson(RandomStream& rng, double mean) {
   // Knuth's product method: fine for the small means used here.
@@ -62,7 +62,7 @@ RenderedScan PointCloudRadarModel::Render(const TruthState& s, uint64_t index, i
     if (r < p.min_range_m || r > p.max_range_m || x.x() <= 0) return false;
     const double az = std::atan2(x.y(), x.x());
     const double el = std::asin(std::clamp(x.z() / r, -1.0, 1.0));
-    return std::abs(az) <= p.fov_azimuth_half_deg * kDeg && std::abs(el) <= p.fov_elevation_half_deg * kDeg;
+    return std::abs(az) <= p.fov_azimuth_half_deg * kRadPerDeg && std::abs(el) <= p.fov_elevation_half_deg * kRadPerDeg;
   };
   // One detection of a target at x (radar frame) with radial speed v (noise-free) and RCS σ.
   auto detect = [&](const Vec3& x, double v, double rcs_m2, PointTruth kind) {
@@ -70,8 +70,8 @@ RenderedScan PointCloudRadarModel::Render(const TruthState& s, uint64_t index, i
     const double snr = p.snr_1m2_at_10m_db + 10.0 * std::log10(std::max(rcs_m2, 1e-6)) - 40.0 * std::log10(r / 10.0) +
                        rng.Normal(p.snr_sigma_db);
     const double r_meas = r + rng.Normal(p.range_sigma_m);
-    const double az = std::atan2(x.y(), x.x()) + rng.Normal(p.azimuth_sigma_deg * kDeg);
-    const double el = std::asin(std::clamp(x.z() / r, -1.0, 1.0)) + rng.Normal(p.elevation_sigma_deg * kDeg);
+    const double az = std::atan2(x.y(), x.x()) + rng.Normal(p.azimuth_sigma_deg * kRadPerDeg);
+    const double el = std::asin(std::clamp(x.z() / r, -1.0, 1.0)) + rng.Normal(p.elevation_sigma_deg * kRadPerDeg);
     const double v_meas = v + rng.Normal(p.doppler_sigma_mps);
     if (snr < p.detection_snr_db) return;
     RadarDetection d;
@@ -93,7 +93,7 @@ RenderedScan PointCloudRadarModel::Render(const TruthState& s, uint64_t index, i
   const double heading = std::atan2(fwd_world.y(), fwd_world.x());
   const int n_ground = Poisson(rng, p.ground_points_per_scan);
   for (int k = 0; k < n_ground; ++k) {
-    const double a = heading + rng.Uniform(-1.0, 1.0) * p.fov_azimuth_half_deg * kDeg;
+    const double a = heading + rng.Uniform(-1.0, 1.0) * p.fov_azimuth_half_deg * kRadPerDeg;
     const double g = rng.Uniform(p.min_range_m + 2.0, p.max_range_m * 0.6);
     Vec3 w(p_world_radar.x() + g * std::cos(a), p_world_radar.y() + g * std::sin(a), 0.0);
     w.z() = terrain_.Height(w.x(), w.y());
@@ -112,8 +112,8 @@ RenderedScan PointCloudRadarModel::Render(const TruthState& s, uint64_t index, i
   const int n_ghost = Poisson(rng, p.ghost_points_per_scan);
   for (int k = 0; k < n_ghost; ++k) {
     const double r = rng.Uniform(p.min_range_m, p.max_range_m * 0.5);
-    const double az = rng.Uniform(-1.0, 1.0) * p.fov_azimuth_half_deg * kDeg;
-    const double el = rng.Uniform(-1.0, 1.0) * p.fov_elevation_half_deg * kDeg;
+    const double az = rng.Uniform(-1.0, 1.0) * p.fov_azimuth_half_deg * kRadPerDeg;
+    const double el = rng.Uniform(-1.0, 1.0) * p.fov_elevation_half_deg * kRadPerDeg;
     RadarDetection d;
     d.p_radar_m = r * Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
     d.radial_speed_mps = rng.Uniform(-p.ghost_speed_max_mps, p.ghost_speed_max_mps);

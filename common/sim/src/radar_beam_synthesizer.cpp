@@ -8,6 +8,7 @@
 
 #include "radar_rng.h"
 #include "roamer/core/time.h"
+#include "roamer/core/units.h"
 
 namespace roamer::sim {
 
@@ -29,7 +30,6 @@ using radar_rng::Rng;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 double DbToLin(double db) { return std::pow(10.0, db / 10.0); }
 
@@ -426,7 +426,7 @@ struct BeamSynthesizer::Impl {
     const Vec3 uc = c.kin.T_world_radar.R * RadarBearing(beam_az, beam_el);
     const double psi_c = std::atan2(uc.y(), uc.x());
     const float gamma = static_cast<float>(DbToLin(p.clutter_gamma_db));
-    const float sin_crit = static_cast<float>(std::sin(p.clutter_critical_grazing_deg * kDeg));
+    const float sin_crit = static_cast<float>(std::sin(p.clutter_critical_grazing_deg * kRadPerDeg));
     const float sin_crit2 = sin_crit * sin_crit;
     const float dd = static_cast<float>(p.ground_range_step_m);
     const double n_exp = p.range_exponent;
@@ -442,11 +442,11 @@ struct BeamSynthesizer::Impl {
     // Azimuth lines: fine inside the main fan, coarse in the sidelobe fans on both sides.
     struct Line { double dpsi, width; };
     std::vector<Line> lines;
-    const double fs = p.ground_azimuth_step_deg * kDeg, half = p.ground_main_fan_half_deg * kDeg;
+    const double fs = p.ground_azimuth_step_deg * kRadPerDeg, half = p.ground_main_fan_half_deg * kRadPerDeg;
     const int n_fine = std::max(1, static_cast<int>(std::lround(2.0 * half / fs)));
     for (int i = 0; i < n_fine; ++i) lines.push_back({-half + (i + 0.5) * 2.0 * half / n_fine, 2.0 * half / n_fine});
     if (p.antenna_sidelobes_enabled) {
-      const double cs = p.ground_far_azimuth_step_deg * kDeg, far = p.ground_far_fan_half_deg * kDeg;
+      const double cs = p.ground_far_azimuth_step_deg * kRadPerDeg, far = p.ground_far_fan_half_deg * kRadPerDeg;
       const int n_far = static_cast<int>(std::ceil((far - half) / cs));
       for (int i = 0; i < n_far; ++i) {
         const double d = half + (i + 0.5) * (far - half) / n_far;
@@ -460,7 +460,7 @@ struct BeamSynthesizer::Impl {
       // Upper bound of the pattern along this line (the outer pixel centres sit 1.5° off the
       // beam, plus 1° for roll), and the range beyond which even normal incidence on the most
       // reflective ground stays below the write threshold: the line stops there.
-      const float gmax_line = Lut(gain_az, static_cast<float>(std::max(0.0, std::abs(L.dpsi) - 2.5 * kDeg)));
+      const float gmax_line = Lut(gain_az, static_cast<float>(std::max(0.0, std::abs(L.dpsi) - 2.5 * kRadPerDeg)));
       if (gmax_line <= 0.0f) continue;
       const float wdd = static_cast<float>(L.width) * dd;
       const double a_coef = K * gamma * refl_max * L.width * dd * gmax_line;

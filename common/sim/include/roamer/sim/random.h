@@ -7,6 +7,8 @@
 #include <random>
 #include <string>
 
+#include "roamer/core/lie.h"
+
 namespace roamer::sim {
 
 /// FNV-1a-64 of a string (used to name streams).
@@ -35,5 +37,12 @@ class RandomStream {
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::exponential_distribution<double> exponential_{1.0};
 };
+
+/// Three independent N(0, sigma²) draws. Which draw lands on which axis is the compiler's order
+/// of evaluating constructor arguments (unspecified in C++); the datasets were made with it, so it
+/// stays as it is (gcc: a fixed order, so a dataset is reproducible per compiler).
+inline Vec3 NormalVec(RandomStream* r, double sigma) {
+  return Vec3(r->Normal(sigma), r->Normal(sigma), r->Normal(sigma));
+}
 
 }  // namespace roamer::sim
