@@ -1,6 +1,7 @@
-# Thread scheduling, affinity and memory locking per thread role: no DDS, unit-tested alone.
+# Thread scheduling, affinity and memory locking per thread role, and the `service:` map's table
+# (service_params.h): no DDS, unit-tested alone.
 roamer_library(roamer_realtime
-  SOURCES src/realtime.cpp
+  SOURCES src/realtime.cpp src/service_params.cpp
   PUBLIC_LIBS roamer_config_core)
 
 # The one skeleton every service main uses: config, signals, systemd notify/watchdog, health.

@@ -41,7 +41,7 @@ void ImuCanReaderNode::CheckAgainstVehicle(const can::XsensCanConfig& x, const I
 ImuCanReaderNode::ImuCanReaderNode(service::Context& ctx) : ctx_(ctx) {
   params_ = config::LoadImuCanReader(ctx.config());
   CheckAgainstVehicle(params_.xsens, ctx.vehicle().imu);
-  if (params_.source == "ros2_imu") {
+  if (params_.source == config::ImuSource::kRos2Imu) {
     auto topic = transport::Ros2DdsTopic(params_.ros2_topic);
     if (!topic) throw std::runtime_error("ros2.topic: " + topic.reason);
     ros2_pipeline_ = std::make_unique<can::Ros2ImuPipeline>(params_.ros2);
@@ -67,7 +67,7 @@ ImuCanReaderNode::ImuCanReaderNode(service::Context& ctx) : ctx_(ctx) {
                      "; publishing on " + transport::kTopicImu);
     return;
   }
-  if (params_.source == "socketcan") {
+  if (params_.source == config::ImuSource::kSocketCan) {
     auto s = std::make_unique<can::SocketCanSource>(params_.socketcan);
     // Open now so a kernel without AF_CAN fails the start-up with its reason; a missing or
     // down interface is retried by the source.

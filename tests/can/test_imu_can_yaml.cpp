@@ -39,7 +39,7 @@ TEST(ImuCanYaml, CommittedFileLoadsWithTheDocumentedDefaults) {
   const ImuCanReaderParams p =
       LoadImuCanReaderFile(std::string(ROAMER_CONFIG_DIR) + "/imu_can_reader.yaml");
   const can::XsensCanConfig d;
-  EXPECT_EQ(p.source, "socketcan");
+  EXPECT_EQ(p.source, config::ImuSource::kSocketCan);
   EXPECT_EQ(p.xsens.sample_time_id, d.sample_time_id);
   EXPECT_EQ(p.xsens.group_counter_id, d.group_counter_id);
   EXPECT_EQ(p.xsens.status_word_id, d.status_word_id);
@@ -61,7 +61,7 @@ TEST(ImuCanYaml, FixtureRoundTrip) {
   const ParamReader r = ParamReader::FromString(kFixture, "fixture");
   const ImuCanReaderParams p = LoadImuCanReader(r);
   r.Finish();
-  EXPECT_EQ(p.source, "candump");
+  EXPECT_EQ(p.source, config::ImuSource::kCandump);
   EXPECT_TRUE(p.xsens.extended_id);
   EXPECT_EQ(p.xsens.sample_time_id, 0x18FF0005u);
   EXPECT_EQ(p.xsens.acceleration_id, 419364916u);

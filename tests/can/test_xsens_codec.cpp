@@ -145,7 +145,7 @@ TEST(XsensCodec, ValidateRejectsBadConfigs) {
   XsensCanConfig cfg;
   EXPECT_TRUE(cfg.Validate().ok);
   cfg.rate_of_turn_id = cfg.acceleration_id;
-  EXPECT_NE(cfg.Validate().reason.find("rate_of_turn_id"), std::string::npos);
+  EXPECT_NE(cfg.Validate().reason.find("ids.rate_of_turn"), std::string::npos);
   cfg = XsensCanConfig{};
   cfg.acceleration_id = 0x800;
   EXPECT_NE(cfg.Validate().reason.find("11-bit"), std::string::npos);
@@ -159,7 +159,7 @@ TEST(XsensCodec, ValidateRejectsBadConfigs) {
   EXPECT_FALSE(cfg.Validate().ok);
   cfg = XsensCanConfig{};
   cfg.temperature_id = 0x005;
-  EXPECT_NE(cfg.Validate().reason.find("temperature_id"), std::string::npos);
+  EXPECT_NE(cfg.Validate().reason.find("ids.temperature"), std::string::npos);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "roamer/can/candump_replay_source.h"
 
+#include "roamer/can/param_tables.h"
+
 #include <time.h>
 
 #include <algorithm>
@@ -27,20 +29,8 @@ int64_t RealtimeNs() {
 }  // namespace
 
 Status CandumpReplayParams::Validate() const {
-  if (path.empty()) return Status::Error("path is empty");
-  if (!std::isfinite(rate_factor) || rate_factor < 0.0) {
-    return Status::Error("rate_factor must be >= 0 (0 = as fast as possible)");
-  }
-  if (!std::isfinite(start_at_unix_s) || start_at_unix_s < 0.0) {
-    return Status::Error("start_at_unix_s must be >= 0 (0 = when the replay starts)");
-  }
-  if (!std::isfinite(start_offset_s) || start_offset_s < 0.0) {
-    return Status::Error("start_offset_s must be >= 0");
-  }
-  if (!std::isfinite(duration_s) || duration_s < 0.0) {
-    return Status::Error("duration_s must be >= 0 (0 = the whole log)");
-  }
-  return Status::Ok();
+  if (path.empty()) return Status::Error("path: is empty");
+  return CheckRanges(CandumpReplayParamTable(), *this);
 }
 
 CandumpReplaySource::CandumpReplaySource(CandumpReplayParams p) : p_(std::move(p)) {}

@@ -1,5 +1,7 @@
 #include "roamer/can/ros2_imu_pipeline.h"
 
+#include "roamer/can/param_tables.h"
+
 #include <cassert>
 #include <cmath>
 
@@ -11,19 +13,10 @@ namespace {
 constexpr double kMicrosecond = 1e-6;  // tick of the mapped header stamp [s]
 }  // namespace
 
-const char* ToString(Ros2ImuStamp s) {
-  switch (s) {
-    case Ros2ImuStamp::kHeader:
-      return "header";
-    case Ros2ImuStamp::kMapped:
-      return "mapped";
-  }
-  return "unknown";
-}
+const char* ToString(Ros2ImuStamp s) { return EnumName(s); }
 
 Status Ros2ImuParams::Validate() const {
-  if (!std::isfinite(max_future_s) || max_future_s < 0.0)
-    return Status::Error("ros2.max_future_s: must be >= 0");
+  if (Status s = CheckRanges(Ros2ImuParamTable(), *this); !s) return Status::Error("ros2." + s.reason);
   if (!std::isfinite(rate_hz) || rate_hz <= 0.0 || rate_hz > 10000.0)
     return Status::Error("rate_hz: must be in (0, 10000]");
   if (Status s = clock.Validate(); !s) return Status::Error("clock." + s.reason);

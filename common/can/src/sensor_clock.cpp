@@ -1,5 +1,7 @@
 #include "roamer/can/sensor_clock.h"
 
+#include "roamer/can/param_tables.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,27 +15,11 @@ T Median(std::vector<T> v) {
   return v[v.size() / 2];
 }
 
-bool PositiveFinite(double v) { return std::isfinite(v) && v > 0.0; }
-
 }  // namespace
 
 Status SensorClockParams::Validate() const {
-  if (!PositiveFinite(window_s)) return Status::Error("window_s must be finite and > 0");
-  if (!PositiveFinite(bin_s)) return Status::Error("bin_s must be finite and > 0");
-  if (bin_s * 2.0 > window_s) return Status::Error("bin_s must be at most half of window_s");
-  if (!PositiveFinite(max_drift_ppm) || max_drift_ppm > 1e5) {
-    return Status::Error("max_drift_ppm must be in (0, 1e5]");
-  }
-  if (!PositiveFinite(reset_threshold_s)) {
-    return Status::Error("reset_threshold_s must be finite and > 0");
-  }
-  if (check_samples < 4) return Status::Error("check_samples must be >= 4");
-  if (!PositiveFinite(period_tolerance) || period_tolerance >= 1.0) {
-    return Status::Error("period_tolerance must be in (0, 1)");
-  }
-  if (!std::isfinite(latency_s) || latency_s < 0.0 || latency_s > 1.0) {
-    return Status::Error("latency_s must be in [0, 1]");
-  }
+  if (Status s = CheckRanges(SensorClockParamTable(), *this); !s) return s;
+  if (bin_s * 2.0 > window_s) return Status::Error("bin_s: must be at most half of window_s");
   return Status::Ok();
 }
 

@@ -1,5 +1,7 @@
 #include "roamer/can/socketcan_source.h"
 
+#include "roamer/can/param_tables.h"
+
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
@@ -63,19 +65,15 @@ int64_t RealtimeNs() {
 }  // namespace
 
 Status SocketCanParams::Validate() const {
+  if (Status s = CheckRanges(SocketCanParamTable(), *this); !s) return s;
   if (interface.empty() || interface.size() >= IFNAMSIZ) {
-    return Status::Error("interface name must have 1.." + std::to_string(IFNAMSIZ - 1) +
-                         " characters");
+    return Status::Error("interface: must have 1.." + std::to_string(IFNAMSIZ - 1) + " characters");
   }
   const uint32_t max_id = extended_ids ? CAN_EFF_MASK : CAN_SFF_MASK;
   for (uint32_t id : ids) {
     if (id > max_id) return Status::Error("filter id " + std::to_string(id) + " out of range");
   }
-  if (!(reconnect_min_s > 0.0) || !(reconnect_max_s >= reconnect_min_s) ||
-      !std::isfinite(reconnect_max_s)) {
-    return Status::Error("need 0 < reconnect_min_s <= reconnect_max_s (finite)");
-  }
-  if (receive_buffer_bytes < 0) return Status::Error("receive_buffer_bytes must be >= 0");
+  if (!(reconnect_max_s >= reconnect_min_s)) return Status::Error("reconnect_max_s: must be >= reconnect_min_s");
   return Status::Ok();
 }
 

@@ -1,5 +1,7 @@
 #include "roamer/can/xsens.h"
 
+#include "roamer/can/param_tables.h"
+
 #include <cmath>
 #include <map>
 #include <string>
@@ -50,55 +52,41 @@ Vec3 GetVec3(const uint8_t* p, double lsb) {
   return Vec3(GetI16(p) * lsb, GetI16(p + 2) * lsb, GetI16(p + 4) * lsb);
 }
 
-bool ScaleOk(double v) { return std::isfinite(v) && v > 0.0; }
-
 }  // namespace
 
 Status XsensCanConfig::Validate() const {
+  if (Status st = CheckRanges(XsensCanParamTable(), *this); !st) return st;
   const uint32_t max_id = extended_id ? kMaxExtendedId : kMaxStandardId;
   const char* id_kind = extended_id ? "29-bit" : "11-bit";
   std::map<uint32_t, const char*> seen;
-  auto check_id = [&](const char* name, uint32_t id) -> Status {
-    if (id > max_id) {
-      return Status::Error(std::string(name) + " " + std::to_string(id) + " exceeds the " +
-                           id_kind + " id range");
-    }
-    const auto [it, inserted] = seen.emplace(id, name);
+  auto check_id = [&](const char* key, uint32_t id) -> Status {
+    if (id > max_id)
+      return Status::Error(std::string(key) + ": " + CanIdCodec::Format(id) + " exceeds the " + id_kind + " id range");
+    const auto [it, inserted] = seen.emplace(id, key);
     if (!inserted) {
-      return Status::Error(std::string(name) + " " + std::to_string(id) + " is also " + it->second +
+      return Status::Error(std::string(key) + ": " + CanIdCodec::Format(id) + " is also " + it->second +
                            " (each message needs its own id)");
     }
     return Status::Ok();
   };
-  for (auto [name, id] : {std::pair<const char*, uint32_t>{"sample_time_id", sample_time_id},
-                          {"group_counter_id", group_counter_id},
-                          {"status_word_id", status_word_id},
-                          {"rate_of_turn_id", rate_of_turn_id},
-                          {"acceleration_id", acceleration_id}}) {
-    if (Status st = check_id(name, id); !st) return st;
+  for (auto [key, id] : {std::pair<const char*, uint32_t>{"ids.sample_time", sample_time_id},
+                         {"ids.group_counter", group_counter_id},
+                         {"ids.status_word", status_word_id},
+                         {"ids.rate_of_turn", rate_of_turn_id},
+                         {"ids.acceleration", acceleration_id}}) {
+    if (Status st = check_id(key, id); !st) return st;
   }
-  for (auto [name, id] : {std::pair<const char*, std::optional<uint32_t>>{"delta_v_id", delta_v_id},
-                          {"delta_q_id", delta_q_id},
-                          {"free_acceleration_id", free_acceleration_id},
-                          {"temperature_id", temperature_id}}) {
+  for (auto [key, id] : {std::pair<const char*, std::optional<uint32_t>>{"ids.delta_v", delta_v_id},
+                         {"ids.delta_q", delta_q_id},
+                         {"ids.free_acceleration", free_acceleration_id},
+                         {"ids.temperature", temperature_id}}) {
     if (id) {
-      if (Status st = check_id(name, *id); !st) return st;
+      if (Status st = check_id(key, *id); !st) return st;
     }
   }
-  for (auto [name, v] : {std::pair<const char*, double>{"accel_lsb_mps2", accel_lsb_mps2},
-                         {"gyro_lsb_radps", gyro_lsb_radps},
-                         {"delta_v_lsb_mps", delta_v_lsb_mps},
-                         {"delta_q_lsb", delta_q_lsb},
-                         {"free_accel_lsb_mps2", free_accel_lsb_mps2},
-                         {"temperature_lsb_degc", temperature_lsb_degc},
-                         {"sample_time_tick_s", sample_time_tick_s},
-                         {"output_rate_hz", output_rate_hz}}) {
-    if (!ScaleOk(v)) return Status::Error(std::string(name) + " must be finite and > 0");
-  }
-  // The MTi outputs at most 2 kHz; a tick longer than the sample period cannot time samples.
-  if (output_rate_hz > 2000.0) return Status::Error("output_rate_hz must be <= 2000");
+  // A tick longer than the sample period cannot time samples.
   if (sample_time_tick_s * output_rate_hz > 1.0) {
-    return Status::Error("sample_time_tick_s is longer than one output period (1/output_rate_hz)");
+    return Status::Error("sample_time_tick_s: longer than one output period (1/output_rate_hz)");
   }
   return Status::Ok();
 }

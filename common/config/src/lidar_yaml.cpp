@@ -1,5 +1,5 @@
 #include "roamer/config/lidar_yaml.h"
-#include "roamer/service/realtime.h"
+#include "roamer/service/service_params.h"
 
 #include "roamer/config/param_table_yaml.h"
 #include "roamer/config/vehicle_yaml.h"
@@ -105,18 +105,7 @@ LidarBridgeParams LoadLidarBridgeFile(const std::string& path, const std::string
   const VehicleParams vehicle =
       LoadVehicleFile(vehicle_path.empty() ? base + "/vehicle.yaml" : vehicle_path);
   LidarBridgeParams p = LoadLidarBridge(r, vehicle, base);
-  // The skeleton's keys (roamer/service/service.h), read here only so Finish() accepts them.
-  if (r.Has("service")) {
-    const ParamReader svc = r.Child("service");
-    int domain_id = 0;
-    double period_s = 1.0;
-    std::string text;
-    svc.GetOr("domain_id", &domain_id);
-    svc.GetOr("health_period_s", &period_s);
-    svc.GetOr("log_level", &text);
-    svc.GetOr("profiles_file", &text);
-    (void)service::LoadRealtimeParams(svc);
-  }
+  (void)service::LoadServiceParams(r);  // the skeleton's keys, so that Finish() checks the whole file
   r.Finish();
   return p;
 }

@@ -1,5 +1,5 @@
 #include "roamer/config/radar_yaml.h"
-#include "roamer/service/realtime.h"
+#include "roamer/service/service_params.h"
 
 #include "roamer/config/param_table_yaml.h"
 
@@ -86,17 +86,7 @@ RadarDriverParams LoadRadarDriver(const ParamReader& r, const std::string& base_
 RadarDriverParams LoadRadarDriverFile(const std::string& path) {
   const ParamReader r = ParamReader::FromFile(path);
   RadarDriverParams p = LoadRadarDriver(r, DirOf(path));
-  // The skeleton's keys, read here so that Finish() checks the whole file.
-  if (r.Has("service")) {
-    const ParamReader s = r.Child("service");
-    double d = 0.0;
-    int i = 0;
-    std::string str;
-    s.GetOr("domain_id", &i);
-    s.GetOr("health_period_s", &d);
-    s.GetOr("log_level", &str);
-    (void)service::LoadRealtimeParams(s);
-  }
+  (void)service::LoadServiceParams(r);  // the skeleton's keys, so that Finish() checks the whole file
   r.Finish();
   return p;
 }

@@ -1,5 +1,7 @@
 #include "roamer/service/realtime.h"
 
+#include "roamer/config/param_table_yaml.h"
+
 #include <dirent.h>
 #include <pthread.h>
 #include <sched.h>
@@ -46,33 +48,64 @@ std::pair<std::string, std::string> CheckPolicy(const ThreadPolicy& p) {
   return {};
 }
 
-void LoadPolicy(const config::ParamReader& rt, const std::string& role, ThreadPolicy* p) {
-  if (!rt.Has(role)) return;
-  const config::ParamReader r = rt.Child(role);
-  std::string policy = PolicyName(p->policy);
-  r.GetOr("policy", &policy);
-  if (policy == "other") p->policy = SchedPolicy::kOther;
-  else if (policy == "fifo") p->policy = SchedPolicy::kFifo;
-  else if (policy == "rr") p->policy = SchedPolicy::kRr;
-  else r.Fail("policy", "expected other, fifo or rr, got '" + policy + "'");
-  r.GetOr("priority", &p->priority);
-  if (r.Has("nice")) {
-    int nice = 0;
-    r.Get("nice", &nice);
-    p->nice = nice;
-  }
-  if (r.Has("cpus")) {
-    std::vector<double> cpus;
-    r.Get("cpus", &cpus);
-    p->cpus.clear();
-    for (double c : cpus) {
-      if (c != std::floor(c) || c < 0 || c >= CPU_SETSIZE)
-        r.Fail("cpus", "expected CPU numbers in [0, " + std::to_string(CPU_SETSIZE - 1) + "]");
-      p->cpus.push_back(static_cast<int>(c));
+/// `nice` may be absent (leave the thread's nice value alone) or an integer.
+struct NiceCodec {
+  static std::string Format(const std::optional<int>& v) { return v ? std::to_string(*v) : "none"; }
+  static bool Parse(const std::string& text, std::optional<int>* v) {
+    if (text == "none") {
+      v->reset();
+      return true;
     }
+    char* end = nullptr;
+    errno = 0;
+    const long n = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || errno != 0 || *end != '\0' || n < -20 || n > 19) return false;
+    *v = static_cast<int>(n);
+    return true;
   }
-  if (const auto [key, why] = CheckPolicy(*p); !key.empty()) r.Fail(key, why);
+  static const char* Choices() { return "none, -20 .. 19"; }
+  static const char* Expected() { return "none or an integer in [-20, 19]"; }
+};
+
+const ParamTable<ThreadPolicy>& ThreadPolicyParamTable() {
+  using P = ThreadPolicy;
+  static const ParamTable<P> t = {
+      ROAMER_PARAM(P, policy, "policy", "", Range::Any(), "scheduling policy (fifo/rr need CAP_SYS_NICE or RLIMIT_RTPRIO)"),
+      ROAMER_PARAM(P, priority, "priority", "", Range::Closed(0, 99), "1..99 for fifo/rr, 0 for other"),
+      ROAMER_PARAM_CODEC(P, nice, "nice", "", "policy other only; none: leave it (e.g. to the unit's Nice=)", NiceCodec),
+  };
+  return t;
 }
+
+void LoadCpus(const config::ParamReader& rt, const std::string& role, ThreadPolicy* p) {
+  if (!rt.Has(role) || !rt.Child(role).Has("cpus")) return;
+  const config::ParamReader r = rt.Child(role);
+  std::vector<double> cpus;
+  r.Get("cpus", &cpus);
+  p->cpus.clear();
+  for (double c : cpus) {
+    if (c != std::floor(c) || c < 0 || c >= CPU_SETSIZE)
+      r.Fail("cpus", "expected CPU numbers in [0, " + std::to_string(CPU_SETSIZE - 1) + "]");
+    p->cpus.push_back(static_cast<int>(c));
+  }
+}
+
+}  // namespace
+
+const ParamTable<RealtimeParams>& RealtimeParamTable() {
+  using P = RealtimeParams;
+  static const ParamTable<P> t = [] {
+    ParamTable<P> rows = {
+        ROAMER_PARAM(P, lock_memory, "lock_memory", "", Range::Any(), "mlockall(MCL_CURRENT | MCL_FUTURE) where permitted (CAP_IPC_LOCK or an unlimited RLIMIT_MEMLOCK)"),
+    };
+    AppendNested(&rows, ThreadPolicyParamTable(), "dds.", "dds.", [](P& p) -> ThreadPolicy& { return p.dds; });
+    AppendNested(&rows, ThreadPolicyParamTable(), "main.", "main.", [](P& p) -> ThreadPolicy& { return p.main; });
+    return rows;
+  }();
+  return t;
+}
+
+namespace {
 
 /// Effective capability `bit` of this process (/proc/self/status CapEff).
 bool HasCapability(int bit) {
@@ -104,14 +137,7 @@ std::string CpuListText(const cpu_set_t& set) {
 
 }  // namespace
 
-const char* PolicyName(SchedPolicy p) {
-  switch (p) {
-    case SchedPolicy::kFifo: return "fifo";
-    case SchedPolicy::kRr: return "rr";
-    case SchedPolicy::kOther: break;
-  }
-  return "other";
-}
+const char* PolicyName(SchedPolicy p) { return EnumName(p); }
 
 std::string RealtimeParams::Validate() const {
   if (const auto [key, why] = CheckPolicy(dds); !key.empty()) return "dds." + key + ": " + why;
@@ -123,9 +149,12 @@ RealtimeParams LoadRealtimeParams(const config::ParamReader& service) {
   RealtimeParams p;
   if (!service.Has("realtime")) return p;
   const config::ParamReader rt = service.Child("realtime");
-  rt.GetOr("lock_memory", &p.lock_memory);
-  LoadPolicy(rt, "dds", &p.dds);
-  LoadPolicy(rt, "main", &p.main);
+  config::LoadTable(rt, RealtimeParamTable(), &p);
+  LoadCpus(rt, "dds", &p.dds);
+  LoadCpus(rt, "main", &p.main);
+  for (const auto& [role, policy] : {std::pair<const char*, const ThreadPolicy*>{"dds", &p.dds}, {"main", &p.main}}) {
+    if (const auto [key, why] = CheckPolicy(*policy); !key.empty()) rt.Fail(std::string(role) + "." + key, why);
+  }
   return p;
 }
 

@@ -13,6 +13,7 @@
 #include "roamer/config/vehicle_yaml.h"
 #include "roamer/service/log.h"
 #include "roamer/service/realtime.h"
+#include "roamer/service/service_params.h"
 #include "roamer/service/systemd_notify.h"
 #include "roamer/service/writer_tracker.h"
 #include "roamer/transport/topics.h"
@@ -156,14 +157,6 @@ std::string DefaultConfigPath(const std::string& name) {
   return "/etc/roamer/" + name + ".yaml";
 }
 
-LogLevel ParseLevel(const config::ParamReader& r, const std::string& s) {
-  if (s == "debug") return LogLevel::kDebug;
-  if (s == "info") return LogLevel::kInfo;
-  if (s == "warn") return LogLevel::kWarn;
-  if (s == "error") return LogLevel::kError;
-  r.Fail("service.log_level", "expected debug, info, warn or error, got '" + s + "'");
-}
-
 void PublishHealth(transport::Writer<msg::ServiceHealthPubSubType>& w, const std::string& name,
                    const HealthReport::Snapshot& s, uint8_t state, double uptime_s, uint32_t seq) {
   msg::ServiceHealth m;
@@ -192,8 +185,7 @@ void PublishHealth(transport::Writer<msg::ServiceHealthPubSubType>& w, const std
 
 /// The realtime block plus ROAMER_CPU_AFFINITY (the environment file's CPU list, systemd's
 /// CPUAffinity= takes no variables): it pins every role that has no `cpus` of its own.
-RealtimeParams LoadRealtime(const config::ParamReader& svc) {
-  RealtimeParams rt = LoadRealtimeParams(svc);
+RealtimeParams WithAffinityFromEnv(RealtimeParams rt) {
   if (const char* env = std::getenv("ROAMER_CPU_AFFINITY"); env && *env) {
     std::vector<int> cpus;
     std::string why;
@@ -239,18 +231,13 @@ int RunService(int argc, char** argv, const ServiceInfo& info, const NodeFactory
     ctx.vehicle_path_ = args.vehicle.empty() ? config::DirOf(ctx.config_path_) + "/vehicle.yaml" : args.vehicle;
     ctx.vehicle_ = config::LoadVehicleFile(ctx.vehicle_path_);
 
-    const config::ParamReader svc = ctx.config_->Child("service");
-    int domain_id = 0;
-    svc.Get("domain_id", &domain_id);
-    svc.Get("health_period_s", &health_period_s);
-    if (!(health_period_s > 0.0 && health_period_s <= 10.0)) svc.Fail("health_period_s", "must be in (0, 10]");
-    std::string level = "info";
-    svc.GetOr("log_level", &level);
-    SetLogLevel(ParseLevel(*ctx.config_, level));
-    std::string profiles;
-    svc.GetOr("profiles_file", &profiles);
-    if (!args.profiles.empty()) profiles = args.profiles;
-    const RealtimeParams rt = LoadRealtime(svc);
+    (void)ctx.config_->Child("service");  // a service file must have its service: map
+    const ServiceParams sp = LoadServiceParams(*ctx.config_);
+    health_period_s = sp.health_period_s;
+    const int domain_id = sp.domain_id;
+    SetLogLevel(sp.log_level);
+    const std::string profiles = args.profiles.empty() ? sp.profiles_file : args.profiles;
+    const RealtimeParams rt = WithAffinityFromEnv(sp.realtime);
 
     if (args.print_config) {
       // Validate the node's keys too: construct nothing on the bus, just read them.

@@ -25,7 +25,7 @@ void LoadTable(const ParamReader& r, const ParamTable<P>& table, P* p) {
               return;
             }
             r.Get(row.key, &text);
-            if (!ref.set(*p, text)) r.Fail(row.key, "expected one of " + ref.choices + ", got '" + text + "'");
+            if (!ref.set(*p, text)) r.Fail(row.key, "expected " + ref.expected + ", got '" + text + "'");
           } else {
             if (row.required) r.Get(row.key, &ref(*p));
             else r.GetOr(row.key, &ref(*p));

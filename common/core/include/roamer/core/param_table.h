@@ -100,12 +100,14 @@ std::vector<std::string> EnumNameList() {
   return v;
 }
 
-/// An enum member seen as text (its EnumNames).
+/// A member seen as text: an enum (its EnumNames) or a value with its own notation (a codec row,
+/// e.g. a CAN id written in hex).
 template <class P>
 struct EnumRef {
   std::function<std::string(P&)> get;
   std::function<bool(P&, const std::string&)> set;  ///< false: not one of `choices`
-  std::string choices;
+  std::string choices;   ///< the reference's range column ("LI, RI, LRI")
+  std::string expected;  ///< what a load failure says was expected ("one of LI, RI, LRI")
 };
 
 /// One row: the YAML key (dotted, relative to the Params' map), the C++ member path, the unit
@@ -134,7 +136,7 @@ Param<P> MakeParam(std::string key, std::string member, std::string unit, Range 
   if constexpr (std::is_enum_v<T>) {
     row.ref = EnumRef<P>{[f](P& p) { return std::string(EnumName(f(p))); },
                          [f](P& p, const std::string& text) { return EnumFromName(text, &f(p)); },
-                         EnumChoices<T>()};
+                         EnumChoices<T>(), "one of " + EnumChoices<T>()};
   } else {
     row.ref = std::function<T&(P&)>(f);
   }
@@ -145,6 +147,24 @@ Param<P> MakeParam(std::string key, std::string member, std::string unit, Range 
 #define ROAMER_PARAM(P, member, key, unit, range, doc)                                     \
   ::roamer::MakeParam<P>(key, #member, unit, range, doc,                                   \
                          [](P& p_) -> decltype(std::declval<P&>().member)& { return p_.member; })
+
+/// A row whose value has its own text notation. `Codec` provides
+///   static std::string Format(const T&);
+///   static bool Parse(const std::string&, T*);   // false: not in the notation
+///   static const char* Choices();                // the range column
+///   static const char* Expected();               // "a CAN id (hex 0x.. or decimal) up to ..."
+/// where T is the member's type; a range check beyond the notation belongs in Validate.
+#define ROAMER_PARAM_CODEC(P, member, key, unit, doc, Codec)                              \
+  ::roamer::MakeCodecParam<P, Codec>(key, #member, unit, doc,                             \
+                                     [](P& p_) -> decltype(std::declval<P&>().member)& { return p_.member; })
+template <class P, class Codec, class F>
+Param<P> MakeCodecParam(std::string key, std::string member, std::string unit, std::string doc, F f) {
+  Param<P> row{std::move(key), std::move(member), std::move(unit), Range::Any(), std::move(doc), {}, false};
+  row.ref = EnumRef<P>{[f](P& p) { return Codec::Format(f(p)); },
+                       [f](P& p, const std::string& text) { return Codec::Parse(text, &f(p)); },
+                       Codec::Choices(), Codec::Expected()};
+  return row;
+}
 
 /// The same, for a key every file must state.
 #define ROAMER_PARAM_REQUIRED(P, member, key, unit, range, doc) \
@@ -168,7 +188,7 @@ void AppendNested(ParamTable<P>* out, const ParamTable<S>& sub, const std::strin
           if constexpr (std::is_same_v<R, EnumRef<S>>) {
             row.ref = EnumRef<P>{[ref, sub_of](P& p) { return ref.get(sub_of(p)); },
                                  [ref, sub_of](P& p, const std::string& t) { return ref.set(sub_of(p), t); },
-                                 ref.choices};
+                                 ref.choices, ref.expected};
           } else {
             using T = std::remove_reference_t<decltype(ref(std::declval<S&>()))>;
             row.ref = std::function<T&(P&)>([ref, sub_of](P& p) -> T& { return ref(sub_of(p)); });

@@ -34,10 +34,23 @@
 #include <vector>
 
 #include "roamer/config/param_reader.h"
+#include "roamer/core/param_table.h"
 
 namespace roamer::service {
 
 enum class SchedPolicy { kOther, kFifo, kRr };
+
+}  // namespace roamer::service
+
+namespace roamer {
+template <>
+struct EnumNames<service::SchedPolicy> {
+  static constexpr std::pair<service::SchedPolicy, const char*> kValues[] = {
+      {service::SchedPolicy::kOther, "other"}, {service::SchedPolicy::kFifo, "fifo"}, {service::SchedPolicy::kRr, "rr"}};
+};
+}  // namespace roamer
+
+namespace roamer::service {
 
 struct ThreadPolicy {
   SchedPolicy policy = SchedPolicy::kOther;
@@ -53,6 +66,10 @@ struct RealtimeParams {
   /// Why the params are invalid, empty if valid.
   std::string Validate() const;
 };
+
+/// The scalar keys of `service.realtime` (relative to it): lock_memory and, per role, policy,
+/// priority and nice. The roles' `cpus` are YAML lists, read apart by LoadRealtimeParams.
+const ParamTable<RealtimeParams>& RealtimeParamTable();
 
 /// Reads the optional `realtime` map of `service` (ParamReader rooted at `service:`); throws
 /// config::ConfigError naming the key for a bad value.
