@@ -18,19 +18,7 @@ using formats::SensorStatusEvent;
 FusionNodeParams FusionSmootherNode::LoadParams(const config::ParamReader& cfg,
                                                 estimation::SmootherParams* smoother) {
   *smoother = config::LoadSmoother(cfg.Child("smoother"));
-  FusionNodeParams p;
-  const config::ParamReader node = cfg.Child("node");
-  node.GetOr("record_inputs", &p.record_inputs);
-  node.Get("use_prior_state", &p.use_prior_state);
-  node.Get("max_prior_age_s", &p.max_prior_age_s);
-  node.Get("follow_sensor_status", &p.follow_sensor_status);
-  node.GetOr("output_thread", &p.output_thread);
-  node.GetOr("max_input_queue", &p.max_input_queue);
-  node.GetOr("status_period_s", &p.status_period_s);
-  if (!(p.max_prior_age_s > 0.0 && p.max_prior_age_s <= 3600.0)) node.Fail("max_prior_age_s", "must be in (0, 3600]");
-  if (p.max_input_queue < 16 || p.max_input_queue > 1000000) node.Fail("max_input_queue", "must be in [16, 1000000]");
-  if (!(p.status_period_s >= 0.01 && p.status_period_s <= 10.0)) node.Fail("status_period_s", "must be in [0.01, 10]");
-  return p;
+  return LoadFusionNodeParams(cfg);
 }
 
 FusionSmootherNode::FusionSmootherNode(service::Context& ctx) : ctx_(ctx) {

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "converter.h"
-#include "params.h"
+#include "ros2_mirror_params.h"
 #include "roamer/service/service.h"
 #include "roamer_msgs/StatePubSubTypes.h"
 #include "ros2_msgs/nav_msgsPubSubTypes.h"

@@ -9,54 +9,7 @@
 
 namespace roamer {
 
-namespace {
-void LoadMonitor(const config::ParamReader& r, supervision::SensorMonitorParams* p) {
-  r.Get("timeout_s", &p->timeout_s);
-  r.Get("recover_count", &p->recover_count);
-  r.GetOr("rate_window_s", &p->rate_window_s);
-  r.GetOr("late_lag_s", &p->late_lag_s);
-  r.GetOr("silent_timeout_s", &p->silent_timeout_s);
-  if (auto s = p->Validate(); !s) r.Fail("timeout_s", s.reason);
-}
-}  // namespace
-
-SupervisorParams SupervisorNode::LoadParams(const config::ParamReader& cfg) {
-  SupervisorParams p;
-  const config::ParamReader r = cfg.Child("supervisor");
-  r.Get("publish_period_s", &p.publish_period_s);
-  r.Get("replay_rate_factor", &p.replay_rate_factor);
-  r.Get("state_backup_period_s", &p.state_backup_period_s);
-  r.GetOr("starved_after_s", &p.starved_after_s);
-  if (!(p.starved_after_s > 0.0 && p.starved_after_s <= 10.0)) r.Fail("starved_after_s", "must be in (0, 10]");
-  if (!(p.publish_period_s > 0.0 && p.publish_period_s <= 0.1)) r.Fail("publish_period_s", "must be in (0, 0.1] (>= 10 Hz)");
-  if (!(p.replay_rate_factor > 0.0)) r.Fail("replay_rate_factor", "must be > 0");
-  if (!(p.state_backup_period_s > 0.0)) r.Fail("state_backup_period_s", "must be > 0");
-  LoadMonitor(r.Child("lidar"), &p.lidar);
-  LoadMonitor(r.Child("radar"), &p.radar);
-  LoadMonitor(r.Child("imu"), &p.imu);
-  LoadMonitor(r.Child("state"), &p.state);
-  const config::ParamReader c = r.Child("lidar_consistency");
-  c.Get("enabled", &p.lidar_consistency_enabled);
-  c.Get("window_s", &p.lidar_consistency.window_s);
-  c.Get("abs_tol_mps", &p.lidar_consistency.abs_tol_mps);
-  c.Get("rel_tol", &p.lidar_consistency.rel_tol);
-  c.Get("hold_s", &p.lidar_consistency.hold_s);
-  c.Get("clear_s", &p.lidar_consistency.clear_s);
-  c.Get("min_samples", &p.lidar_consistency.min_samples);
-  if (auto s = p.lidar_consistency.Validate(); !s) c.Fail("window_s", s.reason);
-  const config::ParamReader rq = r.Child("radar_quality");
-  rq.Get("min_valid_fraction", &p.radar_min_valid_fraction);
-  rq.Get("window_s", &p.radar_valid_window_s);
-  rq.Get("min_speed_mps", &p.radar_min_speed_mps);
-  const config::ParamReader sk = r.Child("stamp_skew");
-  sk.Get("window_s", &p.stamp_skew.window_s);
-  sk.Get("min_samples", &p.stamp_skew.min_samples);
-  sk.Get("max_ahead_s", &p.stamp_skew.max_ahead_s);
-  sk.Get("max_lag_s", &p.stamp_skew.max_lag_s);
-  if (auto st = p.stamp_skew.Validate(); !st) sk.Fail("window_s", st.reason);
-
-  return p;
-}
+SupervisorParams SupervisorNode::LoadParams(const config::ParamReader& cfg) { return LoadSupervisorParams(cfg); }
 
 SupervisorNode::SupervisorNode(service::Context& ctx)
     : ctx_(ctx),

@@ -121,6 +121,25 @@ TEST(ImuCanYaml, BadFilesNameTheKey) {
   EXPECT_NE(e.find("xsens.output_rate_hz"), std::string::npos) << e;
   e = ErrorOf(Replace(kFixture, "  latency_s: 0.0005", "  latency_s: 5"));
   EXPECT_NE(e.find("latency_s"), std::string::npos) << e;
+  e = ErrorOf(Replace(kFixture, "sample_time: 0x18FF0005", "sample_time: -5"));
+  EXPECT_NE(e.find("key 'xsens.ids.sample_time': expected a CAN id"), std::string::npos) << e;
+  e = ErrorOf(Replace(kFixture, "sample_time: 0x18FF0005", "sample_time: 0x20000000"));  // 30 bits
+  EXPECT_NE(e.find("key 'xsens.ids.sample_time'"), std::string::npos) << e;
+  e = ErrorOf(Replace(kFixture, "temperature: 0x18FF0051", "temperature: 0x18FF0011"));
+  EXPECT_NE(e.find("key 'xsens.ids.temperature': 0x18FF0011 is also ids.status_word"), std::string::npos) << e;
+}
+
+// GIVEN CAN ids in either notation, and an optional id stated as none WHEN loaded THEN the same
+// ids; the effective values keep the file's text.
+TEST(ImuCanYaml, CanIdsInHexOrDecimal) {
+  const ParamReader r = ParamReader::FromString(Replace(kFixture, "temperature: 0x18FF0051", "temperature: none"), "f.yaml");
+  const ImuCanReaderParams p = LoadImuCanReader(r);
+  EXPECT_EQ(p.xsens.acceleration_id, 0x18FF0034u);  // written as 419364916
+  EXPECT_EQ(p.xsens.sample_time_id, 0x18FF0005u);
+  EXPECT_FALSE(p.xsens.temperature_id.has_value());
+  EXPECT_EQ(p.socketcan.ids.size(), 5u);
+  const std::string eff = FormatEffective(r);
+  EXPECT_NE(eff.find("xsens.ids.sample_time = '0x18FF0005'"), std::string::npos) << eff;
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "roamer/config/param_table_yaml.h"
 
@@ -132,6 +134,65 @@ TEST(ParamTable, MarkdownReference) {
   EXPECT_NE(md.find("| `x.colour` |  | red, green | green | which colour |"), std::string::npos) << md;
   EXPECT_NE(md.find("| `x.limits.limit_m` | m | [0, 100] | required | a limit |"), std::string::npos) << md;
   EXPECT_NE(md.find("| `x.inner.quality` |  | [0, 1] | 0.5 | quality |"), std::string::npos) << md;
+}
+
+// A codec row: a value with its own text notation, here an angle in degrees kept in radians and
+// a count written as "none" or a number.
+struct OptionalCountCodec {
+  static std::string Format(const std::optional<int>& v) { return v ? std::to_string(*v) : "none"; }
+  static bool Parse(const std::string& t, std::optional<int>* v) {
+    if (t == "none") return v->reset(), true;
+    if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    *v = std::stoi(t);
+    return true;
+  }
+  static const char* Choices() { return "none, 0 .."; }
+  static const char* Expected() { return "none or a count"; }
+};
+
+struct Angles {
+  double az_rad = 0.5 * M_PI / 180.0;
+  std::optional<int> count;
+  double lag_s = 0.0;
+};
+
+const ParamTable<Angles>& AnglesTable() {
+  static const ParamTable<Angles> t = {
+      ROAMER_PARAM_CODEC(Angles, az_rad, "az_deg", "deg", "azimuth", DegreesCodec),
+      ROAMER_PARAM_CODEC(Angles, count, "count", "", "optional count", OptionalCountCodec),
+      ROAMER_PARAM(Angles, lag_s, "lag_s", "s", Range::ClosedOpen(0, 1), "lag"),
+  };
+  return t;
+}
+
+// GIVEN codec rows WHEN loaded THEN the notation is converted, a bad text names the key with what
+// was expected, and the default and the reference show the file's notation.
+TEST(ParamTable, CodecRows) {
+  auto load = [](const std::string& yaml) {
+    const auto r = config::ParamReader::FromString(yaml, "fixture");
+    Angles a;
+    config::LoadTable(r, AnglesTable(), &a);
+    r.Finish();
+    return a;
+  };
+  const Angles a = load("az_deg: -40\ncount: 3\n");
+  EXPECT_EQ(a.az_rad, -40.0 * M_PI / 180.0);  // the same arithmetic as ParamReader::GetDegrees
+  ASSERT_TRUE(a.count.has_value());
+  EXPECT_EQ(*a.count, 3);
+  EXPECT_FALSE(load("count: none\n").count.has_value());
+  try {
+    load("count: -2\n");
+    ADD_FAILURE() << "accepted a negative count";
+  } catch (const config::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "fixture: key 'count': expected none or a count, got '-2'");
+  }
+  EXPECT_THROW(load("az_deg: abc\n"), config::ConfigError);
+  EXPECT_THROW(load("lag_s: 1\n"), config::ConfigError);  // [0, 1): 1 is outside
+  EXPECT_NO_THROW(load("lag_s: 0\n"));
+  const std::string md = config::MarkdownTable(AnglesTable(), "");
+  EXPECT_NE(md.find("| `az_deg` | deg | deg | 0.5 | azimuth |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `count` |  | none, 0 .. | none | optional count |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `lag_s` | s | [0, 1) | 0 | lag |"), std::string::npos) << md;
 }
 
 }  // namespace

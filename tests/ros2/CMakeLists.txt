@@ -4,7 +4,7 @@
 roamer_test(test_ros2
   SOURCES test_ros2_conventions.cpp test_ros2_odometry.cpp test_ros2_imu.cpp test_ros2_yaml.cpp
           ${CMAKE_SOURCE_DIR}/services/ros2_state_mirror/params.cpp
-  LIBS roamer_lidar roamer_can roamer_core roamer_config_can roamer_config_lidar roamer_transport
+  LIBS roamer_lidar roamer_can roamer_core roamer_config_can roamer_config_lidar roamer_transport roamer_ros2_mirror_params
   LABELS unit)
 target_include_directories(test_ros2 PRIVATE ${CMAKE_SOURCE_DIR})
 

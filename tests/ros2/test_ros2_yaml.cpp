@@ -8,7 +8,7 @@
 #include "roamer/config/lidar_yaml.h"
 #include "roamer/config/param_reader.h"
 #include "roamer/config/vehicle_yaml.h"
-#include "services/ros2_state_mirror/params.h"
+#include "services/ros2_state_mirror/ros2_mirror_params.h"
 
 namespace roamer::config {
 namespace {

@@ -137,7 +137,7 @@ TEST(RadarSimParams, GivenDefaultsThenValidAndGivenBadValuesThenReasonNamesThem)
     const Status s = p.Validate();
     return s.ok ? std::string("ok") : s.reason;
   };
-  EXPECT_NE(reason([](RadarSimParams& p) { p.noise_floor_power = 0; }).find("noise_floor_power"), std::string::npos);
+  EXPECT_NE(reason([](RadarSimParams& p) { p.noise_floor_power = 0; }).find("noise.floor_power"), std::string::npos);
   EXPECT_NE(reason([](RadarSimParams& p) { p.bush.density_per_m2 = -1; }).find("bush.density"), std::string::npos);
   EXPECT_NE(reason([](RadarSimParams& p) { p.tree.swerling = 2; }).find("tree.swerling"), std::string::npos);
   EXPECT_NE(reason([](RadarSimParams& p) { p.interference_probability = 1.5; }).find("interference"), std::string::npos);

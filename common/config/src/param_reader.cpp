@@ -226,6 +226,13 @@ void ParamReader::Get(const std::string& key, uint32_t* out) const {
   *out = static_cast<uint32_t>(v);
   Note(key, ToText(*out));
 }
+void ParamReader::Get(const std::string& key, uint64_t* out) const {
+  const YAML::Node n = Lookup(key, true);
+  const int64_t v = Scalar<int64_t>(*this, n, key, "a non-negative integer");
+  if (v < 0) Fail(key, "expected a non-negative integer, got '" + n.Scalar() + "'");
+  *out = static_cast<uint64_t>(v);
+  Note(key, ToText(*out));
+}
 void ParamReader::Get(const std::string& key, bool* out) const {
   *out = Scalar<bool>(*this, Lookup(key, true), key, "true or false");
   Note(key, ToText(*out));

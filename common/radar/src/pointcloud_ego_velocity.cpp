@@ -34,17 +34,29 @@ bool Solve(const std::vector<Vec3>& h, const std::vector<double>& b, const std::
 }
 }  // namespace
 
+const ParamTable<PointCloudEgoVelocityParams>& PointCloudEgoVelocityParamTable() {
+  using P = PointCloudEgoVelocityParams;
+  static const ParamTable<P> t = {
+      ROAMER_PARAM(P, min_range_m, "min_range_m", "m", Range::Closed(0, 1e4), "nearer points are dropped"),
+      ROAMER_PARAM(P, max_range_m, "max_range_m", "m", Range::OpenClosed(0, 1e4), "farther points are dropped (> min_range_m)"),
+      ROAMER_PARAM(P, min_snr_db, "min_snr_db", "dB", Range::Closed(-1e9, 300), "weaker points are dropped (default: none)"),
+      ROAMER_PARAM(P, max_abs_radial_speed_mps, "max_abs_radial_speed_mps", "m/s", Range::OpenClosed(0, 300), "implausible range rates are dropped"),
+      ROAMER_PARAM(P, ransac_iterations, "ransac_iterations", "", Range::Closed(1, 100000), "minimal sets tried per scan"),
+      ROAMER_PARAM(P, inlier_threshold_mps, "inlier_threshold_mps", "m/s", Range::OpenClosed(0, 10), "|residual| of an inlier"),
+      ROAMER_PARAM(P, min_inliers, "min_inliers", "", Range::Closed(3, 100000), "fewer: no consensus (3: the minimal set)"),
+      ROAMER_PARAM(P, min_azimuth_spread_deg, "min_azimuth_spread_deg", "deg", Range::Closed(0, 360), "inliers' azimuth range below this: degenerate"),
+      ROAMER_PARAM(P, min_elevation_spread_deg, "min_elevation_spread_deg", "deg", Range::Closed(0, 180), "usable points' elevation range below this: 2-D solve"),
+      ROAMER_PARAM(P, min_information_ratio, "min_information_ratio", "", Range::ClosedOpen(0, 1), "lambda_min / lambda_max of H^T H below this: degenerate"),
+      ROAMER_PARAM(P, sigma_floor_mps, "sigma_floor_mps", "m/s", Range::OpenClosed(0, 10), "lower bound of the residual sigma in the covariance"),
+      ROAMER_PARAM(P, max_radial_per_scan, "max_radial_per_scan", "", Range::Closed(0, 100000), "radial-speed outputs per scan (0: every inlier)"),
+      ROAMER_PARAM(P, seed, "seed", "", Range::Any(), "RANSAC sampler seed"),
+  };
+  return t;
+}
+
 Status PointCloudEgoVelocityParams::Validate() const {
-  auto bad = [](const char* k, const char* why) { return Status::Error(std::string(k) + ": " + why); };
-  if (!(min_range_m >= 0 && max_range_m > min_range_m)) return bad("max_range_m", "must exceed min_range_m >= 0");
-  if (!(max_abs_radial_speed_mps > 0)) return bad("max_abs_radial_speed_mps", "must be > 0");
-  if (ransac_iterations < 1) return bad("ransac_iterations", "must be >= 1");
-  if (!(inlier_threshold_mps > 0)) return bad("inlier_threshold_mps", "must be > 0");
-  if (min_inliers < 3) return bad("min_inliers", "must be >= 3 (the minimal set)");
-  if (!(min_azimuth_spread_deg >= 0 && min_elevation_spread_deg >= 0)) return bad("min_*_spread_deg", "must be >= 0");
-  if (!(min_information_ratio >= 0 && min_information_ratio < 1)) return bad("min_information_ratio", "must be in [0, 1)");
-  if (!(sigma_floor_mps > 0)) return bad("sigma_floor_mps", "must be > 0");
-  if (max_radial_per_scan < 0) return bad("max_radial_per_scan", "must be >= 0");
+  if (Status s = CheckRanges(PointCloudEgoVelocityParamTable(), *this); !s) return s;
+  if (!(max_range_m > min_range_m)) return Status::Error("max_range_m: must be > min_range_m");
   return Status::Ok();
 }
 

@@ -1,5 +1,7 @@
 #include "roamer/sim/radar_scene.h"
 
+#include "roamer/sim/param_tables.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -71,102 +73,30 @@ double DistanceToRoute(const std::vector<Vec3>& route, double x, double y) {
   return std::sqrt(best);
 }
 
-Status CheckNonNegative(double v, const char* name) {
-  if (!(v >= 0.0) || !std::isfinite(v)) return Status::Error(std::string(name) + " must be >= 0 and finite");
-  return Status::Ok();
-}
-
 }  // namespace
 
-const char* ToString(RadarWindow w) {
-  switch (w) {
-    case RadarWindow::kHann: return "hann";
-    case RadarWindow::kTaylor: return "taylor";
-  }
-  return "unknown";
-}
+const char* ToString(RadarWindow w) { return EnumName(w); }
 
 Status ObjectKindParams::Validate(const std::string& name) const {
-  if (!(density_per_m2 >= 0.0) || density_per_m2 > 1.0)
-    return Status::Error(name + ".density_per_m2 must be in [0, 1]");
-  if (!std::isfinite(rcs_median_dbsm) || std::abs(rcs_median_dbsm) > 60.0)
-    return Status::Error(name + ".rcs_median_dbsm must be within ±60 dBsm");
-  if (!(rcs_sigma_db >= 0.0) || rcs_sigma_db > 20.0)
-    return Status::Error(name + ".rcs_sigma_db must be in [0, 20]");
-  if (!(height_m >= 0.0) || height_m > 30.0) return Status::Error(name + ".height_m must be in [0, 30]");
-  if (!(radius_m >= 0.0) || radius_m > 10.0) return Status::Error(name + ".radius_m must be in [0, 10]");
+  if (Status s = CheckRanges(ObjectKindParamTable(), *this); !s) return Status::Error("objects." + name + "." + s.reason);
   if (swerling != 0 && swerling != 1 && swerling != 3)
-    return Status::Error(name + ".swerling must be 0, 1 or 3");
+    return Status::Error("objects." + name + ".swerling: must be 0, 1 or 3");
   return Status::Ok();
 }
 
 Status RadarSimParams::Validate() const {
-  if (!(noise_floor_power > 0.0) || !std::isfinite(noise_floor_power))
-    return Status::Error("noise_floor_power must be > 0");
-  for (auto [v, n] : {std::pair{noise_pixel_sigma_db, "noise_pixel_sigma_db"},
-                      {noise_temporal_amp_db, "noise_temporal_amp_db"},
-                      {noise_range_tilt_db, "noise_range_tilt_db"},
-                      {leakage_range_decay_db_per_bin, "leakage_range_decay_db_per_bin"},
-                      {leakage_doppler_skirt_bins, "leakage_doppler_skirt_bins"},
-                      {zero_doppler_ridge_decay_db_per_bin, "zero_doppler_ridge_decay_db_per_bin"},
-                      {min_contribution_rel_noise, "min_contribution_rel_noise"},
-                      {sidelobe_apply_rel_noise, "sidelobe_apply_rel_noise"},
-                      {movers_per_minute, "movers_per_minute"},
-                      {post_spacing_m, "post_spacing_m"}}) {
-    if (auto s = CheckNonNegative(v, n); !s) return s;
-  }
-  if (noise_pixel_sigma_db > 10.0 || noise_temporal_amp_db > 10.0)
-    return Status::Error("noise floor variations above 10 dB are not a noise floor");
-  if (!(noise_temporal_period_s > 0.0)) return Status::Error("noise_temporal_period_s must be > 0");
-  if (!std::isfinite(snr_1m2_at_10m_db)) return Status::Error("snr_1m2_at_10m_db must be finite");
-  if (!(range_exponent >= 2.0 && range_exponent <= 6.0))
-    return Status::Error("range_exponent must be in [2, 6]");
-  if (!std::isfinite(clutter_gamma_db) || clutter_gamma_db > 10.0)
-    return Status::Error("clutter_gamma_db must be finite and <= 10");
-  if (!(clutter_critical_grazing_deg >= 0.0 && clutter_critical_grazing_deg < 45.0))
-    return Status::Error("clutter_critical_grazing_deg must be in [0, 45)");
-  if (!(ground_range_step_m > 0.01 && ground_range_step_m <= 1.0))
-    return Status::Error("ground_range_step_m must be in (0.01, 1] (below the range bin)");
-  if (!(ground_azimuth_step_deg > 0.005 && ground_azimuth_step_deg <= 1.0))
-    return Status::Error("ground_azimuth_step_deg must be in (0.005, 1]");
-  if (!(ground_main_fan_half_deg >= 2.0 && ground_main_fan_half_deg <= 30.0))
-    return Status::Error("ground_main_fan_half_deg must be in [2, 30] (the beam is 4° wide)");
-  if (!(ground_far_azimuth_step_deg > 0.05 && ground_far_azimuth_step_deg <= 10.0))
-    return Status::Error("ground_far_azimuth_step_deg must be in (0.05, 10]");
-  if (!(ground_far_fan_half_deg >= ground_main_fan_half_deg && ground_far_fan_half_deg <= 90.0))
-    return Status::Error("ground_far_fan_half_deg must be in [ground_main_fan_half_deg, 90]");
-  if (!(ground_min_range_m >= 0.0 && ground_min_range_m < 20.0))
-    return Status::Error("ground_min_range_m must be in [0, 20)");
-  if (!(terrain_grid_step_m >= 0.05 && terrain_grid_step_m <= 5.0))
-    return Status::Error("terrain_grid_step_m must be in [0.05, 5]");
-  if (!(antenna_beamwidth_scale >= 0.25 && antenna_beamwidth_scale <= 4.0))
-    return Status::Error("antenna_beamwidth_scale must be in [0.25, 4]");
-  if (!(antenna_az_sidelobe_db < 0.0) || !(antenna_el_sidelobe_db < 0.0))
-    return Status::Error("antenna sidelobe levels must be < 0 dB");
-  if (!(object_corridor_m > trail_clear_half_width_m) || !(trail_clear_half_width_m >= 0.0))
-    return Status::Error("need 0 <= trail_clear_half_width_m < object_corridor_m");
+  if (Status s = CheckRanges(RadarSimParamTable(), *this); !s) return s;
+  if (!(ground_far_fan_half_deg >= ground_main_fan_half_deg))
+    return Status::Error("clutter.ground_far_fan_half_deg: must be >= clutter.ground_main_fan_half_deg");
+  if (!(object_corridor_m > trail_clear_half_width_m))
+    return Status::Error("objects.trail_clear_half_width_m: must be < objects.corridor_m");
   for (auto [k, n] : {std::pair{&rock, "rock"}, {&bush, "bush"}, {&tree, "tree"}, {&post, "post"}}) {
     if (auto s = k->Validate(n); !s) return s;
   }
-  if (!(mover_time_horizon_s > 0.0)) return Status::Error("mover_time_horizon_s must be > 0");
-  if (!(mover_speed_min_mps >= 0.0 && mover_speed_max_mps >= mover_speed_min_mps &&
-        mover_speed_max_mps < 40.0))
-    return Status::Error("need 0 <= mover_speed_min_mps <= mover_speed_max_mps < 40");
-  if (!(mover_lifetime_s > 0.0)) return Status::Error("mover_lifetime_s must be > 0");
-  if (!std::isfinite(mover_rcs_median_dbsm)) return Status::Error("mover_rcs_median_dbsm must be finite");
-  if (!(range_window_sll_db <= -13.0 && range_window_sll_db >= -80.0) ||
-      !(doppler_window_sll_db <= -13.0 && doppler_window_sll_db >= -80.0))
-    return Status::Error("window sidelobe levels must be in [-80, -13] dB");
-  if (sidelobe_extent_bins < 2 || sidelobe_extent_bins > 128)
-    return Status::Error("sidelobe_extent_bins must be in [2, 128]");
-  if (!std::isfinite(leakage_zero_range_db) || !std::isfinite(leakage_band_db) ||
-      !std::isfinite(zero_doppler_ridge_db))
-    return Status::Error("leakage levels must be finite");
-  if (!(interference_probability >= 0.0 && interference_probability <= 1.0) ||
-      !(interference_pixel_probability >= 0.0 && interference_pixel_probability <= 1.0))
-    return Status::Error("interference probabilities must be in [0, 1]");
-  if (!(interference_inr_max_db >= interference_inr_min_db) || !std::isfinite(interference_inr_max_db))
-    return Status::Error("need interference_inr_min_db <= interference_inr_max_db");
+  if (!(mover_speed_max_mps >= mover_speed_min_mps))
+    return Status::Error("movers.speed_max_mps: must be >= movers.speed_min_mps");
+  if (!(interference_inr_max_db >= interference_inr_min_db))
+    return Status::Error("interference.inr_max_db: must be >= interference.inr_min_db");
   return Status::Ok();
 }
 

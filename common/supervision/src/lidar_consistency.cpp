@@ -7,14 +7,6 @@
 
 namespace roamer::supervision {
 
-Status LidarConsistencyParams::Validate() const {
-  if (!(window_s > 0.0)) return Status::Error("window_s must be > 0");
-  if (!(abs_tol_mps >= 0.0) || !(rel_tol >= 0.0)) return Status::Error("tolerances must be >= 0");
-  if (!(hold_s >= 0.0) || !(clear_s >= 0.0)) return Status::Error("hold_s/clear_s must be >= 0");
-  if (min_samples < 1) return Status::Error("min_samples must be >= 1");
-  return Status::Ok();
-}
-
 void LidarConsistency::AddLidarStep(int64_t t0, int64_t t1, double translation_m) {
   if (t1 <= t0 || !std::isfinite(translation_m)) return;
   lidar_.push_back({t1, translation_m / ((t1 - t0) * 1e-9)});

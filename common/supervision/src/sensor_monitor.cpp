@@ -16,16 +16,6 @@ const char* ToString(SensorHealth h) {
   return "?";
 }
 
-Status SensorMonitorParams::Validate() const {
-  if (!(timeout_s > 0.0 && timeout_s < 60.0)) return Status::Error("timeout_s must be in (0, 60)");
-  if (recover_count < 1) return Status::Error("recover_count must be >= 1");
-  if (!(rate_window_s > 0.0)) return Status::Error("rate_window_s must be > 0");
-  if (!(late_lag_s > 0.0 && late_lag_s < 60.0)) return Status::Error("late_lag_s must be in (0, 60)");
-  if (!(silent_timeout_s >= timeout_s && silent_timeout_s < 600.0))
-    return Status::Error("silent_timeout_s must be in [timeout_s, 600)");
-  return Status::Ok();
-}
-
 SensorMonitor::SensorMonitor(std::string name, const SensorMonitorParams& p) : name_(std::move(name)), p_(p) {}
 
 void SensorMonitor::Enter(SensorHealth s, int64_t now_ns, std::string reason) {

@@ -8,14 +8,6 @@
 
 namespace roamer::supervision {
 
-Status StampSkewParams::Validate() const {
-  if (!(window_s > 0.0)) return Status::Error("window_s must be > 0");
-  if (min_samples < 1) return Status::Error("min_samples must be >= 1");
-  if (!(max_ahead_s >= 0.0)) return Status::Error("max_ahead_s must be >= 0");
-  if (!(max_lag_s > 0.0)) return Status::Error("max_lag_s must be > 0");
-  return Status::Ok();
-}
-
 StampSkew::StampSkew(std::string sensor, const StampSkewParams& p) : sensor_(std::move(sensor)), p_(p) {}
 
 void StampSkew::Add(int64_t stamp_ns, int64_t arrival_ns) {

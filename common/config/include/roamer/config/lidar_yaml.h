@@ -18,6 +18,10 @@ struct LidarBridgeParams {
   Status Validate() const;
 };
 
+/// Every key of config/lidar_bridge.yaml besides `service:` (keys relative to the file's root):
+/// bridge.*, source.* and the chain's covariance.* / chain.* / withhold.*.
+const ParamTable<LidarBridgeParams>& LidarBridgeParamTable();
+
 /// Fills the bridge Params from `r` (rooted at the bridge file; its `service:` map belongs to the
 /// service skeleton and is not read here) and the extrinsics/LiDAR rate from `vehicle`. A relative
 /// source.file.path is resolved against `base_dir`. Throws ConfigError naming file and key.

@@ -49,6 +49,7 @@ class ParamReader {
   void Get(const std::string& key, int* out) const;
   void Get(const std::string& key, int64_t* out) const;
   void Get(const std::string& key, uint32_t* out) const;
+  void Get(const std::string& key, uint64_t* out) const;  ///< a non-negative integer up to 2^63 - 1
   void Get(const std::string& key, bool* out) const;
   void Get(const std::string& key, std::string* out) const;
   void Get(const std::string& key, std::vector<double>* out) const;
@@ -91,6 +92,7 @@ class ParamReader {
   static std::string ToText(int v) { return std::to_string(v); }
   static std::string ToText(int64_t v) { return std::to_string(v); }
   static std::string ToText(uint32_t v) { return std::to_string(v); }
+  static std::string ToText(uint64_t v) { return std::to_string(v); }
   static std::string ToText(bool v) { return v ? "true" : "false"; }
   static std::string ToText(const std::string& v) { return "'" + v + "'"; }
   static std::string ToText(const std::vector<double>& v);

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <string>
@@ -41,6 +42,7 @@ struct Range {
   static Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
   static Range OpenClosed(double lo, double hi) { return {lo, hi, true, false}; }
   static Range Open(double lo, double hi) { return {lo, hi, true, true}; }
+  static Range ClosedOpen(double lo, double hi) { return {lo, hi, false, true}; }
   static Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
 
   bool Bounded() const { return std::isfinite(lo) || std::isfinite(hi); }
@@ -115,7 +117,7 @@ struct EnumRef {
 template <class P>
 struct Param {
   using Ref = std::variant<std::function<double&(P&)>, std::function<float&(P&)>, std::function<int&(P&)>,
-                           std::function<int64_t&(P&)>, std::function<uint32_t&(P&)>,
+                           std::function<int64_t&(P&)>, std::function<uint32_t&(P&)>, std::function<uint64_t&(P&)>,
                            std::function<bool&(P&)>, std::function<std::string&(P&)>, EnumRef<P>>;
   std::string key;
   std::string member;
@@ -165,6 +167,22 @@ Param<P> MakeCodecParam(std::string key, std::string member, std::string unit, s
                        Codec::Choices(), Codec::Expected()};
   return row;
 }
+
+/// An angle written in degrees in the file (its key ends in _deg) and kept in radians in the
+/// struct; the conversion is ParamReader::GetDegrees' (deg * pi / 180). Its bounds are the
+/// Params' Validate's (in radians).
+struct DegreesCodec {
+  static std::string Format(double rad) { return Range::Num(rad * 180.0 / M_PI); }
+  static bool Parse(const std::string& text, double* rad) {
+    char* end = nullptr;
+    const double deg = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(deg)) return false;
+    *rad = deg * M_PI / 180.0;
+    return true;
+  }
+  static const char* Choices() { return "deg"; }
+  static const char* Expected() { return "a finite angle in degrees"; }
+};
 
 /// The same, for a key every file must state.
 #define ROAMER_PARAM_REQUIRED(P, member, key, unit, range, doc) \

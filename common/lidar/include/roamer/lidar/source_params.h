@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 
+#include "roamer/core/param_table.h"
 #include "roamer/core/status.h"
 
 namespace roamer::lidar {
@@ -14,6 +15,29 @@ enum class ReplayMode : uint8_t {
   kAsFastAsPossible = 2,  ///< no waiting at all
 };
 const char* ToString(ReplayMode m);
+enum class LidarSourceType : uint8_t { kTumFile = 0, kUdp = 1, kRos2Odometry = 2 };
+const char* ToString(LidarSourceType t);
+
+}  // namespace roamer::lidar
+
+namespace roamer {
+template <>
+struct EnumNames<lidar::ReplayMode> {
+  static constexpr std::pair<lidar::ReplayMode, const char*> kValues[] = {
+      {lidar::ReplayMode::kRealTime, "realtime"},
+      {lidar::ReplayMode::kRate, "rate"},
+      {lidar::ReplayMode::kAsFastAsPossible, "as_fast_as_possible"}};
+};
+template <>
+struct EnumNames<lidar::LidarSourceType> {
+  static constexpr std::pair<lidar::LidarSourceType, const char*> kValues[] = {
+      {lidar::LidarSourceType::kTumFile, "tum_file"},
+      {lidar::LidarSourceType::kUdp, "udp"},
+      {lidar::LidarSourceType::kRos2Odometry, "ros2_odometry"}};
+};
+}  // namespace roamer
+
+namespace roamer::lidar {
 
 struct LidarFileSourceParams {
   std::string path;  ///< TUM file: "t x y z qx qy qz qw", absolute T_{O L}
@@ -50,9 +74,6 @@ struct LidarRos2SourceParams {
   Status Validate() const;
 };
 
-enum class LidarSourceType : uint8_t { kTumFile = 0, kUdp = 1, kRos2Odometry = 2 };
-const char* ToString(LidarSourceType t);
-
 struct LidarSourceParams {
   LidarSourceType type = LidarSourceType::kTumFile;
   LidarFileSourceParams file;  ///< used if type == kTumFile
@@ -60,5 +81,10 @@ struct LidarSourceParams {
   LidarRos2SourceParams ros2;  ///< used if type == kRos2Odometry
   Status Validate() const;
 };
+
+/// The lidar bridge file's `source:` map (keys relative to it): type and the three sub-maps,
+/// each read and range-checked whatever the type, so a typo in an unused one is caught. The
+/// ros2 map's custom_T_imu_child is a pose (a structured value), read by the loader.
+const ParamTable<LidarSourceParams>& LidarSourceParamTable();
 
 }  // namespace roamer::lidar

@@ -28,6 +28,7 @@
 
 #include "roamer/core/lie.h"
 #include "roamer/core/measurements.h"
+#include "roamer/core/param_table.h"
 #include "roamer/core/radar_points.h"
 #include "roamer/core/status.h"
 
@@ -49,6 +50,9 @@ struct PointCloudEgoVelocityParams {
   uint64_t seed = 1;                       ///< RANSAC sampler seed
   Status Validate() const;
 };
+
+/// The radar driver file's optional `radar.pointcloud:` map (keys relative to it).
+const ParamTable<PointCloudEgoVelocityParams>& PointCloudEgoVelocityParamTable();
 
 enum class EgoVelocityStatus : uint8_t {
   kOk = 0,

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "roamer/core/param_table.h"
 #include "roamer/core/status.h"
 
 namespace roamer::radar {
@@ -16,6 +17,21 @@ enum class BeamSourceKind : uint8_t {
   /// rendered from a simulated dataset's scene), through the point-cloud front-end.
   kPointCloud = 3,
 };
+}  // namespace roamer::radar
+
+namespace roamer {
+template <>
+struct EnumNames<radar::BeamSourceKind> {
+  static constexpr std::pair<radar::BeamSourceKind, const char*> kValues[] = {
+      {radar::BeamSourceKind::kSimulation, "simulation"},
+      {radar::BeamSourceKind::kBeamFile, "beam_file"},
+      {radar::BeamSourceKind::kTcp, "tcp"},
+      {radar::BeamSourceKind::kPointCloud, "pointcloud"}};
+};
+}  // namespace roamer
+
+namespace roamer::radar {
+
 const char* ToString(BeamSourceKind k);
 bool ParseBeamSourceKind(const std::string& s, BeamSourceKind* out);
 
@@ -42,5 +58,8 @@ struct RadarSourceParams {
   double tcp_idle_timeout_s = 5.0;
   Status Validate() const;
 };
+
+/// The radar driver file's `source:` map (keys relative to it).
+const ParamTable<RadarSourceParams>& RadarSourceParamTable();
 
 }  // namespace roamer::radar

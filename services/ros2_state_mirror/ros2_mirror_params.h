@@ -1,8 +1,10 @@
 #pragma once
-// The ROS 2 mirror's keys (config/ros2_state_mirror.yaml, map `mirror:`).
+// The ROS 2 mirror's keys (config/ros2_state_mirror.yaml, map `mirror:`) as one parameter table
+// (roamer/core/param_table.h; ros2_mirror_params.cpp, no DDS, so roamer_config_doc documents it).
 #include <string>
 
 #include "roamer/config/param_reader.h"
+#include "roamer/core/param_table.h"
 
 namespace roamer {
 
@@ -16,6 +18,9 @@ struct Ros2MirrorParams {
   std::string odometry_dds_topic;                   ///< "rt" + odometry_topic (derived)
   std::string tf_dds_topic;                         ///< "rt" + tf_topic (derived)
 };
+
+/// Keys relative to `mirror:` (the derived DDS topic names are not keys).
+const ParamTable<Ros2MirrorParams>& Ros2MirrorParamTable();
 
 /// Reads `mirror:` of `r` (the whole service file); throws ConfigError naming the key.
 Ros2MirrorParams LoadRos2Mirror(const config::ParamReader& r);
