@@ -78,7 +78,7 @@ TEST(PrintConfig, EveryServiceChecksItsOwnKeys) {
       // A replay source without its dataset fails the check, as it would fail the start.
       Outcome none = PrintConfig(service, {"--set", "source.kind=simulation"});
       EXPECT_EQ(none.code, 1) << none.log;
-      EXPECT_NE(none.log.find("source.dataset_dir is required"), std::string::npos) << none.log;
+      EXPECT_NE(none.log.find("key 'source.dataset_dir': required for kind simulation"), std::string::npos) << none.log;
     }
     Outcome good = PrintConfig(service, needed);
     EXPECT_EQ(good.code, 0) << service << "\n" << good.log;
