@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <string>
@@ -41,6 +42,7 @@ struct Range {
   static Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
   static Range OpenClosed(double lo, double hi) { return {lo, hi, true, false}; }
   static Range Open(double lo, double hi) { return {lo, hi, true, true}; }
+  static Range ClosedOpen(double lo, double hi) { return {lo, hi, false, true}; }
   static Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
 
   bool Bounded() const { return std::isfinite(lo) || std::isfinite(hi); }
@@ -100,12 +102,14 @@ std::vector<std::string> EnumNameList() {
   return v;
 }
 
-/// An enum member seen as text (its EnumNames).
+/// A member seen as text: an enum (its EnumNames) or a value with its own notation (a codec row,
+/// e.g. a CAN id written in hex).
 template <class P>
 struct EnumRef {
   std::function<std::string(P&)> get;
   std::function<bool(P&, const std::string&)> set;  ///< false: not one of `choices`
-  std::string choices;
+  std::string choices;   ///< the reference's range column ("LI, RI, LRI")
+  std::string expected;  ///< what a load failure says was expected ("one of LI, RI, LRI")
 };
 
 /// One row: the YAML key (dotted, relative to the Params' map), the C++ member path, the unit
@@ -113,7 +117,7 @@ struct EnumRef {
 template <class P>
 struct Param {
   using Ref = std::variant<std::function<double&(P&)>, std::function<float&(P&)>, std::function<int&(P&)>,
-                           std::function<int64_t&(P&)>, std::function<uint32_t&(P&)>,
+                           std::function<int64_t&(P&)>, std::function<uint32_t&(P&)>, std::function<uint64_t&(P&)>,
                            std::function<bool&(P&)>, std::function<std::string&(P&)>, EnumRef<P>>;
   std::string key;
   std::string member;
@@ -134,7 +138,7 @@ Param<P> MakeParam(std::string key, std::string member, std::string unit, Range 
   if constexpr (std::is_enum_v<T>) {
     row.ref = EnumRef<P>{[f](P& p) { return std::string(EnumName(f(p))); },
                          [f](P& p, const std::string& text) { return EnumFromName(text, &f(p)); },
-                         EnumChoices<T>()};
+                         EnumChoices<T>(), "one of " + EnumChoices<T>()};
   } else {
     row.ref = std::function<T&(P&)>(f);
   }
@@ -145,6 +149,40 @@ Param<P> MakeParam(std::string key, std::string member, std::string unit, Range 
 #define ROAMER_PARAM(P, member, key, unit, range, doc)                                     \
   ::roamer::MakeParam<P>(key, #member, unit, range, doc,                                   \
                          [](P& p_) -> decltype(std::declval<P&>().member)& { return p_.member; })
+
+/// A row whose value has its own text notation. `Codec` provides
+///   static std::string Format(const T&);
+///   static bool Parse(const std::string&, T*);   // false: not in the notation
+///   static const char* Choices();                // the range column
+///   static const char* Expected();               // "a CAN id (hex 0x.. or decimal) up to ..."
+/// where T is the member's type; a range check beyond the notation belongs in Validate.
+#define ROAMER_PARAM_CODEC(P, member, key, unit, doc, Codec)                              \
+  ::roamer::MakeCodecParam<P, Codec>(key, #member, unit, doc,                             \
+                                     [](P& p_) -> decltype(std::declval<P&>().member)& { return p_.member; })
+template <class P, class Codec, class F>
+Param<P> MakeCodecParam(std::string key, std::string member, std::string unit, std::string doc, F f) {
+  Param<P> row{std::move(key), std::move(member), std::move(unit), Range::Any(), std::move(doc), {}, false};
+  row.ref = EnumRef<P>{[f](P& p) { return Codec::Format(f(p)); },
+                       [f](P& p, const std::string& text) { return Codec::Parse(text, &f(p)); },
+                       Codec::Choices(), Codec::Expected()};
+  return row;
+}
+
+/// An angle written in degrees in the file (its key ends in _deg) and kept in radians in the
+/// struct; the conversion is ParamReader::GetDegrees' (deg * pi / 180). Its bounds are the
+/// Params' Validate's (in radians).
+struct DegreesCodec {
+  static std::string Format(double rad) { return Range::Num(rad * 180.0 / M_PI); }
+  static bool Parse(const std::string& text, double* rad) {
+    char* end = nullptr;
+    const double deg = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(deg)) return false;
+    *rad = deg * M_PI / 180.0;
+    return true;
+  }
+  static const char* Choices() { return "deg"; }
+  static const char* Expected() { return "a finite angle in degrees"; }
+};
 
 /// The same, for a key every file must state.
 #define ROAMER_PARAM_REQUIRED(P, member, key, unit, range, doc) \
@@ -168,7 +206,7 @@ void AppendNested(ParamTable<P>* out, const ParamTable<S>& sub, const std::strin
           if constexpr (std::is_same_v<R, EnumRef<S>>) {
             row.ref = EnumRef<P>{[ref, sub_of](P& p) { return ref.get(sub_of(p)); },
                                  [ref, sub_of](P& p, const std::string& t) { return ref.set(sub_of(p), t); },
-                                 ref.choices};
+                                 ref.choices, ref.expected};
           } else {
             using T = std::remove_reference_t<decltype(ref(std::declval<S&>()))>;
             row.ref = std::function<T&(P&)>([ref, sub_of](P& p) -> T& { return ref(sub_of(p)); });
