@@ -15,7 +15,7 @@ roamer_library(roamer_config_radar SOURCES src/radar_yaml.cpp
   PUBLIC_LIBS roamer_config_core roamer_radar roamer_realtime)
 roamer_library(roamer_config_can SOURCES src/imu_can_yaml.cpp
   PUBLIC_LIBS roamer_config_core roamer_can roamer_realtime)
-roamer_library(roamer_config_sim SOURCES src/radar_sim_yaml.cpp src/scenario_yaml.cpp
+roamer_library(roamer_config_sim SOURCES src/radar_sim_yaml.cpp src/scenario_yaml.cpp src/calibration_error_yaml.cpp
   PUBLIC_LIBS roamer_config_core roamer_sim)
 # Every area's loader at once: for the YAML fuzzer and tests that span areas, never for a service.
 add_library(roamer_config INTERFACE)

@@ -133,6 +133,7 @@ struct SimBeamSource::Impl {
   VehicleParams vehicle;
   std::unique_ptr<sim::Drive> drive;
   std::unique_ptr<sim::BeamSynthesizer> synth;
+  sim::CalibrationError calibration;  ///< truth minus nominal (radar rotation and time offset)
   uint64_t seed = 0, next = 0, end = 0, count = 0;
   Pacer pacer{1.0};
   std::string name;
@@ -164,7 +165,12 @@ Result<std::unique_ptr<SimBeamSource>> SimBeamSource::Open(const radar::RadarSou
   auto scene = sim::RadarScene::Read(ds->paths().radar_scene_bin);
   if (!scene) return R::Error(scene.reason);
   m.seed = ds->seed();
-  m.synth = std::make_unique<sim::BeamSynthesizer>(m.vehicle, radar_params, m.drive->terrain(),
+  // The beams see the TRUE mounting (scenario calibration_error; nominal by default) while
+  // vehicle() stays the nominal file every consumer reads.
+  m.calibration = scenario.calibration_error;
+  VehicleParams truth_vehicle = m.vehicle;
+  truth_vehicle.T_imu_radar = m.calibration.TrueImuRadar(m.vehicle.T_imu_radar);
+  m.synth = std::make_unique<sim::BeamSynthesizer>(truth_vehicle, radar_params, m.drive->terrain(),
                                                    *scene, m.seed);
   if (!m.synth->status()) return R::Error("beam synthesizer: " + m.synth->status().reason);
   m.count = sim::BeamCount(m.vehicle.radar_sweep, m.drive->duration_s());
@@ -187,13 +193,17 @@ double SimBeamSource::BeamTime(uint64_t index) const {
 
 Vec3 SimBeamSource::TruthRadarVelocity(uint64_t index) const {
   const auto sb = sim::ScheduleBeam(impl_->vehicle.radar_sweep, index, impl_->drive->t0_ns());
-  return sim::RadarMotion(impl_->drive->truth().At(sb.t_s), impl_->vehicle.T_imu_radar)
+  const sim::CalibrationError& c = impl_->calibration;
+  return sim::RadarMotion(impl_->drive->truth().At(c.RadarTakenAt(sb.t_s, impl_->drive->duration_s())),
+                          c.TrueImuRadar(impl_->vehicle.T_imu_radar))
       .v_radar_mps;
 }
 
 void SimBeamSource::SynthesizeBeam(uint64_t index, RadarBeam* out) const {
   const auto sb = sim::ScheduleBeam(impl_->vehicle.radar_sweep, index, impl_->drive->t0_ns());
-  impl_->synth->Synthesize(impl_->drive->truth().At(sb.t_s), index, sb.azimuth_rad,
+  // The beam stamped t was taken at t − δt_radar (calibration_error).
+  const double t_taken = impl_->calibration.RadarTakenAt(sb.t_s, impl_->drive->duration_s());
+  impl_->synth->Synthesize(impl_->drive->truth().At(t_taken), index, sb.azimuth_rad,
                            sb.elevation_rad, sb.stamp_ns, out);
   out->seq = static_cast<uint32_t>(index);
 }
@@ -237,13 +247,16 @@ Result<std::vector<RadarPointCloud>> LoadDatasetPointClouds(const std::string& d
     auto scene = sim::RadarScene::Read(ds->paths().radar_scene_bin);
     if (!scene) return R::Error(scene.reason);
     const sim::PointCloudRadarParams rp;
-    const sim::PointCloudRadarModel model(rp, vehicle.T_imu_radar, drive->terrain(), *scene, ds->seed());
+    const sim::CalibrationError& cal = scenario.calibration_error;
+    const sim::PointCloudRadarModel model(rp, cal.TrueImuRadar(vehicle.T_imu_radar), drive->terrain(), *scene,
+                                          ds->seed());
     std::vector<RadarPointCloud> out;
     const uint64_t n = model.ScanCount(drive->duration_s());
     out.reserve(n);
     for (uint64_t i = 0; i < n; ++i) {
       const double t = model.ScanTime(i);
-      out.push_back(model.Render(drive->truth().At(t), i, drive->t0_ns() + SecondsToNs(t)).cloud);
+      const double t_taken = cal.RadarTakenAt(t, drive->duration_s());
+      out.push_back(model.Render(drive->truth().At(t_taken), i, drive->t0_ns() + SecondsToNs(t)).cloud);
     }
     return R::Ok(std::move(out));
   } catch (const std::exception& e) {

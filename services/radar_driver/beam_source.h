@@ -83,7 +83,8 @@ class SimBeamSource : public BeamSource {
   ~SimBeamSource() override;
   /// The dataset's vehicle (waveform, sweep, extrinsics) — what the beams were made with.
   const VehicleParams& vehicle() const;
-  /// Radar velocity in the radar frame at the dwell centre of beam `index` (truth, for tests).
+  /// Radar velocity in the radar frame at the dwell centre of beam `index` (truth, for tests): at
+  /// the instant the beam was taken and with the true mounting (scenario calibration_error).
   Vec3 TruthRadarVelocity(uint64_t index) const;
   /// Number of beams the drive has; the time of a beam's dwell centre since the drive start.
   uint64_t beam_count() const;

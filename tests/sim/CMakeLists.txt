@@ -3,7 +3,7 @@ get_filename_component(ROAMER_SIM_REPO ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUT
 
 roamer_test(test_sim
   SOURCES test_scenario_yaml.cpp test_drive.cpp test_imu_model.cpp test_lidar_odometry_model.cpp
-          test_dataset.cpp
+          test_dataset.cpp test_calibration_error.cpp
   LIBS roamer_dataset_writer roamer_config_sim
   LABELS unit TIMEOUT 180)
 

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "roamer/config/calibration_error_yaml.h"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -166,6 +168,8 @@ sim::ScenarioParams Load(const std::string& text, const std::string& origin) {
     r.Get("radar_scene." + k, &v);
     p.radar_scene[k] = v;
   }
+
+  LoadCalibrationError(r, &p.calibration_error);
 
   r.Finish();  // unknown keys (typos) first: they would otherwise surface as odd defaults
   if (Status s = p.Validate(); !s) {

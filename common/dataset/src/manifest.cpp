@@ -81,6 +81,10 @@ std::string FormatManifest(const DatasetManifest& m) {
   o << "  degradations: [";
   for (size_t i = 0; i < m.lidar_degradations.size(); ++i) o << (i ? ", " : "") << Quote(m.lidar_degradations[i]);
   o << "]\n";
+  if (!m.calibration_truth.empty()) {
+    o << "calibration_truth:   # truth minus vehicle.yaml; a stamp t was taken at t - offset(t)\n";
+    for (const auto& [k, v] : m.calibration_truth) o << "  " << k << ": " << Num(v) << "\n";
+  }
   o << "stats:\n";
   for (const auto& [k, v] : m.stats) o << "  " << k << ": " << Num(v) << "\n";
   if (!m.import_info.empty()) {
@@ -134,6 +138,11 @@ Result<DatasetManifest> ParseManifest(const std::string& text, const std::string
     m.lidar_samples = As<uint64_t>(lidar, "samples", "lidar");
     m.lidar_outlier_t_s = As<std::vector<double>>(lidar, "outlier_t_s", "lidar");
     m.lidar_degradations = As<std::vector<std::string>>(lidar, "degradations", "lidar");
+    if (const YAML::Node cal = root["calibration_truth"]; cal) {
+      if (!cal.IsMap()) throw ParseError{"'calibration_truth' is not a map"};
+      for (const auto& kv : cal)
+        m.calibration_truth[kv.first.as<std::string>()] = As<double>(cal, kv.first.as<std::string>(), "calibration_truth");
+    }
     const YAML::Node stats = Need(root, "stats", "");
     if (!stats.IsMap()) throw ParseError{"'stats' is not a map"};
     for (const auto& kv : stats) m.stats[kv.first.as<std::string>()] = As<double>(stats, kv.first.as<std::string>(), "stats");

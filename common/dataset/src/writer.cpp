@@ -191,6 +191,15 @@ Result<DatasetWriteReport> WriteDataset(const sim::ScenarioParams& sc, const Veh
   if (Status s = CopyFile(opt.scenario_file, paths.scenario_yaml); !s) return R::Error(s.reason);
   if (Status s = CopyFile(opt.vehicle_file, paths.vehicle_yaml); !s) return R::Error(s.reason);
 
+  if (const sim::CalibrationError& c = sc.calibration_error; c.Any()) {
+    m.calibration_truth = {{"radar_roll_deg", c.radar_rpy_deg.x()},
+                           {"radar_pitch_deg", c.radar_rpy_deg.y()},
+                           {"radar_yaw_deg", c.radar_rpy_deg.z()},
+                           {"radar_time_offset_s", c.radar_time_offset_s},
+                           {"radar_time_drift_s_per_s", c.radar_time_drift_s_per_s},
+                           {"lidar_time_offset_s", c.lidar_time_offset_s},
+                           {"lidar_time_drift_s_per_s", c.lidar_time_drift_s_per_s}};
+  }
   const sim::DriveStats& st = rep.stats;
   m.stats = {{"distance_m", st.distance_m},
              {"top_speed_mps", st.top_speed_mps},

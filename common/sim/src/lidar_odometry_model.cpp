@@ -48,7 +48,9 @@ std::vector<LidarOdometrySample> LidarOdometryModel::Generate() const {
   for (int64_t j = 0;; ++j) {
     const double t = p.first_sample_s + j * period;
     if (t > drive_.duration_s()) break;
-    const Pose3 T_true = T_odom_world * drive_.truth().At(t).T_world_imu * T_imu_lidar_;
+    // The pose stamped t was registered at t − δt_lidar (calibration_error; zero by default).
+    const double t_taken = drive_.scenario().calibration_error.LidarTakenAt(t, drive_.duration_s());
+    const Pose3 T_true = T_odom_world * drive_.truth().At(t_taken).T_world_imu * T_imu_lidar_;
     LidarOdometrySample s;
     s.t_s = t;
     s.stamp_ns = drive_.t0_ns() + SecondsToNs(t);

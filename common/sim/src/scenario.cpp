@@ -152,6 +152,7 @@ Status ScenarioParams::Validate() const {
   if (Status s = lidar.Validate(); !s) return s;
   for (const auto& [k, v] : radar_scene)
     if (!Finite(v)) return Err("radar_scene." + k, "must be finite");
+  if (Status s = calibration_error.Validate(); !s) return s;
   return Status::Ok();
 }
 

@@ -71,6 +71,11 @@ struct DatasetManifest {
   uint64_t lidar_samples = 0;
   std::vector<double> lidar_outlier_t_s;           ///< scans with a registration jump [s since t0]
   std::vector<std::string> lidar_degradations;     ///< "name kind t_start_s t_end_s"
+  /// The scenario's calibration_error, i.e. truth minus vehicle.yaml (roamer/sim/calibration_error.h):
+  /// radar_roll_deg, radar_pitch_deg, radar_yaw_deg, radar_time_offset_s, radar_time_drift_s_per_s,
+  /// lidar_time_offset_s, lidar_time_drift_s_per_s. Empty (and absent from the file) when the
+  /// truth is the nominal calibration.
+  std::map<std::string, double> calibration_truth;
   /// Scenario statistics (distance_m, top_speed_mps, duration_s, rest_share, …).
   std::map<std::string, double> stats;
   std::vector<ManifestFile> files;

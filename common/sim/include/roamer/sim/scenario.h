@@ -13,6 +13,7 @@
 
 #include "roamer/core/lie.h"
 #include "roamer/core/status.h"
+#include "roamer/sim/calibration_error.h"
 
 namespace roamer::sim {
 
@@ -161,6 +162,9 @@ struct ScenarioParams {
   /// Radar scene parameters passed through untouched to the radar scene generator (densities of
   /// rocks/bushes/trees, moving objects, interference rate …); see roamer/sim/radar_scene.h.
   std::map<std::string, double> radar_scene;
+  /// Truth minus nominal calibration (radar rotation, radar/LiDAR time offsets); zero = the truth
+  /// is vehicle.yaml. See roamer/sim/calibration_error.h for the sign conventions.
+  CalibrationError calibration_error;
   Status Validate() const;
 };
 
