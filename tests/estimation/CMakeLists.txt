@@ -1,7 +1,7 @@
 # Estimation building blocks: preintegration, factors, pose manifold, marginalisation; and the
 # fixed-lag smoother made of them.
 roamer_test(test_estimation_factors
-  SOURCES test_imu.cpp test_factors.cpp test_marginalization.cpp
+  SOURCES test_imu.cpp test_factors.cpp test_marginalization.cpp test_radar_calibration_factor.cpp
   LIBS roamer_estimation
   LABELS unit)
 roamer_benchmark(bench_estimation_factors

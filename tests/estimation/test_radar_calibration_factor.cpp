@@ -1,0 +1,160 @@
+// Radar velocity factor with online calibration (time offset δt, mounting correction δφ): zero
+// residual at the true calibration, analytic vs numeric Jacobians through the manifold (with a
+// negative control), reduction to the uncalibrated factor, and the effect of each calibration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "imu_test_helpers.h"
+#include "jacobian_check.h"
+#include "roamer/core/radar_geometry.h"
+#include "roamer/estimation/pose_manifold.h"
+#include "roamer/estimation/radar_calibrated_velocity_factor.h"
+
+namespace roamer::estimation {
+namespace {
+
+using testing::CheckJacobians;
+using testing::CorruptedJacobian;
+
+std::vector<double> PoseVec(const Pose3& T) {
+  std::vector<double> x(7);
+  PoseToBlock(T, x.data());
+  return x;
+}
+
+struct Scene {
+  AnalyticTrajectory traj;
+  Vec3 ba{0.03, -0.02, 0.05};
+  Vec3 bg{0.004, -0.003, 0.002};
+  Pose3 T_nominal{FromRollPitchYaw(0.02, -0.05, 0.1), Vec3(1.5, 0.3, 0.6)};
+  double t_node = 0.4;
+
+  std::vector<std::vector<double>> Blocks(const Vec3& ba_est, const Vec3& bg_est, double td, const Vec3& dphi) const {
+    std::vector<double> bias(6);
+    Eigen::Map<Vec3>{bias.data()} = ba_est;
+    Eigen::Map<Vec3>{bias.data() + 3} = bg_est;
+    const Vec3 v = traj.v(t_node);
+    return {PoseVec({traj.R(t_node), traj.p(t_node)}), {v[0], v[1], v[2]}, bias, {td}, {dphi[0], dphi[1], dphi[2]}};
+  }
+  // Context for a stamp n IMU samples (400 Hz) after the node.
+  RadarFactorContext Context(int n) const {
+    RadarFactorContext ctx;
+    ctx.T_imu_radar = T_nominal;
+    ctx.gyro_radps = traj.omega_radps + bg;
+    ctx.partial = n == 0 ? ImuPartialDelta::AtNode()
+                         : ImuPartialDelta::From(Preintegrate(traj, t_node, n / 400.0, 400.0, ba, bg, ba, bg));
+    ctx.partial.ba_lin = ba;
+    ctx.partial.bg_lin = bg;
+    ctx.gravity_mps2 = kGravity;
+    ctx.sigma_mps = 0.1;
+    return ctx;
+  }
+  Vec3 Accel(int n) const { return traj.specific_force(t_node + n / 400.0) + ba; }
+  // Radar-frame velocity at time t with the true mounting R_nom Exp(dphi).
+  Vec3 RadarVelocity(double t, const Vec3& dphi) const {
+    const Mat3 R_ir = T_nominal.R * ExpSO3(dphi);
+    return R_ir.transpose() * (traj.R(t).transpose() * traj.v(t) + traj.omega_radps.cross(T_nominal.p));
+  }
+};
+
+double Eval(const ceres::CostFunction& f, const std::vector<std::vector<double>>& x) {
+  std::vector<const double*> p;
+  for (const auto& b : x) p.push_back(b.data());
+  double r = 0;
+  EXPECT_TRUE(f.Evaluate(p.data(), &r, nullptr));
+  return r;
+}
+
+TEST(RadarCalibratedVelocityFactor, ZeroResidualAtTheTrueOffsetAndMounting) {
+  const Scene s;
+  const Vec3 u = RadarBearing(0.3, -0.04);
+  const Vec3 dphi(0.004, -0.006, 0.035);
+  const double td = 0.025;
+  // The stamp is 12 samples after the node; the beam was taken td earlier (the truth there).
+  const int n = 12;
+  const double t_stamp = s.t_node + n / 400.0;
+  const Vec3 v_R = s.RadarVelocity(t_stamp - td, dphi);
+  const RadarFactorContext ctx = s.Context(n);
+  const RadarCalibratedVelocityFactor fwd(Vec3::UnitX(), v_R.x(), ctx, s.Accel(n));
+  const RadarCalibratedVelocityFactor rad(-u, -u.dot(v_R), ctx, s.Accel(n));
+  const auto x = s.Blocks(s.ba, s.bg, td, dphi);
+  // First order in δt: the remainder is ½ δt² |v̈_I| (|v̈| ≲ 3 m/s³ here: ~1e-3 m/s) plus the
+  // preintegration's Euler error (≤ 3e-4 m/s).
+  EXPECT_LT(std::abs(Eval(fwd, x)) * ctx.sigma_mps, 2e-3);
+  EXPECT_LT(std::abs(Eval(rad, x)) * ctx.sigma_mps, 2e-3);
+  // The nominal calibration misses by far more.
+  const auto x_nom = s.Blocks(s.ba, s.bg, 0.0, Vec3::Zero());
+  EXPECT_GT(std::abs(Eval(fwd, x_nom)) * ctx.sigma_mps + std::abs(Eval(rad, x_nom)) * ctx.sigma_mps, 0.05);
+}
+
+TEST(RadarCalibratedVelocityFactor, ReducesToTheUncalibratedFactorAtZeroCalibration) {
+  const Scene s;
+  const Vec3 u = RadarBearing(-0.5, 0.05);
+  for (const int n : {0, 30}) {
+    const RadarFactorContext ctx = s.Context(n);
+    const RadarRadialSpeedFactor plain(-2.0, u, ctx);
+    const RadarCalibratedVelocityFactor cal(-u, -2.0, ctx, s.Accel(n));
+    const auto x = s.Blocks(s.ba + Vec3(0.05, 0.02, -0.03), s.bg + Vec3(0.01, -0.02, 0.015), 0.0, Vec3::Zero());
+    const double* p[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
+    double r0, r1;
+    Eigen::Matrix<double, 1, 7> A0, B0;
+    Eigen::Matrix<double, 1, 3> A1, B1, B4;
+    Eigen::Matrix<double, 1, 6> A2, B2;
+    double B3;
+    double* ja[3] = {A0.data(), A1.data(), A2.data()};
+    double* jb[5] = {B0.data(), B1.data(), B2.data(), &B3, B4.data()};
+    ASSERT_TRUE(plain.Evaluate(p, &r0, ja));
+    ASSERT_TRUE(cal.Evaluate(p, &r1, jb));
+    EXPECT_NEAR(r0, r1, 1e-12);
+    EXPECT_LT((A0 - B0).norm() + (A1 - B1).norm() + (A2 - B2).norm(), 1e-10) << n;
+  }
+}
+
+TEST(RadarCalibratedVelocityFactor, JacobiansMatchNumericThroughManifold) {
+  const Scene s;
+  const Vec3 u = RadarBearing(-0.5, 0.05);
+  PoseManifold pm;
+  const std::vector<const ceres::Manifold*> m = {&pm, nullptr, nullptr, nullptr, nullptr};
+  // Away from every linearisation point: bias corrections, δt and δφ all active.
+  const auto x = s.Blocks(s.ba + Vec3(0.05, 0.02, -0.03), s.bg + Vec3(0.01, -0.02, 0.015), 0.031,
+                          Vec3(0.01, -0.02, 0.04));
+  for (const int n : {0, 30}) {
+    const RadarFactorContext ctx = s.Context(n);
+    const RadarCalibratedVelocityFactor fwd(Vec3::UnitX(), 3.0, ctx, s.Accel(n));
+    const RadarCalibratedVelocityFactor rad(-u, -2.0, ctx, s.Accel(n));
+    std::string log;
+    double err = 0;
+    EXPECT_TRUE(CheckJacobians(fwd, m, x, 1e-6, &log, &err)) << "n " << n << log;
+    std::printf("RadarCalibratedVelocityFactor forward (n=%d) max relative Jacobian error %.2e\n", n, err);
+    EXPECT_TRUE(CheckJacobians(rad, m, x, 1e-6, &log, &err)) << "n " << n << log;
+    std::printf("RadarCalibratedVelocityFactor radial (n=%d) max relative Jacobian error %.2e\n", n, err);
+    // Negative controls: a wrong entry in the δt and in the δφ Jacobian fails the check.
+    EXPECT_FALSE(CheckJacobians(CorruptedJacobian(&rad, 3, 0, 0, 0.05), m, x, 1e-6));
+    EXPECT_FALSE(CheckJacobians(CorruptedJacobian(&rad, 4, 0, 2, 0.05), m, x, 1e-6));
+  }
+}
+
+TEST(RadarCalibratedVelocityFactor, EffectOfTimeOffsetAndMounting) {
+  const Scene s;
+  const int n = 0;
+  const RadarFactorContext ctx = s.Context(n);
+  const Vec3 v_R = s.RadarVelocity(s.t_node, Vec3::Zero());
+  const RadarCalibratedVelocityFactor fwd(Vec3::UnitX(), v_R.x(), ctx, s.Accel(n));
+  // δt: the residual moves by −δt · s_xᵀ R_ri v̇_I (first order), the acceleration the IMU sees.
+  const double td = 0.02;
+  const Vec3 y = s.traj.R(s.t_node).transpose() * s.traj.v(s.t_node);
+  const Vec3 v_dot = s.traj.specific_force(s.t_node) + s.traj.R(s.t_node).transpose() * kGravityWorld -
+                     s.traj.omega_radps.cross(y);
+  const double expect = -td * (s.T_nominal.R.transpose() * v_dot).x() / ctx.sigma_mps;
+  EXPECT_NEAR(Eval(fwd, s.Blocks(s.ba, s.bg, td, Vec3::Zero())), expect, 1e-9);
+  EXPECT_GT(std::abs(expect), 0.1);  // this trajectory accelerates: δt is visible
+  // δφ about the radar z (yaw): the forward reading picks up the lateral speed, to first order
+  // s_xᵀ Exp(δφ)ᵀ v_R = v_x + δψ v_y.
+  const double dpsi = 0.02;
+  EXPECT_NEAR(Eval(fwd, s.Blocks(s.ba, s.bg, 0.0, Vec3(0, 0, dpsi))) * ctx.sigma_mps, dpsi * v_R.y(),
+              2e-4 * std::abs(v_R.norm()));
+}
+
+}  // namespace
+}  // namespace roamer::estimation
