@@ -173,6 +173,13 @@ int Run(Options o) {
     std::unique_ptr<estimation::FixedLagSmoother> smoother;
     std::FILE* solves_csv = std::fopen((out_dir + "/solves.csv").c_str(), "w");
     if (solves_csv) std::fprintf(solves_csv, "t_s,iterations,converged,nodes,residual_blocks,initial_cost,final_cost,solve_ms\n");
+    // Online calibration (smoother.calibration.*): the estimate after every solve.
+    std::FILE* calib_csv =
+        sp.calibration.Any() ? std::fopen((out_dir + "/calibration.csv").c_str(), "w") : nullptr;
+    if (calib_csv)
+      std::fprintf(calib_csv, "t_s,radar_time_offset_s,radar_time_offset_sigma_s,radar_rot_x_rad,radar_rot_y_rad,"
+                              "radar_rot_z_rad,radar_rot_x_sigma_rad,radar_rot_y_sigma_rad,radar_rot_z_sigma_rad,"
+                              "time_offset_held,yaw_held,roll_pitch_held\n");
     auto make_smoother = [&]() {
       smoother = std::make_unique<estimation::FixedLagSmoother>(sp, vehicle);
       smoother->SetStateCallback([&](const estimation::EstimatorState& s) {
@@ -186,6 +193,14 @@ int Run(Options o) {
                        o.converged ? 1 : 0, o.nodes, o.residual_blocks, o.initial_cost, o.final_cost,
                        o.solve_time_s * 1e3);
         smoothed.push_back({o.state.stamp_ns, o.state.T_world_imu});
+        if (calib_csv) {
+          const estimation::CalibrationEstimate e = smoother->calibration();
+          std::fprintf(calib_csv, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d\n", o.state.stamp_ns * 1e-9,
+                       e.radar_time_offset_s, e.radar_time_offset_sigma_s, e.radar_rotation_rad.x(),
+                       e.radar_rotation_rad.y(), e.radar_rotation_rad.z(), e.radar_rotation_sigma_rad.x(),
+                       e.radar_rotation_sigma_rad.y(), e.radar_rotation_sigma_rad.z(), e.radar_time_offset_held ? 1 : 0,
+                       e.radar_yaw_held ? 1 : 0, e.radar_roll_pitch_held ? 1 : 0);
+        }
       });
     };
     make_smoother();
@@ -240,6 +255,7 @@ int Run(Options o) {
     writer.Close();
     rec.Close();
     if (solves_csv) std::fclose(solves_csv);
+    if (calib_csv) std::fclose(calib_csv);
     if (auto st = formats::WriteTumFile(out_dir + "/smoothed.tum", smoothed); !st) throw std::runtime_error(st.reason);
     const double data_s = (last_ns - first_ns) * 1e-9;
     const auto& c = smoother->counters();
@@ -262,6 +278,24 @@ int Run(Options o) {
     run["radar_too_old_dropped"] = c.radar_too_old_dropped;
     run["nodes_created"] = c.nodes_created;
     run["solve_failures"] = c.solve_failures;
+    {
+      // Conventions: a beam stamped t was taken at t - radar_time_offset_s; R_imu_radar =
+      // R_nominal Exp(radar_rotation_rad). null when that state is not estimated.
+      const estimation::CalibrationEstimate e = smoother->calibration();
+      nlohmann::ordered_json cal;
+      auto val = [](bool on, double v) { return on ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
+      cal["radar_time_offset_s"] = val(e.radar_time_offset_enabled, e.radar_time_offset_s);
+      cal["radar_time_offset_sigma_s"] = val(e.radar_time_offset_enabled, e.radar_time_offset_sigma_s);
+      cal["radar_time_offset_held"] = e.radar_time_offset_enabled ? nlohmann::ordered_json(e.radar_time_offset_held) : nullptr;
+      for (int i = 0; i < 3; ++i) {
+        const char* ax[3] = {"x", "y", "z"};
+        cal[std::string("radar_rotation_") + ax[i] + "_deg"] = val(e.radar_rotation_enabled, e.radar_rotation_rad[i] * 180.0 / M_PI);
+        cal[std::string("radar_rotation_") + ax[i] + "_sigma_deg"] =
+            val(e.radar_rotation_enabled, e.radar_rotation_sigma_rad[i] * 180.0 / M_PI);
+      }
+      cal["radar_yaw_held"] = e.radar_rotation_enabled ? nlohmann::ordered_json(e.radar_yaw_held) : nullptr;
+      run["calibration"] = cal;
+    }
     std::ofstream js(out_dir + "/run.json");
     js << run.dump(2) << "\n";
     if (!js) throw std::runtime_error(out_dir + "/run.json: cannot write");

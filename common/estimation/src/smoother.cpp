@@ -56,7 +56,8 @@ struct FixedLagSmoother::Impl {
         propagator(ScaledImu(v.imu, p)),
         degradation(p.degradation),
         lidar_terms(params),
-        radar_terms(params) {
+        radar_terms(params),
+        calibration_terms(params) {
     vehicle.imu = ScaledImu(v.imu, p);
     noise.gyro_noise_density = vehicle.imu.gyro_noise_density;
     noise.accel_noise_density = vehicle.imu.accel_noise_density;
@@ -101,6 +102,7 @@ struct FixedLagSmoother::Impl {
   ImuTerms imu_terms;
   LidarTerms lidar_terms;
   RadarTerms radar_terms;
+  CalibrationTerms calibration_terms;
   StandstillTerms standstill_terms;
   PriorTerms prior_terms;
   std::unique_ptr<MarginalizationPrior> marg;
@@ -234,6 +236,7 @@ struct FixedLagSmoother::Impl {
     radar_terms.Collect(window, &terms);
     standstill_terms.Collect(window, &terms);
     prior_terms.Collect(window, &terms);
+    calibration_terms.Collect(window, &terms);
     return terms;
   }
 
@@ -284,6 +287,7 @@ struct FixedLagSmoother::Impl {
       problem.AddParameterBlock(n->vel, 3);
       problem.AddParameterBlock(n->bias, 6);
     }
+    calibration_terms.AddToProblem(&problem, window);
     prior_terms.UpdateAnchor(window);
     const Term anchor = prior_terms.AnchorTerm(window);
     problem.AddResidualBlock(anchor.cost, nullptr, anchor.blocks);
@@ -380,7 +384,11 @@ struct FixedLagSmoother::Impl {
   void UpdateNewestCovariance(Node* n, const std::vector<Term>& terms) {
     Mat6 pose_cov_tangent;
     Mat3 vel_cov;
-    if (!NewestNodeCovariance(window, terms, &pose_cov_tangent, &vel_cov)) return;
+    Eigen::MatrixXd calib_cov;
+    if (!NewestNodeCovariance(window, terms, &pose_cov_tangent, &vel_cov, calibration_terms.Blocks(window),
+                              &calib_cov))
+      return;
+    if (calib_cov.rows() == 4) calibration_terms.SetCovariance(calib_cov);
     Mat6 rot_pos = RotPosFromTangentCov(pose_cov_tangent);
     prior_terms.AddAnchorUncertainty(*n, &rot_pos, &vel_cov);
     newest_pose_cov = rot_pos;
@@ -615,6 +623,9 @@ SmootherStatus FixedLagSmoother::status() const {
   return s;
 }
 const SmootherParams& FixedLagSmoother::params() const { return impl_->params; }
+CalibrationEstimate FixedLagSmoother::calibration() const {
+  return impl_->calibration_terms.Estimate(impl_->window);
+}
 OutputMode FixedLagSmoother::mode() const { return impl_->CurrentMode(); }
 int FixedLagSmoother::window_nodes() const { return static_cast<int>(impl_->window.size()); }
 std::vector<int64_t> FixedLagSmoother::window_stamps() const { return impl_->window.Stamps(); }

@@ -1,5 +1,7 @@
 #include "roamer/estimation/smoother_factor_glue.h"
 
+#include "roamer/estimation/radar_calibrated_velocity_factor.h"
+
 #include "roamer/core/radar_geometry.h"
 #include "roamer/estimation/lidar_relative_pose_factor.h"
 #include "roamer/estimation/pose_prior_factor.h"
@@ -35,6 +37,24 @@ std::unique_ptr<ceres::CostFunction> MakeRadarFactor(RadarFactorType type,
   }
   return std::make_unique<RadarRadialSpeedFactor>(
       m.radial_speed_mps, RadarBearing(m.azimuth_rad, m.elevation_rad), ctx);
+}
+
+std::unique_ptr<ceres::CostFunction> MakeRadarCalibratedFactor(RadarFactorType type,
+                                                               const ImuPartialDelta& partial,
+                                                               const Vec3& gyro_radps, const Vec3& accel_mps2,
+                                                               const Pose3& T_imu_radar,
+                                                               const RadarVelocityMeasurement& m,
+                                                               double sigma_mps, double gravity_mps2) {
+  RadarFactorContext ctx;
+  ctx.T_imu_radar = T_imu_radar;
+  ctx.gyro_radps = gyro_radps;
+  ctx.partial = partial;
+  ctx.gravity_mps2 = gravity_mps2;
+  ctx.sigma_mps = sigma_mps;
+  if (type == RadarFactorType::kForward)
+    return std::make_unique<RadarCalibratedVelocityFactor>(Vec3::UnitX(), m.forward_speed_mps, ctx, accel_mps2);
+  return std::make_unique<RadarCalibratedVelocityFactor>(-RadarBearing(m.azimuth_rad, m.elevation_rad),
+                                                         m.radial_speed_mps, ctx, accel_mps2);
 }
 
 std::unique_ptr<ceres::CostFunction> MakePosePriorFactor(const Pose3& T_world_imu, const Mat6& cov_p_theta) {

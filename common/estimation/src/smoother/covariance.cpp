@@ -7,6 +7,10 @@
 // so this costs a few 15×15 products per node, against a sparse JᵀJ and Cholesky of the whole
 // window (measured: 0.58 ms of a 2.05 ms update). What is left of the newest node is its
 // information; the pose/velocity part of its inverse is the marginal covariance.
+// Extra Euclidean blocks (the calibration states, tied to every radar factor) form one more
+// 15-column "node" after the newest, padded with unit information on its unused columns (they
+// couple to nothing, so the padding changes no other entry); it is never eliminated, and the
+// joint inverse of what is left (newest node, extra) gives both marginals.
 #include "covariance.h"
 
 #include <Eigen/Cholesky>
@@ -20,7 +24,8 @@
 namespace roamer::estimation {
 
 bool NewestNodeCovariance(const Window& w, const std::vector<Term>& terms, Mat6* pose_cov_tangent,
-                          Mat3* vel_cov) {
+                          Mat3* vel_cov, const std::vector<std::pair<double*, int>>& extra,
+                          Eigen::MatrixXd* extra_cov) {
   using Mat15 = Eigen::Matrix<double, 15, 15>;
   std::unordered_map<const double*, std::pair<int, int>> where;  // block → (node index, column)
   int N = 0;
@@ -32,6 +37,17 @@ bool NewestNodeCovariance(const Window& w, const std::vector<Term>& terms, Mat6*
   }
   if (N == 0) return false;
   std::map<std::pair<int, int>, Mat15> H;  // (a ≤ b)
+  int extra_cols = 0;
+  for (const auto& [block, size] : extra) {
+    where[block] = {N, extra_cols};
+    extra_cols += size;
+  }
+  if (extra_cols > 15) return false;
+  if (!extra.empty()) {
+    Mat15 pad = Mat15::Zero();
+    for (int i = extra_cols; i < 15; ++i) pad(i, i) = 1.0;
+    H[{N, N}] = pad;
+  }
   LinearizedTerm lin;
   for (const Term& term : terms) {
     if (!Linearize(*term.cost, term.loss, term.blocks, &lin)) return false;
@@ -73,6 +89,27 @@ bool NewestNodeCovariance(const Window& w, const std::vector<Term>& terms, Mat6*
       }
     }
     H.erase(H.lower_bound({k, k}), H.lower_bound({k + 1, 0}));
+  }
+  if (!extra.empty()) {
+    using Mat30 = Eigen::Matrix<double, 30, 30>;
+    const auto aa = H.find({N - 1, N - 1}), ab = H.find({N - 1, N}), bb = H.find({N, N});
+    if (aa == H.end() || bb == H.end()) return false;
+    Mat30 info = Mat30::Zero();
+    info.topLeftCorner<15, 15>() = aa->second;
+    info.bottomRightCorner<15, 15>() = bb->second;
+    if (ab != H.end()) {
+      info.topRightCorner<15, 15>() = ab->second;
+      info.bottomLeftCorner<15, 15>() = ab->second.transpose();
+    }
+    info = 0.5 * (info + info.transpose()).eval();
+    const Eigen::LLT<Mat30> llt(info);
+    if (llt.info() != Eigen::Success) return false;
+    const Mat30 cov = llt.solve(Mat30::Identity());
+    if (!cov.allFinite()) return false;
+    *pose_cov_tangent = cov.topLeftCorner<6, 6>();
+    *vel_cov = cov.block<3, 3>(6, 6);
+    if (extra_cov) *extra_cov = cov.block(15, 15, extra_cols, extra_cols);
+    return true;
   }
   auto nn = H.find({N - 1, N - 1});
   if (nn == H.end()) return false;

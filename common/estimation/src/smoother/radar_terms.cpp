@@ -2,6 +2,8 @@
 // own; each is tied to its exact time through the partial preintegration from the preceding node
 // (ImuPartialDelta), with ω the gyro interpolated at the beam time. The factor is rebuilt when
 // the preceding node changed (a node inserted between) or its bias moved past the thresholds.
+// With online calibration (smoother.calibration.*) the factor also takes the window's radar time
+// offset and mounting correction blocks (radar_calibrated_velocity_factor.h).
 #include <algorithm>
 
 #include "roamer/estimation/smoother_factor_glue.h"
@@ -43,8 +45,7 @@ void RadarTerms::Evaluate(const Window& w, SmootherStatusTracker* status) {
     Node* n = w.Find(r->node_t_ns);
     if (n == nullptr) continue;
     r->status_evaluated = true;
-    status->OnEvaluated(SmootherStatusTracker::kRadar, r->m.stamp_ns,
-                        WhitenedResidualNorm(*r->factor, {n->pose, n->vel, n->bias}));
+    status->OnEvaluated(SmootherStatusTracker::kRadar, r->m.stamp_ns, WhitenedResidualNorm(*r->factor, Blocks(w, *n)));
   }
 }
 
@@ -68,8 +69,11 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     const ImuPartialDelta partial = ImuPartialDelta::From(pre);
     Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
     imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
-    r->factor = MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
-                                params_.radar_sigma_mps, gravity_mps2);
+    r->factor = params_.calibration.Any()
+                    ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t, acc_t, T_imu_radar, r->m,
+                                                params_.radar_sigma_mps, gravity_mps2)
+                    : MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
+                                      params_.radar_sigma_mps, gravity_mps2);
   }
 }
 
@@ -77,8 +81,17 @@ void RadarTerms::Collect(const Window& w, std::vector<Term>* out) const {
   for (const auto& r : entries_) {
     if (!r->factor) continue;
     Node& n = w.At(r->node_t_ns);
-    out->push_back({r->factor.get(), huber_.get(), params_.radar_huber_scale, {n.pose, n.vel, n.bias}, r->node_t_ns});
+    out->push_back({r->factor.get(), huber_.get(), params_.radar_huber_scale, Blocks(w, n), r->node_t_ns});
   }
+}
+
+std::vector<double*> RadarTerms::Blocks(const Window& w, const Node& n) const {
+  // Nodes and calibration blocks belong to the window; the factors only read them (the solver
+  // writes through the same pointers).
+  Node& node = const_cast<Node&>(n);
+  if (!params_.calibration.Any()) return {node.pose, node.vel, node.bias};
+  CalibrationBlocks& c = const_cast<Window&>(w).calib;
+  return {node.pose, node.vel, node.bias, c.radar_td, c.radar_dphi};
 }
 
 void RadarTerms::OnNodeMarginalised(int64_t t_ns) {

@@ -8,6 +8,8 @@
 // The cost functions are owned here and borrowed by ceres::Problem (DO_NOT_TAKE_OWNERSHIP) and by
 // the marginalisation (smoother_factor_glue.h). Internal to roamer_estimation.
 #include <ceres/loss_function.h>
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
 
 #include <functional>
 #include <map>
@@ -104,6 +106,9 @@ class RadarTerms {
   void OnNodeMarginalised(int64_t t_ns);
 
  private:
+  /// The factor's blocks: the node's, then the window's calibration blocks when calibrating.
+  std::vector<double*> Blocks(const Window& w, const Node& n) const;
+
   struct Entry {
     RadarVelocityMeasurement m;
     int64_t node_t_ns = kNoNode;  ///< preceding node the factor is built on
@@ -114,6 +119,32 @@ class RadarTerms {
   const SmootherParams& params_;
   std::unique_ptr<ceres::LossFunction> huber_;
   std::vector<std::unique_ptr<Entry>> entries_;
+};
+
+/// Online calibration of the radar (calibration_terms.cpp): the priors on the window's
+/// calibration blocks (placed once, never marginalised), the observability decision per solve,
+/// and the estimate with its standard deviation after the solve.
+class CalibrationTerms {
+ public:
+  explicit CalibrationTerms(const SmootherParams& params);
+  void Collect(const Window& w, std::vector<Term>* out) const;
+  /// Adds the calibration blocks to the solve's problem, each held (constant, or a subset of the
+  /// rotation's axes) where the window's motion does not excite it (CalibrationParams).
+  void AddToProblem(ceres::Problem* problem, const Window& w);
+  /// After the covariance: the marginal covariance of [δt; δφ] (4×4), if it could be formed.
+  void SetCovariance(const Eigen::Matrix4d& cov) { cov_ = cov; has_cov_ = true; }
+  /// The blocks in the covariance's order (empty when calibration is off).
+  std::vector<std::pair<double*, int>> Blocks(const Window& w) const;
+  CalibrationEstimate Estimate(const Window& w) const;
+
+ private:
+  const SmootherParams& params_;
+  std::unique_ptr<ceres::CostFunction> prior_td_, prior_dphi_;
+  ceres::SubsetManifold hold_yaw_{3, {2}};
+  ceres::SubsetManifold hold_roll_pitch_{3, {0, 1}};
+  bool td_held_ = true, yaw_held_ = true, roll_pitch_held_ = true;
+  bool has_cov_ = false;
+  Eigen::Matrix4d cov_ = Eigen::Matrix4d::Zero();
 };
 
 /// Standstill: zero velocity on each still node, zero relative motion between consecutive still

@@ -57,8 +57,18 @@ struct Term {
   int64_t owner_t_ns = kNoNode;  ///< node the term is attached to
 };
 
+/// The window's calibration states (smoother.calibration.*): Euclidean blocks that live as
+/// long as the smoother, shared by every radar factor of the window (radar_terms.cpp).
+struct CalibrationBlocks {
+  double radar_td[1] = {0.0};              ///< radar time offset δt [s] (stamp t taken at t − δt)
+  double radar_dphi[3] = {0.0, 0.0, 0.0};  ///< R_imu_radar = R_nominal Exp(δφ) [rad]
+};
+
 class Window {
  public:
+  /// Calibration blocks (used only when calibration is enabled; never move).
+  CalibrationBlocks calib;
+
   using NodeMap = std::map<int64_t, std::unique_ptr<Node>>;
 
   bool empty() const { return nodes_.empty(); }

@@ -154,6 +154,23 @@ struct SmoothedOutput {
   int residual_blocks = 0;
 };
 
+/// The online calibration states (smoother.calibration.*) after the last solve. Conventions:
+/// a beam stamped t was taken at t − radar_time_offset_s; R_imu_radar = R_nominal Exp(δφ).
+/// σ are the marginal standard deviations of the window (prior and marginalisation included);
+/// 0 before the first covariance. `*_held`: the window lacked the excitation and the state was
+/// held at its estimate in the last solve (CalibrationParams).
+struct CalibrationEstimate {
+  bool radar_time_offset_enabled = false;
+  bool radar_rotation_enabled = false;
+  double radar_time_offset_s = 0.0;        ///< δt_radar [s]
+  double radar_time_offset_sigma_s = 0.0;  ///< [s]
+  Vec3 radar_rotation_rad = Vec3::Zero();  ///< δφ_radar (radar axes x, y, z) [rad]
+  Vec3 radar_rotation_sigma_rad = Vec3::Zero();  ///< [rad]
+  bool radar_time_offset_held = true;
+  bool radar_yaw_held = true;
+  bool radar_roll_pitch_held = true;
+};
+
 class FixedLagSmoother {
  public:
   using StateCallback = std::function<void(const EstimatorState&)>;
@@ -215,6 +232,8 @@ class FixedLagSmoother {
 
   const SmootherCounters& counters() const;
   const SmootherParams& params() const;
+  /// The online calibration states (all zero and disabled unless smoother.calibration.* is on).
+  CalibrationEstimate calibration() const;
   OutputMode mode() const;
   /// Nodes currently in the window (diagnostics, tests).
   int window_nodes() const;

@@ -32,6 +32,14 @@ std::unique_ptr<ceres::CostFunction> MakeRadarFactor(RadarFactorType type,
                                                      const Vec3& gyro_radps, const Pose3& T_imu_radar,
                                                      const RadarVelocityMeasurement& m,
                                                      double sigma_mps, double gravity_mps2);
+/// Radar factor with the calibration blocks (radar_calibrated_velocity_factor.h) on
+/// (pose_i, vel_i, bias_i, δt_radar, δφ_radar); accel_mps2 the raw accelerometer at the stamp.
+std::unique_ptr<ceres::CostFunction> MakeRadarCalibratedFactor(RadarFactorType type,
+                                                               const ImuPartialDelta& partial,
+                                                               const Vec3& gyro_radps, const Vec3& accel_mps2,
+                                                               const Pose3& T_imu_radar,
+                                                               const RadarVelocityMeasurement& m,
+                                                               double sigma_mps, double gravity_mps2);
 /// Priors; pose covariance over the PoseManifold tangent [δp; δθ].
 std::unique_ptr<ceres::CostFunction> MakePosePriorFactor(const Pose3& T_world_imu, const Mat6& cov_p_theta);
 /// Joint prior on (velocity, bias) blocks; covariance over [v (world); b_a; b_g].

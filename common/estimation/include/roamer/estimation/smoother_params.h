@@ -69,6 +69,26 @@ enum class RadarFactorType : uint8_t {
 };
 enum class LinearSolver : uint8_t { kDenseSchur = 0, kSparseNormalCholesky = 1, kDenseQr = 2 };
 
+/// Online calibration of the radar (smoother.calibration.*): extra states of the window, off by
+/// default. Convention (roamer/sim/calibration_error.h): a beam stamped t was taken at t − δt;
+/// the true R_imu_radar = R_nominal Exp(δφ). Each state starts at 0 (vehicle.yaml) with a prior
+/// of the stated σ; it is one block the window keeps, so the marginalisation prior carries what
+/// the leaving beams said about it. It is held at its estimate (constant in the solve) while the
+/// window lacks the motion that makes it observable: the time offset needs acceleration
+/// (δt·v̇ is what it changes), the mounting yaw needs yaw rate (in a turn the IMU's centripetal
+/// acceleration tells the velocity's direction in the body frame; on a straight road a yawed
+/// radar is indistinguishable from sideslip), roll and pitch need speed.
+struct CalibrationParams {
+  bool radar_time_offset = false;               ///< estimate δt_radar
+  bool radar_rotation = false;                  ///< estimate δφ_radar
+  double prior_sigma_radar_time_offset_s = 0.05;  ///< prior σ of δt around 0 [s]
+  double prior_sigma_radar_rotation_rad = 0.05;   ///< prior σ per axis of δφ around 0 [rad]
+  double min_accel_mps2 = 0.5;                  ///< window max |Δv/Δt| between nodes to free δt [m/s²]
+  double min_yaw_rate_radps = 0.1;              ///< window max |yaw rate| to free the yaw of δφ [rad/s]
+  double min_speed_mps = 1.0;                   ///< window min speed to free roll/pitch of δφ [m/s]
+  bool Any() const { return radar_time_offset || radar_rotation; }
+};
+
 /// Upper bound on SmootherParams::lag_s [s] (see Validate).
 inline constexpr double kMaxLagS = 30.0;
 
@@ -134,6 +154,7 @@ struct SmootherParams {
   InitializerParams init;
   StandstillParams standstill;
   DegradationParams degradation;        ///< degradation.h: off by default (deterministic)
+  CalibrationParams calibration;        ///< online calibration states: off by default
 
   bool UsesLidar() const { return mode != FusionMode::kRI; }
   bool UsesRadar() const { return mode != FusionMode::kLI; }
@@ -149,7 +170,8 @@ const ParamTable<InMotionInitParams>& InMotionInitParamTable();
 const ParamTable<InitializerParams>& InitializerParamTable();
 const ParamTable<StandstillParams>& StandstillParamTable();
 const ParamTable<DegradationParams>& DegradationParamTable();
-/// SmootherParams' own rows followed by init.*, standstill.* and degradation.*: the whole
+const ParamTable<CalibrationParams>& CalibrationParamTable();
+/// SmootherParams' own rows followed by init.*, standstill.*, degradation.* and calibration.*: the whole
 /// `smoother:` map.
 const ParamTable<SmootherParams>& SmootherParamTable();
 

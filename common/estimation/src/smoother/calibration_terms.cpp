@@ -1,0 +1,96 @@
+// Online radar calibration (CalibrationParams, smoother_params.h): priors on the window's
+// calibration blocks, the observability gate, and the reported estimate.
+//
+// Observability over the window's nodes (consecutive a → b, Δt = t_b − t_a):
+//   acceleration  max |v_b − v_a| / Δt         frees δt   (the radar factor moves by δt·v̇)
+//   yaw rate      max |Log(R_aᵀ R_b)_z| / Δt   frees δφ_z (turns: the centripetal acceleration
+//                                                           ties the velocity's body direction)
+//   speed         min |v|                      frees δφ_x, δφ_y
+// A held state stays in the problem as a constant (or a SubsetManifold holds some axes), so the
+// factors and the marginalisation keep their layout; only the solver does not move it.
+#include <algorithm>
+#include <cmath>
+
+#include "roamer/core/time.h"
+#include "roamer/estimation/calibration_prior_factor.h"
+#include "roamer/estimation/pose_manifold.h"
+#include "terms.h"
+
+namespace roamer::estimation {
+
+CalibrationTerms::CalibrationTerms(const SmootherParams& params) : params_(params) {
+  const CalibrationParams& c = params.calibration;
+  prior_td_ = std::make_unique<CalibrationPriorFactor>(std::vector<double>{0.0},
+                                                       std::vector<double>{c.prior_sigma_radar_time_offset_s});
+  const double s = c.prior_sigma_radar_rotation_rad;
+  prior_dphi_ = std::make_unique<CalibrationPriorFactor>(std::vector<double>{0.0, 0.0, 0.0},
+                                                         std::vector<double>{s, s, s});
+}
+
+void CalibrationTerms::Collect(const Window& w, std::vector<Term>* out) const {
+  if (!params_.calibration.Any()) return;
+  CalibrationBlocks& c = const_cast<Window&>(w).calib;
+  out->push_back({prior_td_.get(), nullptr, 0.0, {c.radar_td}, kNoNode});
+  out->push_back({prior_dphi_.get(), nullptr, 0.0, {c.radar_dphi}, kNoNode});
+}
+
+std::vector<std::pair<double*, int>> CalibrationTerms::Blocks(const Window& w) const {
+  if (!params_.calibration.Any()) return {};
+  CalibrationBlocks& c = const_cast<Window&>(w).calib;
+  return {{c.radar_td, 1}, {c.radar_dphi, 3}};
+}
+
+void CalibrationTerms::AddToProblem(ceres::Problem* problem, const Window& w) {
+  const CalibrationParams& p = params_.calibration;
+  if (!p.Any()) return;
+  double max_accel = 0.0, max_yaw_rate = 0.0, min_speed = 1e300;
+  const Node* prev = nullptr;
+  for (const auto& [t, n] : w.nodes()) {
+    min_speed = std::min(min_speed, n->v().norm());
+    if (prev != nullptr) {
+      const double dt = NsToSeconds(n->t_ns - prev->t_ns);
+      if (dt > 0.0) {
+        max_accel = std::max(max_accel, (n->v() - prev->v()).norm() / dt);
+        const Mat3 Ra = PoseFromBlock(prev->pose).R, Rb = PoseFromBlock(n->pose).R;
+        max_yaw_rate = std::max(max_yaw_rate, std::abs(LogSO3(Ra.transpose() * Rb).z()) / dt);
+      }
+    }
+    prev = n.get();
+  }
+  const bool moving = w.size() >= 2;
+  td_held_ = !(p.radar_time_offset && moving && max_accel >= p.min_accel_mps2);
+  yaw_held_ = !(p.radar_rotation && moving && max_yaw_rate >= p.min_yaw_rate_radps);
+  roll_pitch_held_ = !(p.radar_rotation && moving && min_speed >= p.min_speed_mps);
+  CalibrationBlocks& c = const_cast<Window&>(w).calib;
+  problem->AddParameterBlock(c.radar_td, 1);
+  if (td_held_) problem->SetParameterBlockConstant(c.radar_td);
+  if (yaw_held_ && roll_pitch_held_) {
+    problem->AddParameterBlock(c.radar_dphi, 3);
+    problem->SetParameterBlockConstant(c.radar_dphi);
+  } else if (yaw_held_) {
+    problem->AddParameterBlock(c.radar_dphi, 3, &hold_yaw_);
+  } else if (roll_pitch_held_) {
+    problem->AddParameterBlock(c.radar_dphi, 3, &hold_roll_pitch_);
+  } else {
+    problem->AddParameterBlock(c.radar_dphi, 3);
+  }
+}
+
+CalibrationEstimate CalibrationTerms::Estimate(const Window& w) const {
+  CalibrationEstimate e;
+  e.radar_time_offset_enabled = params_.calibration.radar_time_offset;
+  e.radar_rotation_enabled = params_.calibration.radar_rotation;
+  if (!params_.calibration.Any()) return e;
+  e.radar_time_offset_s = w.calib.radar_td[0];
+  e.radar_rotation_rad = Vec3(w.calib.radar_dphi[0], w.calib.radar_dphi[1], w.calib.radar_dphi[2]);
+  if (has_cov_) {
+    e.radar_time_offset_sigma_s = std::sqrt(std::max(0.0, cov_(0, 0)));
+    for (int i = 0; i < 3; ++i) e.radar_rotation_sigma_rad[i] = std::sqrt(std::max(0.0, cov_(1 + i, 1 + i)));
+  }
+  e.radar_time_offset_held = td_held_;
+  e.radar_yaw_held = yaw_held_;
+  e.radar_roll_pitch_held = roll_pitch_held_;
+  return e;
+}
+
+}  // namespace roamer::estimation
