@@ -1,6 +1,7 @@
-// Radar velocity factor with online calibration (time offset δt, mounting correction δφ): zero
-// residual at the true calibration, analytic vs numeric Jacobians through the manifold (with a
-// negative control), reduction to the uncalibrated factor, and the effect of each calibration.
+// Calibration factors: the radar velocity factor with online calibration (time offset δt,
+// mounting correction δφ) and the LiDAR relative-pose factor with the odometry's time offset:
+// zero residual at the true calibration, analytic vs numeric Jacobians through the manifold (with
+// negative controls), reduction to the uncalibrated factor, and the effect of each calibration.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,8 @@
 #include "imu_test_helpers.h"
 #include "jacobian_check.h"
 #include "roamer/core/radar_geometry.h"
+#include "roamer/estimation/lidar_relative_pose_factor.h"
+#include "roamer/estimation/lidar_time_offset_factor.h"
 #include "roamer/estimation/pose_manifold.h"
 #include "roamer/estimation/radar_calibrated_velocity_factor.h"
 
@@ -154,6 +157,88 @@ TEST(RadarCalibratedVelocityFactor, EffectOfTimeOffsetAndMounting) {
   const double dpsi = 0.02;
   EXPECT_NEAR(Eval(fwd, s.Blocks(s.ba, s.bg, 0.0, Vec3(0, 0, dpsi))) * ctx.sigma_mps, dpsi * v_R.y(),
               2e-4 * std::abs(v_R.norm()));
+}
+
+
+// ---------------------------------------------------------------- LiDAR time offset
+
+struct LidarScene {
+  AnalyticTrajectory traj;
+  double t_a = 0.4, t_b = 0.5;
+  Pose3 T(double t) const { return {traj.R(t), traj.p(t)}; }
+  std::vector<std::vector<double>> Blocks(double td) const {
+    const Vec3 va = traj.v(t_a), vb = traj.v(t_b);
+    return {PoseVec(T(t_a)), {va[0], va[1], va[2]}, PoseVec(T(t_b)), {vb[0], vb[1], vb[2]}, {td}};
+  }
+  // The increment the odometry reports when its stamps are late by td.
+  Pose3 Measured(double td) const { return T(t_a - td).Inverse() * T(t_b - td); }
+};
+
+Mat6 Cov() { return Mat6::Identity() * 1e-4; }
+
+TEST(LidarTimeOffsetFactor, ZeroResidualAtTheTrueOffset) {
+  const LidarScene s;
+  const double td = 0.04;
+  auto f = LidarTimeOffsetFactor::Create(s.Measured(td), Cov(), s.t_b - s.t_a);
+  ASSERT_TRUE(f) << f.reason;
+  Vec6 r;
+  auto eval = [&](double td_est) {
+    const auto x = s.Blocks(td_est);
+    const double* p[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
+    EXPECT_TRUE((*f)->Evaluate(p, r.data(), nullptr));
+    return (r * 1e-2).norm();  // back to [rad, m]
+  };
+  // The rotation shift is exact here (constant ω); the position shift is first order:
+  // ½ td² |a| ≲ 2 mm per end.
+  const double at_truth = eval(td), at_zero = eval(0.0);
+  std::printf("LiDAR increment error: %.2e at the true offset, %.2e at zero\n", at_truth, at_zero);
+  EXPECT_LT(at_truth, 3e-3);
+  // Over a 0.1 s increment the offset shows only through the change of velocity and rate
+  // (|a| ≈ 2 m/s², ω × v): 40 ms leave ~1.6 cm, against ~1e-4 when modelled.
+  EXPECT_GT(at_zero, 0.01);
+  EXPECT_LT(at_truth, 0.05 * at_zero);
+}
+
+TEST(LidarTimeOffsetFactor, ReducesToTheRelativePoseFactorAtZeroOffset) {
+  const LidarScene s;
+  const Pose3 Tm = s.Measured(0.03) * Pose3{ExpSO3(Vec3(0.01, -0.02, 0.015)), Vec3(0.05, -0.02, 0.03)};
+  auto f = LidarTimeOffsetFactor::Create(Tm, Cov(), s.t_b - s.t_a);
+  auto g = LidarRelativePoseFactor::Create(Tm, Cov());
+  ASSERT_TRUE(f && g);
+  const auto x = s.Blocks(0.0);
+  const double* p5[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
+  const double* p2[2] = {x[0].data(), x[2].data()};
+  Vec6 r1, r2;
+  Eigen::Matrix<double, 6, 7, Eigen::RowMajor> A0, A1, B0, B2;
+  Eigen::Matrix<double, 6, 3, Eigen::RowMajor> B1, B3;
+  Vec6 B4;
+  double* ja[2] = {A0.data(), A1.data()};
+  double* jb[5] = {B0.data(), B1.data(), B2.data(), B3.data(), B4.data()};
+  ASSERT_TRUE((*g)->Evaluate(p2, r1.data(), ja));
+  ASSERT_TRUE((*f)->Evaluate(p5, r2.data(), jb));
+  EXPECT_LT((r1 - r2).norm(), 1e-12);
+  EXPECT_LT((A0 - B0).norm() + (A1 - B2).norm(), 1e-9);
+  EXPECT_LT(B1.norm() + B3.norm(), 1e-15);  // velocities enter only through δt
+}
+
+TEST(LidarTimeOffsetFactor, JacobiansMatchNumericThroughManifold) {
+  const LidarScene s;
+  PoseManifold pm;
+  const std::vector<const ceres::Manifold*> m = {&pm, nullptr, &pm, nullptr, nullptr};
+  const Pose3 Tm = s.Measured(0.04) * Pose3{ExpSO3(Vec3(0.01, -0.02, 0.015)), Vec3(0.05, -0.02, 0.03)};
+  auto f = LidarTimeOffsetFactor::Create(Tm, Cov(), s.t_b - s.t_a);
+  ASSERT_TRUE(f);
+  for (const double td : {0.0, 0.037}) {
+    auto x = s.Blocks(td);
+    x[1][0] += 0.3;  // velocities off the truth
+    x[3][2] -= 0.2;
+    std::string log;
+    double err = 0;
+    EXPECT_TRUE(CheckJacobians(**f, m, x, 1e-6, &log, &err)) << "td " << td << log;
+    std::printf("LidarTimeOffsetFactor (td=%.3f) max relative Jacobian error %.2e\n", td, err);
+    EXPECT_FALSE(CheckJacobians(CorruptedJacobian(f->get(), 4, 2, 0, 0.5), m, x, 1e-6));
+    EXPECT_FALSE(CheckJacobians(CorruptedJacobian(f->get(), 1, 4, 1, 0.5), m, x, 1e-6));
+  }
 }
 
 }  // namespace

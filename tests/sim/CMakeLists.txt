@@ -15,7 +15,7 @@ roamer_test(test_sim_imu_integration
 # Dataset fixtures for every test that needs a drive: declare
 #   set_tests_properties(<test> PROPERTIES FIXTURES_REQUIRED dataset_default_s1)
 # and read ${CMAKE_BINARY_DIR}/datasets/default_s1 (see common/dataset/README.md).
-foreach(spec default:1 default:2 twisty:1 lidar_degraded:1)
+foreach(spec default:1 default:2 twisty:1 lidar_degraded:1 miscalibrated:1)
   string(REPLACE ":" ";" parts ${spec})
   list(GET parts 0 scenario)
   list(GET parts 1 seed)

@@ -388,7 +388,7 @@ struct FixedLagSmoother::Impl {
     if (!NewestNodeCovariance(window, terms, &pose_cov_tangent, &vel_cov, calibration_terms.Blocks(window),
                               &calib_cov))
       return;
-    if (calib_cov.rows() == 4) calibration_terms.SetCovariance(calib_cov);
+    if (calib_cov.rows() >= 4) calibration_terms.SetCovariance(calib_cov);
     Mat6 rot_pos = RotPosFromTangentCov(pose_cov_tangent);
     prior_terms.AddAnchorUncertainty(*n, &rot_pos, &vel_cov);
     newest_pose_cov = rot_pos;

@@ -2,10 +2,12 @@
 // calibration blocks, the observability gate, and the reported estimate.
 //
 // Observability over the window's nodes (consecutive a → b, Δt = t_b − t_a):
-//   acceleration  max |v_b − v_a| / Δt         frees δt   (the radar factor moves by δt·v̇)
+//   acceleration  max |v_b − v_a| / Δt         frees δt_radar (the radar factor moves by δt·v̇)
+//                                              and δt_lidar (a relative pose shifted in time
+//                                              changes only where velocity or rate changes)
 //   yaw rate      max |Log(R_aᵀ R_b)_z| / Δt   frees δφ_z (turns: the centripetal acceleration
 //                                                           ties the velocity's body direction)
-//   speed         min |v|                      frees δφ_x, δφ_y
+//   speed         min |v|                      frees δφ_x, δφ_y (only with radar_rotation_roll_pitch)
 // A held state stays in the problem as a constant (or a SubsetManifold holds some axes), so the
 // factors and the marginalisation keep their layout; only the solver does not move it.
 #include <algorithm>
@@ -25,6 +27,8 @@ CalibrationTerms::CalibrationTerms(const SmootherParams& params) : params_(param
   const double s = c.prior_sigma_radar_rotation_rad;
   prior_dphi_ = std::make_unique<CalibrationPriorFactor>(std::vector<double>{0.0, 0.0, 0.0},
                                                          std::vector<double>{s, s, s});
+  prior_lidar_td_ = std::make_unique<CalibrationPriorFactor>(std::vector<double>{0.0},
+                                                             std::vector<double>{c.prior_sigma_lidar_time_offset_s});
 }
 
 void CalibrationTerms::Collect(const Window& w, std::vector<Term>* out) const {
@@ -32,11 +36,14 @@ void CalibrationTerms::Collect(const Window& w, std::vector<Term>* out) const {
   CalibrationBlocks& c = const_cast<Window&>(w).calib;
   out->push_back({prior_td_.get(), nullptr, 0.0, {c.radar_td}, kNoNode});
   out->push_back({prior_dphi_.get(), nullptr, 0.0, {c.radar_dphi}, kNoNode});
+  if (params_.calibration.lidar_time_offset)
+    out->push_back({prior_lidar_td_.get(), nullptr, 0.0, {c.lidar_td}, kNoNode});
 }
 
 std::vector<std::pair<double*, int>> CalibrationTerms::Blocks(const Window& w) const {
   if (!params_.calibration.Any()) return {};
   CalibrationBlocks& c = const_cast<Window&>(w).calib;
+  if (params_.calibration.lidar_time_offset) return {{c.radar_td, 1}, {c.radar_dphi, 3}, {c.lidar_td, 1}};
   return {{c.radar_td, 1}, {c.radar_dphi, 3}};
 }
 
@@ -60,8 +67,13 @@ void CalibrationTerms::AddToProblem(ceres::Problem* problem, const Window& w) {
   const bool moving = w.size() >= 2;
   td_held_ = !(p.radar_time_offset && moving && max_accel >= p.min_accel_mps2);
   yaw_held_ = !(p.radar_rotation && moving && max_yaw_rate >= p.min_yaw_rate_radps);
-  roll_pitch_held_ = !(p.radar_rotation && moving && min_speed >= p.min_speed_mps);
+  roll_pitch_held_ = !(p.radar_rotation && p.radar_rotation_roll_pitch && moving && min_speed >= p.min_speed_mps);
+  lidar_td_held_ = !(p.lidar_time_offset && moving && max_accel >= p.min_accel_mps2);
   CalibrationBlocks& c = const_cast<Window&>(w).calib;
+  if (p.lidar_time_offset) {
+    problem->AddParameterBlock(c.lidar_td, 1);
+    if (lidar_td_held_) problem->SetParameterBlockConstant(c.lidar_td);
+  }
   problem->AddParameterBlock(c.radar_td, 1);
   if (td_held_) problem->SetParameterBlockConstant(c.radar_td);
   if (yaw_held_ && roll_pitch_held_) {
@@ -81,9 +93,13 @@ CalibrationEstimate CalibrationTerms::Estimate(const Window& w) const {
   e.radar_time_offset_enabled = params_.calibration.radar_time_offset;
   e.radar_rotation_enabled = params_.calibration.radar_rotation;
   if (!params_.calibration.Any()) return e;
+  e.lidar_time_offset_enabled = params_.calibration.lidar_time_offset;
+  e.lidar_time_offset_s = w.calib.lidar_td[0];
+  e.lidar_time_offset_held = lidar_td_held_;
+  if (has_cov_ && cov_.rows() == 5) e.lidar_time_offset_sigma_s = std::sqrt(std::max(0.0, cov_(4, 4)));
   e.radar_time_offset_s = w.calib.radar_td[0];
   e.radar_rotation_rad = Vec3(w.calib.radar_dphi[0], w.calib.radar_dphi[1], w.calib.radar_dphi[2]);
-  if (has_cov_) {
+  if (has_cov_ && cov_.rows() >= 4) {
     e.radar_time_offset_sigma_s = std::sqrt(std::max(0.0, cov_(0, 0)));
     for (int i = 0; i < 3; ++i) e.radar_rotation_sigma_rad[i] = std::sqrt(std::max(0.0, cov_(1 + i, 1 + i)));
   }

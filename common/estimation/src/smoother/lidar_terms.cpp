@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "roamer/estimation/smoother_factor_glue.h"
+#include "roamer/core/time.h"
+#include "roamer/estimation/lidar_time_offset_factor.h"
 #include "terms.h"
 
 namespace roamer::estimation {
@@ -31,7 +33,7 @@ void LidarTerms::Evaluate(const Window& w, SmootherStatusTracker* status) {
     if (a == nullptr || b == nullptr) continue;
     l->status_evaluated = true;
     status->OnEvaluated(SmootherStatusTracker::kLidar, l->m.stamp_ns,
-                        WhitenedResidualNorm(*l->factor, {a->pose, b->pose}));
+                        WhitenedResidualNorm(*l->factor, Blocks(w, *a, *b)));
   }
 }
 
@@ -74,7 +76,13 @@ void LidarTerms::Process(const LidarOdometryMeasurement& m, const Window& w, int
   e->m = m;
   e->t0_ns = n0->t_ns;
   e->t1_ns = n1->t_ns;
-  e->factor = MakeLidarFactor(m.T_prev_curr, m.covariance * params_.lidar_cov_scale);
+  if (params_.calibration.lidar_time_offset) {
+    auto f = LidarTimeOffsetFactor::Create(m.T_prev_curr, m.covariance * params_.lidar_cov_scale,
+                                           NsToSeconds(n1->t_ns - n0->t_ns));
+    if (f) e->factor = std::move(*f);
+  } else {
+    e->factor = MakeLidarFactor(m.T_prev_curr, m.covariance * params_.lidar_cov_scale);
+  }
   if (!e->factor) {  // covariance not SPD
     ++counters->lidar_invalid;
     return;
@@ -106,8 +114,16 @@ void LidarTerms::Collect(const Window& w, std::vector<Term>* out) const {
     if (l->withheld) continue;
     Node& a = w.At(l->t0_ns);
     Node& b = w.At(l->t1_ns);
-    out->push_back({l->factor.get(), huber_.get(), params_.lidar_huber_scale, {a.pose, b.pose}, l->t0_ns});
+    out->push_back({l->factor.get(), huber_.get(), params_.lidar_huber_scale, Blocks(w, a, b), l->t0_ns});
   }
+}
+
+std::vector<double*> LidarTerms::Blocks(const Window& w, const Node& a, const Node& b) const {
+  // Nodes and the calibration block belong to the window; the factors only read them.
+  Node& na = const_cast<Node&>(a);
+  Node& nb = const_cast<Node&>(b);
+  if (!params_.calibration.lidar_time_offset) return {na.pose, nb.pose};
+  return {na.pose, na.vel, nb.pose, nb.vel, const_cast<Window&>(w).calib.lidar_td};
 }
 
 void LidarTerms::OnNodeMarginalised(int64_t t_ns, const Window& w) {

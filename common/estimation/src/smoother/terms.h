@@ -72,6 +72,9 @@ class LidarTerms {
 
  private:
   bool InDegradedInterval(int64_t t_ns) const;
+  /// The factor's blocks: the two poses, or with the LiDAR time offset (smoother.calibration)
+  /// poses and velocities and the window's offset block.
+  std::vector<double*> Blocks(const Window& w, const Node& a, const Node& b) const;
   int64_t DegradedSince() const;
 
   struct Entry {
@@ -131,20 +134,20 @@ class CalibrationTerms {
   /// Adds the calibration blocks to the solve's problem, each held (constant, or a subset of the
   /// rotation's axes) where the window's motion does not excite it (CalibrationParams).
   void AddToProblem(ceres::Problem* problem, const Window& w);
-  /// After the covariance: the marginal covariance of [δt; δφ] (4×4), if it could be formed.
-  void SetCovariance(const Eigen::Matrix4d& cov) { cov_ = cov; has_cov_ = true; }
+  /// After the covariance: the marginal covariance of the Blocks() (in their order).
+  void SetCovariance(const Eigen::MatrixXd& cov) { cov_ = cov; has_cov_ = true; }
   /// The blocks in the covariance's order (empty when calibration is off).
   std::vector<std::pair<double*, int>> Blocks(const Window& w) const;
   CalibrationEstimate Estimate(const Window& w) const;
 
  private:
   const SmootherParams& params_;
-  std::unique_ptr<ceres::CostFunction> prior_td_, prior_dphi_;
+  std::unique_ptr<ceres::CostFunction> prior_td_, prior_dphi_, prior_lidar_td_;
   ceres::SubsetManifold hold_yaw_{3, {2}};
   ceres::SubsetManifold hold_roll_pitch_{3, {0, 1}};
-  bool td_held_ = true, yaw_held_ = true, roll_pitch_held_ = true;
+  bool td_held_ = true, yaw_held_ = true, roll_pitch_held_ = true, lidar_td_held_ = true;
   bool has_cov_ = false;
-  Eigen::Matrix4d cov_ = Eigen::Matrix4d::Zero();
+  Eigen::MatrixXd cov_;
 };
 
 /// Standstill: zero velocity on each still node, zero relative motion between consecutive still

@@ -62,6 +62,7 @@ struct Term {
 struct CalibrationBlocks {
   double radar_td[1] = {0.0};              ///< radar time offset δt [s] (stamp t taken at t − δt)
   double radar_dphi[3] = {0.0, 0.0, 0.0};  ///< R_imu_radar = R_nominal Exp(δφ) [rad]
+  double lidar_td[1] = {0.0};              ///< LiDAR odometry time offset [s] (pose stamped t taken at t − δt)
 };
 
 class Window {

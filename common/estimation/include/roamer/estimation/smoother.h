@@ -169,6 +169,10 @@ struct CalibrationEstimate {
   bool radar_time_offset_held = true;
   bool radar_yaw_held = true;
   bool radar_roll_pitch_held = true;
+  bool lidar_time_offset_enabled = false;
+  double lidar_time_offset_s = 0.0;        ///< δt_lidar: a LiDAR pose stamped t was taken at t − δt [s]
+  double lidar_time_offset_sigma_s = 0.0;  ///< [s]
+  bool lidar_time_offset_held = true;
 };
 
 class FixedLagSmoother {

@@ -69,7 +69,7 @@ enum class RadarFactorType : uint8_t {
 };
 enum class LinearSolver : uint8_t { kDenseSchur = 0, kSparseNormalCholesky = 1, kDenseQr = 2 };
 
-/// Online calibration of the radar (smoother.calibration.*): extra states of the window, off by
+/// Online calibration of the radar and the LiDAR odometry's time (smoother.calibration.*): extra states of the window, off by
 /// default. Convention (roamer/sim/calibration_error.h): a beam stamped t was taken at t − δt;
 /// the true R_imu_radar = R_nominal Exp(δφ). Each state starts at 0 (vehicle.yaml) with a prior
 /// of the stated σ; it is one block the window keeps, so the marginalisation prior carries what
@@ -80,13 +80,18 @@ enum class LinearSolver : uint8_t { kDenseSchur = 0, kSparseNormalCholesky = 1, 
 /// radar is indistinguishable from sideslip), roll and pitch need speed.
 struct CalibrationParams {
   bool radar_time_offset = false;               ///< estimate δt_radar
-  bool radar_rotation = false;                  ///< estimate δφ_radar
+  bool lidar_time_offset = false;               ///< estimate δt_lidar (the odometry's poses)
+  bool radar_rotation = false;                  ///< estimate δφ_radar (its yaw; roll/pitch see below)
+  /// Also free roll and pitch of δφ (else held at the prior). Off: on the miscalibrated drive they
+  /// absorbed the unmodelled LiDAR offset and the body's squat/dive (pitch −3.4° for a true 0).
+  bool radar_rotation_roll_pitch = false;
   double prior_sigma_radar_time_offset_s = 0.05;  ///< prior σ of δt around 0 [s]
   double prior_sigma_radar_rotation_rad = 0.05;   ///< prior σ per axis of δφ around 0 [rad]
+  double prior_sigma_lidar_time_offset_s = 0.05;  ///< prior σ of δt_lidar around 0 [s]
   double min_accel_mps2 = 0.5;                  ///< window max |Δv/Δt| between nodes to free δt [m/s²]
   double min_yaw_rate_radps = 0.1;              ///< window max |yaw rate| to free the yaw of δφ [rad/s]
   double min_speed_mps = 1.0;                   ///< window min speed to free roll/pitch of δφ [m/s]
-  bool Any() const { return radar_time_offset || radar_rotation; }
+  bool Any() const { return radar_time_offset || radar_rotation || lidar_time_offset; }
 };
 
 /// Upper bound on SmootherParams::lag_s [s] (see Validate).
