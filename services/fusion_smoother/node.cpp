@@ -294,6 +294,25 @@ void FusionSmootherNode::PublishStatus() {
   m.input_backlog(load_backlog_);
   m.behind_s(static_cast<float>(load_behind_s_));
   m.queue_dropped(queue_dropped_imu_ + queue_dropped_lidar_ + queue_dropped_radar_ + queue_dropped_other_);
+  const estimation::CalibrationEstimate cal = smoother_->calibration();
+  uint32_t cf = 0;
+  if (cal.radar_time_offset_enabled) cf |= msg::CALIBRATION_RADAR_TIME_OFFSET;
+  if (cal.radar_rotation_enabled) cf |= msg::CALIBRATION_RADAR_ROTATION;
+  if (cal.lidar_time_offset_enabled) cf |= msg::CALIBRATION_LIDAR_TIME_OFFSET;
+  if (cal.radar_time_offset_enabled && cal.radar_time_offset_held) cf |= msg::CALIBRATION_RADAR_TIME_OFFSET_HELD;
+  if (cal.radar_rotation_enabled && cal.radar_yaw_held) cf |= msg::CALIBRATION_RADAR_YAW_HELD;
+  if (cal.lidar_time_offset_enabled && cal.lidar_time_offset_held) cf |= msg::CALIBRATION_LIDAR_TIME_OFFSET_HELD;
+  m.calibration_flags(cf);
+  m.radar_time_offset_s(static_cast<float>(cal.radar_time_offset_s));
+  m.radar_time_offset_sigma_s(static_cast<float>(cal.radar_time_offset_sigma_s));
+  m.radar_rotation_x_rad(static_cast<float>(cal.radar_rotation_rad.x()));
+  m.radar_rotation_y_rad(static_cast<float>(cal.radar_rotation_rad.y()));
+  m.radar_rotation_z_rad(static_cast<float>(cal.radar_rotation_rad.z()));
+  m.radar_rotation_sigma_x_rad(static_cast<float>(cal.radar_rotation_sigma_rad.x()));
+  m.radar_rotation_sigma_y_rad(static_cast<float>(cal.radar_rotation_sigma_rad.y()));
+  m.radar_rotation_sigma_z_rad(static_cast<float>(cal.radar_rotation_sigma_rad.z()));
+  m.lidar_time_offset_s(static_cast<float>(cal.lidar_time_offset_s));
+  m.lidar_time_offset_sigma_s(static_cast<float>(cal.lidar_time_offset_sigma_s));
   if (!status_writer_->Write(m)) ++write_failures_;
 }
 

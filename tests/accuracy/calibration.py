@@ -4,17 +4,24 @@ default drive with a true radar yaw of +2 deg, radar stamps 25 ms late, LiDAR st
 vehicle.yaml stays nominal), fixed seed 1, LRI with the default radial factor.
 
 Runs: Calibrated (default_s1, calibration off), Miscal (miscalibrated_s1, off), Miscal-Online
-(miscalibrated_s1, smoother.calibration.radar_time_offset and radar_rotation on; yaw only).
+(miscalibrated_s1, smoother.calibration.radar_time_offset, radar_rotation (yaw) and
+lidar_time_offset on).
 
 Asserted (measured figures in OUT/metrics.json; the issue's targets are printed next to them):
-  yaw      |δφ_z − 2°| <= 0.2° at every solve from 60 s on      (issue target: met)
-  time     the radar offset estimate ends between 5 ms and the true 25 ms. The issue's 2 ms is
-           NOT met: measured 10.7 ms at the end (14 ms short). The LiDAR odometry's 40 ms offset
-           is not estimated (no LiDAR time-offset state), and in LRI the relative poses 40 ms
-           late pull the radar offset towards a compromise.
-  velocity Miscal-Online lateral RMSE <= 0.35 x Miscal's (measured 0.22 x), and forward /
-           lateral / vertical RMSE <= 1.7 / 2.7 / 1.8 x Calibrated's (measured 1.47 / 2.45 /
-           1.62 x). The issue's 1.2 x is NOT met, for the same reason (the unestimated LiDAR offset).
+  yaw        |δφ_z − 2°| <= 0.2° at every solve from 60 s on (issue target: met; measured within
+             0.2° for good from 15.3 s, 2.02° at the end)
+  LiDAR time |δt_L − 40 ms| <= 2 ms at every solve in [10 s, 60 s] (issue target: met; within
+             2 ms from 6 s), and <= 4 ms from 60 s to the end: after ~96 s (hairpin and return) the
+             estimate drifts to 36.6 ms (3.4 ms short), so "stays within 2 ms" is NOT met
+  radar time the estimate ends between 5 ms and the true 25 ms. The issue's 2 ms is NOT met: it
+             settles at 12-14 ms (about half the truth) with σ ≈ 2.3 ms, while on the calibrated
+             drive it stays at −0.5 ms; the cause was not found (see README "Calibration").
+  velocity   Miscal-Online lateral RMSE <= 0.35 x Miscal's (measured 0.22 x), and forward /
+             lateral / vertical RMSE <= 1.45 / 2.7 / 1.75 x Calibrated's (measured 1.27 / 2.49 /
+             1.58 x; the bounds 1.45 / 2.7 / 1.75). The issue's 1.2 x is NOT met (the radar
+             offset's remaining 13 ms).
+These bounds are the measured figures with a margin, not the issue's targets: they guard what was
+reached, and the printed lines say which targets are not met.
 """
 import argparse
 import csv
@@ -24,7 +31,8 @@ import subprocess
 import sys
 
 DEG = 3.14159265358979 / 180.0
-CAL = ["--set", "smoother.calibration.radar_time_offset=true", "--set", "smoother.calibration.radar_rotation=true"]
+CAL = ["--set", "smoother.calibration.radar_time_offset=true", "--set", "smoother.calibration.radar_rotation=true",
+       "--set", "smoother.calibration.lidar_time_offset=true"]
 
 
 def run(build, src, dataset, out, extra):
@@ -70,6 +78,20 @@ def main():
     t0 = float(rows[0]["t_s"])
     t_first = None
     yaw_err_max_after_60 = 0.0
+    lidar_err_max_after_60 = 0.0
+    lidar_err_max_10_60 = 0.0
+    lidar_first = None
+    for r in rows:
+        t = float(r["t_s"]) - t0
+        lidar_err = abs(float(r["lidar_time_offset_s"]) - 0.040)
+        if lidar_err <= 0.002 and lidar_first is None:
+            lidar_first = t
+        if lidar_err > 0.002:
+            lidar_first = None
+        if t >= 60.0:
+            lidar_err_max_after_60 = max(lidar_err_max_after_60, lidar_err)
+        elif t >= 10.0:
+            lidar_err_max_10_60 = max(lidar_err_max_10_60, lidar_err)
     for r in rows:
         t = float(r["t_s"]) - t0
         yaw_err = abs(float(r["radar_rot_z_rad"]) / DEG - 2.0)
@@ -84,7 +106,11 @@ def main():
     m["calibration"] = {"yaw_within_0.2deg_from_s": t_first, "yaw_err_max_after_60s_deg": yaw_err_max_after_60,
                         "radar_time_offset_at_60s_s": td_60, "radar_time_offset_end_s": td_end,
                         "radar_time_offset_sigma_end_s": float(rows[-1]["radar_time_offset_sigma_s"]),
-                        "radar_yaw_end_deg": float(rows[-1]["radar_rot_z_rad"]) / DEG}
+                        "radar_yaw_end_deg": float(rows[-1]["radar_rot_z_rad"]) / DEG,
+                        "lidar_within_2ms_from_s": lidar_first, "lidar_err_max_after_60s_s": lidar_err_max_after_60,
+                        "lidar_err_max_10_60s_s": lidar_err_max_10_60,
+                        "lidar_time_offset_end_s": float(rows[-1]["lidar_time_offset_s"]),
+                        "lidar_time_offset_sigma_end_s": float(rows[-1]["lidar_time_offset_sigma_s"])}
     for k in ["Calibrated", "Miscal", "Miscal-Online"]:
         print("%-14s vel RMSE fwd %.4f lat %.4f vert %.4f m/s" % (
             k, m[k]["vel_fwd_rmse_mps"], m[k]["vel_lat_rmse_mps"], m[k]["vel_vert_rmse_mps"]))
@@ -100,11 +126,13 @@ def main():
         abs(td_end - 0.025) * 1e3, "met" if abs(td_end - 0.025) <= 0.002 else "NOT met"))
     checks = [
         ("yaw within 0.2 deg of truth at every solve from 60 s", yaw_err_max_after_60 <= 0.2),
+        ("LiDAR time offset within 2 ms of truth at every solve in [10 s, 60 s]", lidar_err_max_10_60 <= 0.002),
+        ("LiDAR time offset within 4 ms of truth at every solve from 60 s", lidar_err_max_after_60 <= 0.004),
         ("radar time offset ends in [5 ms, 25 ms]", 0.005 <= td_end <= 0.025),
         ("lateral RMSE <= 0.35 x uncalibrated", o["vel_lat_rmse_mps"] <= 0.35 * x["vel_lat_rmse_mps"]),
-        ("fwd RMSE <= 1.7 x calibrated run", ratio["vel_fwd_rmse_mps"] <= 1.7),
+        ("fwd RMSE <= 1.45 x calibrated run", ratio["vel_fwd_rmse_mps"] <= 1.45),
         ("lat RMSE <= 2.7 x calibrated run", ratio["vel_lat_rmse_mps"] <= 2.7),
-        ("vert RMSE <= 1.8 x calibrated run", ratio["vel_vert_rmse_mps"] <= 1.8),
+        ("vert RMSE <= 1.75 x calibrated run", ratio["vel_vert_rmse_mps"] <= 1.75),
     ]
     for name, ok in checks:
         print("%s %s" % ("ok  " if ok else "FAIL", name))

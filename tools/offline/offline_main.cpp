@@ -179,7 +179,8 @@ int Run(Options o) {
     if (calib_csv)
       std::fprintf(calib_csv, "t_s,radar_time_offset_s,radar_time_offset_sigma_s,radar_rot_x_rad,radar_rot_y_rad,"
                               "radar_rot_z_rad,radar_rot_x_sigma_rad,radar_rot_y_sigma_rad,radar_rot_z_sigma_rad,"
-                              "time_offset_held,yaw_held,roll_pitch_held\n");
+                              "time_offset_held,yaw_held,roll_pitch_held,lidar_time_offset_s,lidar_time_offset_sigma_s,"
+                              "lidar_time_offset_held\n");
     auto make_smoother = [&]() {
       smoother = std::make_unique<estimation::FixedLagSmoother>(sp, vehicle);
       smoother->SetStateCallback([&](const estimation::EstimatorState& s) {
@@ -195,11 +196,12 @@ int Run(Options o) {
         smoothed.push_back({o.state.stamp_ns, o.state.T_world_imu});
         if (calib_csv) {
           const estimation::CalibrationEstimate e = smoother->calibration();
-          std::fprintf(calib_csv, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d\n", o.state.stamp_ns * 1e-9,
+          std::fprintf(calib_csv, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%.6f,%.6f,%d\n", o.state.stamp_ns * 1e-9,
                        e.radar_time_offset_s, e.radar_time_offset_sigma_s, e.radar_rotation_rad.x(),
                        e.radar_rotation_rad.y(), e.radar_rotation_rad.z(), e.radar_rotation_sigma_rad.x(),
                        e.radar_rotation_sigma_rad.y(), e.radar_rotation_sigma_rad.z(), e.radar_time_offset_held ? 1 : 0,
-                       e.radar_yaw_held ? 1 : 0, e.radar_roll_pitch_held ? 1 : 0);
+                       e.radar_yaw_held ? 1 : 0, e.radar_roll_pitch_held ? 1 : 0, e.lidar_time_offset_s,
+                       e.lidar_time_offset_sigma_s, e.lidar_time_offset_held ? 1 : 0);
         }
       });
     };
@@ -279,8 +281,9 @@ int Run(Options o) {
     run["nodes_created"] = c.nodes_created;
     run["solve_failures"] = c.solve_failures;
     {
-      // Conventions: a beam stamped t was taken at t - radar_time_offset_s; R_imu_radar =
-      // R_nominal Exp(radar_rotation_rad). null when that state is not estimated.
+      // Conventions: a beam stamped t was taken at t - radar_time_offset_s (a LiDAR pose at
+      // t - lidar_time_offset_s); R_imu_radar = R_nominal Exp(radar_rotation). null when that
+      // state is not estimated.
       const estimation::CalibrationEstimate e = smoother->calibration();
       nlohmann::ordered_json cal;
       auto val = [](bool on, double v) { return on ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
@@ -294,6 +297,9 @@ int Run(Options o) {
             val(e.radar_rotation_enabled, e.radar_rotation_sigma_rad[i] * 180.0 / M_PI);
       }
       cal["radar_yaw_held"] = e.radar_rotation_enabled ? nlohmann::ordered_json(e.radar_yaw_held) : nullptr;
+      cal["lidar_time_offset_s"] = val(e.lidar_time_offset_enabled, e.lidar_time_offset_s);
+      cal["lidar_time_offset_sigma_s"] = val(e.lidar_time_offset_enabled, e.lidar_time_offset_sigma_s);
+      cal["lidar_time_offset_held"] = e.lidar_time_offset_enabled ? nlohmann::ordered_json(e.lidar_time_offset_held) : nullptr;
       run["calibration"] = cal;
     }
     std::ofstream js(out_dir + "/run.json");

@@ -104,11 +104,11 @@ const ParamTable<CalibrationParams>& CalibrationParamTable() {
       ROAMER_PARAM(P, lidar_time_offset, "lidar_time_offset", "", Range::Any(), "estimate the LiDAR odometry time offset (a pose stamped t was taken at t - offset)"),
       ROAMER_PARAM(P, radar_rotation, "radar_rotation", "", Range::Any(), "estimate a small-angle correction of R_imu_radar (R_nominal Exp(dphi))"),
       ROAMER_PARAM(P, radar_rotation_roll_pitch, "radar_rotation_roll_pitch", "", Range::Any(), "also estimate roll and pitch of the correction (else held at the prior)"),
-      ROAMER_PARAM(P, prior_sigma_radar_time_offset_s, "prior_sigma_radar_time_offset_s", "s", Range::OpenClosed(0, 1), "prior sigma of the radar time offset around 0 (vehicle.yaml)"),
+      ROAMER_PARAM(P, prior_sigma_radar_time_offset_s, "prior_sigma_radar_time_offset_s", "s", Range::OpenClosed(0, 1), "prior sigma of the radar time offset around 0 (the nominal calibration)"),
       ROAMER_PARAM(P, prior_sigma_radar_rotation_rad, "prior_sigma_radar_rotation_rad", "rad", Range::OpenClosed(0, 0.5), "prior sigma per axis of the mounting correction around 0"),
       ROAMER_PARAM(P, prior_sigma_lidar_time_offset_s, "prior_sigma_lidar_time_offset_s", "s", Range::OpenClosed(0, 1), "prior sigma of the LiDAR time offset around 0"),
-      ROAMER_PARAM(P, min_accel_mps2, "min_accel_mps2", "m/s^2", Range::Closed(0, 50), "window max |dv/dt| between nodes below which the time offsets are held"),
-      ROAMER_PARAM(P, min_yaw_rate_radps, "min_yaw_rate_radps", "rad/s", Range::Closed(0, 10), "window max |yaw rate| below which the mounting yaw is held"),
+      ROAMER_PARAM(P, min_accel_mps2, "min_accel_mps2", "m/s^2", Range::Closed(0, 50), "window max of dv/dt between nodes below which the time offsets are held"),
+      ROAMER_PARAM(P, min_yaw_rate_radps, "min_yaw_rate_radps", "rad/s", Range::Closed(0, 10), "window max yaw rate below which the mounting yaw is held"),
       ROAMER_PARAM(P, min_speed_mps, "min_speed_mps", "m/s", Range::Closed(0, 100), "window min speed below which the mounting roll and pitch are held"),
   };
   return t;
