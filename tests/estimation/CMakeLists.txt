@@ -19,6 +19,8 @@ roamer_test(test_smoother_parts SOURCES test_smoother_parts.cpp test_smoother_se
   LIBS roamer_smoother_testsupport roamer_config roamer_formats LABELS unit)
 roamer_test(test_smoother SOURCES test_smoother.cpp
   LIBS roamer_smoother_testsupport LABELS unit TIMEOUT 300)
+roamer_test(test_smoother_calibration SOURCES test_smoother_calibration.cpp
+  LIBS roamer_smoother_testsupport LABELS unit TIMEOUT 300)
 roamer_test(test_smoother_status SOURCES test_smoother_status.cpp
   LIBS roamer_smoother_testsupport LABELS unit TIMEOUT 300)
 roamer_benchmark(bench_smoother SOURCES bench_smoother.cpp LIBS roamer_smoother_testsupport)
