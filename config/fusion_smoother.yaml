@@ -79,6 +79,17 @@ smoother:
     reduced_iterations: 2     # level >= 1: Ceres iteration cap
     solve_every_nodes: 3      # level >= 2: a solve every this many nodes
     radar_keep_one_in: 3      # level 3: one valid radar beam in this many is used
+  calibration:                # online calibration states (README "Calibration"): off until the figures say otherwise
+    radar_time_offset: false  # estimate the radar time offset (a beam stamped t was taken at t - offset)
+    lidar_time_offset: false  # estimate the LiDAR odometry time offset (a pose stamped t was taken at t - offset)
+    radar_rotation: false     # estimate the yaw of R_imu_radar = R_nominal Exp(dphi)
+    radar_rotation_roll_pitch: false  # ... and its roll and pitch
+    prior_sigma_radar_time_offset_s: 0.05   # prior sigma around 0 [s]
+    prior_sigma_radar_rotation_rad: 0.05    # prior sigma per axis around 0 [rad]
+    prior_sigma_lidar_time_offset_s: 0.05   # prior sigma around 0 [s]
+    min_accel_mps2: 0.5       # time offsets held while the window's max dv/dt between nodes is below [m/s^2]
+    min_yaw_rate_radps: 0.1   # mounting yaw held while the window's max yaw rate is below [rad/s]
+    min_speed_mps: 1.0        # roll/pitch held while the window's min speed is below [m/s]
 
 # The service around the smoother (services/fusion_smoother).
 node:

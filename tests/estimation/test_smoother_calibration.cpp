@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "harness.h"
+#include "roamer/core/time.h"
 #include "roamer/estimation/smoother.h"
 
 namespace roamer::smoother_test {
@@ -26,13 +27,13 @@ SmootherParams Params(FusionMode mode) {
   return p;
 }
 
-struct Run {
+struct CalRun {
   estimation::CalibrationEstimate cal;
   ErrorStats err;
 };
 
 // A measurement stamped t taken at t − offset: the stamps are moved later by the offset.
-Run Drive(const SmootherParams& p, double radar_offset_s, double lidar_offset_s, uint32_t seed) {
+CalRun Drive(const SmootherParams& p, double radar_offset_s, double lidar_offset_s, uint32_t seed) {
   const VehicleParams vehicle = TestVehicle();
   DriveSpec spec;
   SyntheticData d = Generate(AnalyticDrive(spec), vehicle, NoiseSpec{}, 30.0, seed);
@@ -43,7 +44,7 @@ Run Drive(const SmootherParams& p, double radar_offset_s, double lidar_offset_s,
   }
   FixedLagSmoother s(p, vehicle);
   const RunResult res = RunStream(s, MakeStream(d, 0.08, 0.03));
-  Run out;
+  CalRun out;
   out.cal = s.calibration();
   EXPECT_FALSE(res.states.empty());
   if (res.states.empty()) return out;
@@ -53,7 +54,7 @@ Run Drive(const SmootherParams& p, double radar_offset_s, double lidar_offset_s,
 }
 
 TEST(SmootherCalibration, OffByDefaultAndReportedAsSuch) {
-  const Run r = Drive(Params(FusionMode::kLRI), 0.0, 0.0, 5);
+  const CalRun r = Drive(Params(FusionMode::kLRI), 0.0, 0.0, 5);
   EXPECT_FALSE(r.cal.radar_time_offset_enabled);
   EXPECT_FALSE(r.cal.radar_rotation_enabled);
   EXPECT_FALSE(r.cal.lidar_time_offset_enabled);
@@ -62,10 +63,10 @@ TEST(SmootherCalibration, OffByDefaultAndReportedAsSuch) {
 
 TEST(SmootherCalibration, TimeOffsetsAreEstimatedOnAnAcceleratingDrive) {
   SmootherParams p = Params(FusionMode::kLRI);
-  const Run off = Drive(p, 0.025, 0.040, 5);
+  const CalRun off = Drive(p, 0.025, 0.040, 5);
   p.calibration.radar_time_offset = true;
   p.calibration.lidar_time_offset = true;
-  const Run on = Drive(p, 0.025, 0.040, 5);
+  const CalRun on = Drive(p, 0.025, 0.040, 5);
   std::printf("radar offset %.4f ± %.4f s (held %d), LiDAR offset %.4f ± %.4f s (held %d); v_body_rmse off %.4f on %.4f\n",
               on.cal.radar_time_offset_s, on.cal.radar_time_offset_sigma_s, on.cal.radar_time_offset_held,
               on.cal.lidar_time_offset_s, on.cal.lidar_time_offset_sigma_s, on.cal.lidar_time_offset_held,
@@ -73,9 +74,11 @@ TEST(SmootherCalibration, TimeOffsetsAreEstimatedOnAnAcceleratingDrive) {
   EXPECT_TRUE(on.cal.radar_time_offset_enabled && on.cal.lidar_time_offset_enabled);
   EXPECT_GT(on.cal.radar_time_offset_sigma_s, 0.0);
   EXPECT_LT(on.cal.radar_time_offset_sigma_s, 0.05);  // below the prior: the data said something
-  EXPECT_NEAR(on.cal.lidar_time_offset_s, 0.040, 1.0);
-  EXPECT_NEAR(on.cal.radar_time_offset_s, 0.025, 1.0);
-  EXPECT_LE(on.err.v_body_rmse, off.err.v_body_rmse * 1.02);
+  // Measured (seed 5): radar 25.2 ± 0.9 ms, LiDAR 44.3 ± 3.0 ms; body-velocity RMSE 0.077 m/s
+  // without calibration, 0.022 with it. Bounds: the 2 ms for the radar, 2σ for the LiDAR.
+  EXPECT_NEAR(on.cal.radar_time_offset_s, 0.025, 0.002);
+  EXPECT_NEAR(on.cal.lidar_time_offset_s, 0.040, 0.006);
+  EXPECT_LT(on.err.v_body_rmse, 0.5 * off.err.v_body_rmse);
 }
 
 TEST(SmootherCalibration, CalibratedDataGivesOffsetsNearZero) {
@@ -83,11 +86,13 @@ TEST(SmootherCalibration, CalibratedDataGivesOffsetsNearZero) {
   p.calibration.radar_time_offset = true;
   p.calibration.lidar_time_offset = true;
   p.calibration.radar_rotation = true;
-  const Run r = Drive(p, 0.0, 0.0, 6);
+  const CalRun r = Drive(p, 0.0, 0.0, 6);
   std::printf("radar offset %.4f s, LiDAR offset %.4f s, yaw %.4f deg\n", r.cal.radar_time_offset_s,
               r.cal.lidar_time_offset_s, r.cal.radar_rotation_rad.z() * 180.0 / M_PI);
-  EXPECT_NEAR(r.cal.radar_time_offset_s, 0.0, 1.0);
-  EXPECT_NEAR(r.cal.lidar_time_offset_s, 0.0, 1.0);
+  // Measured (seed 6): −0.3 ms, 0.8 ms, 0.015°.
+  EXPECT_NEAR(r.cal.radar_time_offset_s, 0.0, 0.002);
+  EXPECT_NEAR(r.cal.lidar_time_offset_s, 0.0, 0.003);
+  EXPECT_NEAR(r.cal.radar_rotation_rad.z(), 0.0, 0.2 * M_PI / 180.0);
   EXPECT_EQ(r.cal.radar_rotation_rad.x(), 0.0);  // roll/pitch held unless radar_rotation_roll_pitch
   EXPECT_EQ(r.cal.radar_rotation_rad.y(), 0.0);
 }
