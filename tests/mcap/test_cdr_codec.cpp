@@ -68,6 +68,10 @@ TEST(CdrCodec, EstimatorStatusRoundTrip) {
   radar.rejected(7);
   m.sensors().push_back(radar);
   m.behind_s(0.5f);
+  m.calibration_flags(msg::CALIBRATION_RADAR_TIME_OFFSET | msg::CALIBRATION_RADAR_YAW_HELD);
+  m.radar_time_offset_s(0.025f);
+  m.radar_rotation_z_rad(0.035f);
+  m.lidar_time_offset_sigma_s(0.002f);
   auto cdr = record::FindTopic("roamer/estimator_status")->encode(&m);
   ASSERT_TRUE(cdr) << cdr.reason;
   msg::EstimatorStatus back;
@@ -78,6 +82,10 @@ TEST(CdrCodec, EstimatorStatusRoundTrip) {
   EXPECT_EQ(back.sensors()[0].rejected(), 7u);
   EXPECT_EQ(back.degradation(), msg::DEGRADATION_SKIP_SOLVES);
   EXPECT_EQ(back.behind_s(), 0.5f);
+  EXPECT_EQ(back.calibration_flags(), msg::CALIBRATION_RADAR_TIME_OFFSET | msg::CALIBRATION_RADAR_YAW_HELD);
+  EXPECT_EQ(back.radar_time_offset_s(), 0.025f);
+  EXPECT_EQ(back.radar_rotation_z_rad(), 0.035f);
+  EXPECT_EQ(back.lidar_time_offset_sigma_s(), 0.002f);
   EXPECT_FALSE(record::FindTopic("roamer/estimator_status")->validate(cdr->data(), 3));
 }
 
