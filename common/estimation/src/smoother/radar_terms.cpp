@@ -6,6 +6,7 @@
 // offset and mounting correction blocks (radar_calibrated_velocity_factor.h).
 #include <algorithm>
 
+#include "roamer/core/time.h"
 #include "roamer/estimation/smoother_factor_glue.h"
 #include "terms.h"
 
@@ -49,6 +50,24 @@ void RadarTerms::Evaluate(const Window& w, SmootherStatusTracker* status) {
   }
 }
 
+namespace {
+// The time-offset term needs v(t) − v(t − δt) ≈ δt·v̇: the accelerometer's mean over the last
+// kMeanAccelS before the stamp, not its instantaneous sample. Engine vibration and terrain shocks
+// ring at 18–60 Hz with several m/s² (smoother_params.h), periods comparable to δt: in an
+// instantaneous sample they are regressor noise, which shrinks the estimated offset towards 0
+// (measured on the miscalibrated drive with the raw sample: 12–14 ms for a true 25 ms).
+constexpr double kMeanAccelS = 0.05;
+Vec3 MeanAccel(const SmootherImuBuffer& imu, int64_t stamp_ns) {
+  Vec3 sum = Vec3::Zero();
+  const double T = imu.Segments(stamp_ns - SecondsToNs(kMeanAccelS), stamp_ns,
+                                [&sum](const Vec3& a, const Vec3&, double dt) { sum += a * dt; });
+  if (T > 0.0) return sum / T;
+  Vec3 acc = Vec3::Zero(), gyro = Vec3::Zero();
+  imu.Interpolate(stamp_ns, &acc, &gyro);
+  return acc;
+}
+}  // namespace
+
 void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const ImuNoiseParams& noise,
                          const Pose3& T_imu_radar, double gravity_mps2) {
   for (auto& r : entries_) {
@@ -70,8 +89,8 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
     imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
     r->factor = params_.calibration.Any()
-                    ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t, acc_t, T_imu_radar, r->m,
-                                                params_.radar_sigma_mps, gravity_mps2)
+                    ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t, MeanAccel(imu, r->m.stamp_ns),
+                                                T_imu_radar, r->m, params_.radar_sigma_mps, gravity_mps2)
                     : MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
                                       params_.radar_sigma_mps, gravity_mps2);
   }
