@@ -19,7 +19,7 @@ Asserted (measured figures in OUT/metrics.json; the issue's targets are printed 
              17.7 ms at 60 s, 14.9 ms (σ 2.8 ms) at the end, while on the calibrated drive it stays
              at −1.9 ms and on the smoother's synthetic drive it is recovered (test_smoother_calibration)
   velocity   Miscal-Online lateral RMSE <= 0.35 x Miscal's (measured 0.22 x), and forward /
-             lateral / vertical RMSE <= 1.45 / 2.7 / 1.75 x Calibrated's (measured 1.22 / 2.48 /
+             lateral / vertical RMSE <= 1.45 / 2.7 / 1.75 x Calibrated's (measured 1.22 / 2.49 /
              1.58 x). The issue's 1.2 x is NOT met.
 These bounds are the measured figures with a margin, not the issue's targets: they guard what was
 reached, and the printed lines say which targets are not met.
