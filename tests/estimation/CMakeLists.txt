@@ -1,7 +1,7 @@
 # Estimation building blocks: preintegration, factors, pose manifold, marginalisation; and the
 # fixed-lag smoother made of them.
 roamer_test(test_estimation_factors
-  SOURCES test_imu.cpp test_factors.cpp test_marginalization.cpp
+  SOURCES test_imu.cpp test_factors.cpp test_marginalization.cpp test_radar_calibration_factor.cpp
   LIBS roamer_estimation
   LABELS unit)
 roamer_benchmark(bench_estimation_factors
@@ -18,6 +18,8 @@ target_link_libraries(roamer_smoother_testsupport PUBLIC roamer_estimation)
 roamer_test(test_smoother_parts SOURCES test_smoother_parts.cpp test_smoother_seams.cpp
   LIBS roamer_smoother_testsupport roamer_config roamer_formats LABELS unit)
 roamer_test(test_smoother SOURCES test_smoother.cpp
+  LIBS roamer_smoother_testsupport LABELS unit TIMEOUT 300)
+roamer_test(test_smoother_calibration SOURCES test_smoother_calibration.cpp
   LIBS roamer_smoother_testsupport LABELS unit TIMEOUT 300)
 roamer_test(test_smoother_status SOURCES test_smoother_status.cpp
   LIBS roamer_smoother_testsupport LABELS unit TIMEOUT 300)

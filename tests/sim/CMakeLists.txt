@@ -3,7 +3,7 @@ get_filename_component(ROAMER_SIM_REPO ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUT
 
 roamer_test(test_sim
   SOURCES test_scenario_yaml.cpp test_drive.cpp test_imu_model.cpp test_lidar_odometry_model.cpp
-          test_dataset.cpp
+          test_dataset.cpp test_calibration_error.cpp
   LIBS roamer_dataset_writer roamer_config_sim
   LABELS unit TIMEOUT 180)
 
@@ -15,7 +15,7 @@ roamer_test(test_sim_imu_integration
 # Dataset fixtures for every test that needs a drive: declare
 #   set_tests_properties(<test> PROPERTIES FIXTURES_REQUIRED dataset_default_s1)
 # and read ${CMAKE_BINARY_DIR}/datasets/default_s1 (see common/dataset/README.md).
-foreach(spec default:1 default:2 twisty:1 lidar_degraded:1)
+foreach(spec default:1 default:2 twisty:1 lidar_degraded:1 miscalibrated:1)
   string(REPLACE ":" ";" parts ${spec})
   list(GET parts 0 scenario)
   list(GET parts 1 seed)

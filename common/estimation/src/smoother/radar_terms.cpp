@@ -2,8 +2,11 @@
 // own; each is tied to its exact time through the partial preintegration from the preceding node
 // (ImuPartialDelta), with ω the gyro interpolated at the beam time. The factor is rebuilt when
 // the preceding node changed (a node inserted between) or its bias moved past the thresholds.
+// With online calibration (smoother.calibration.*) the factor also takes the window's radar time
+// offset and mounting correction blocks (radar_calibrated_velocity_factor.h).
 #include <algorithm>
 
+#include "roamer/core/time.h"
 #include "roamer/estimation/smoother_factor_glue.h"
 #include "terms.h"
 
@@ -43,10 +46,27 @@ void RadarTerms::Evaluate(const Window& w, SmootherStatusTracker* status) {
     Node* n = w.Find(r->node_t_ns);
     if (n == nullptr) continue;
     r->status_evaluated = true;
-    status->OnEvaluated(SmootherStatusTracker::kRadar, r->m.stamp_ns,
-                        WhitenedResidualNorm(*r->factor, {n->pose, n->vel, n->bias}));
+    status->OnEvaluated(SmootherStatusTracker::kRadar, r->m.stamp_ns, WhitenedResidualNorm(*r->factor, Blocks(w, *n)));
   }
 }
+
+namespace {
+// The time-offset term needs v(t) − v(t − δt) ≈ δt·v̇: the accelerometer's mean over the last
+// kMeanAccelS before the stamp, not its instantaneous sample. Engine vibration and terrain shocks
+// ring at 18–60 Hz with several m/s² (smoother_params.h), periods comparable to δt: in an
+// instantaneous sample they are regressor noise, which shrinks the estimated offset towards 0
+// (measured on the miscalibrated drive with the raw sample: 12–14 ms for a true 25 ms).
+constexpr double kMeanAccelS = 0.05;
+Vec3 MeanAccel(const SmootherImuBuffer& imu, int64_t stamp_ns) {
+  Vec3 sum = Vec3::Zero();
+  const double T = imu.Segments(stamp_ns - SecondsToNs(kMeanAccelS), stamp_ns,
+                                [&sum](const Vec3& a, const Vec3&, double dt) { sum += a * dt; });
+  if (T > 0.0) return sum / T;
+  Vec3 acc = Vec3::Zero(), gyro = Vec3::Zero();
+  imu.Interpolate(stamp_ns, &acc, &gyro);
+  return acc;
+}
+}  // namespace
 
 void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const ImuNoiseParams& noise,
                          const Pose3& T_imu_radar, double gravity_mps2) {
@@ -68,8 +88,11 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     const ImuPartialDelta partial = ImuPartialDelta::From(pre);
     Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
     imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
-    r->factor = MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
-                                params_.radar_sigma_mps, gravity_mps2);
+    r->factor = params_.calibration.Any()
+                    ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t, MeanAccel(imu, r->m.stamp_ns),
+                                                T_imu_radar, r->m, params_.radar_sigma_mps, gravity_mps2)
+                    : MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
+                                      params_.radar_sigma_mps, gravity_mps2);
   }
 }
 
@@ -77,8 +100,17 @@ void RadarTerms::Collect(const Window& w, std::vector<Term>* out) const {
   for (const auto& r : entries_) {
     if (!r->factor) continue;
     Node& n = w.At(r->node_t_ns);
-    out->push_back({r->factor.get(), huber_.get(), params_.radar_huber_scale, {n.pose, n.vel, n.bias}, r->node_t_ns});
+    out->push_back({r->factor.get(), huber_.get(), params_.radar_huber_scale, Blocks(w, n), r->node_t_ns});
   }
+}
+
+std::vector<double*> RadarTerms::Blocks(const Window& w, const Node& n) const {
+  // Nodes and calibration blocks belong to the window; the factors only read them (the solver
+  // writes through the same pointers).
+  Node& node = const_cast<Node&>(n);
+  if (!params_.calibration.Any()) return {node.pose, node.vel, node.bias};
+  CalibrationBlocks& c = const_cast<Window&>(w).calib;
+  return {node.pose, node.vel, node.bias, c.radar_td, c.radar_dphi};
 }
 
 void RadarTerms::OnNodeMarginalised(int64_t t_ns) {

@@ -1,0 +1,101 @@
+// Online calibration in the smoother on its own synthetic drive (no simulator): GIVEN radar and
+// LiDAR stamps shifted late by known offsets, WHEN smoother.calibration.* is on, THEN the
+// estimates approach the offsets and the state stays good; with calibration off nothing changes
+// and the estimate says so. Bounds are measured on these fixed seeds (margins stated).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "harness.h"
+#include "roamer/core/time.h"
+#include "roamer/estimation/smoother.h"
+
+namespace roamer::smoother_test {
+namespace {
+
+using estimation::FixedLagSmoother;
+using estimation::FusionMode;
+using estimation::SmootherParams;
+
+SmootherParams Params(FusionMode mode) {
+  SmootherParams p;
+  p.mode = mode;
+  p.radar_sigma_mps = 0.05;
+  p.accel_noise_scale = 1.0;  // the synthetic IMU has no vibration (test_smoother.cpp)
+  p.gyro_noise_scale = 1.0;
+  p.imu_bias_walk_scale = 1.0;
+  return p;
+}
+
+struct CalRun {
+  estimation::CalibrationEstimate cal;
+  ErrorStats err;
+};
+
+// A measurement stamped t taken at t − offset: the stamps are moved later by the offset.
+CalRun Drive(const SmootherParams& p, double radar_offset_s, double lidar_offset_s, uint32_t seed) {
+  const VehicleParams vehicle = TestVehicle();
+  DriveSpec spec;
+  SyntheticData d = Generate(AnalyticDrive(spec), vehicle, NoiseSpec{}, 30.0, seed);
+  for (auto& r : d.radar) r.stamp_ns += SecondsToNs(radar_offset_s);
+  for (auto& l : d.lidar) {
+    l.stamp_ns += SecondsToNs(lidar_offset_s);
+    l.stamp_prev_ns += SecondsToNs(lidar_offset_s);
+  }
+  FixedLagSmoother s(p, vehicle);
+  const RunResult res = RunStream(s, MakeStream(d, 0.08, 0.03));
+  CalRun out;
+  out.cal = s.calibration();
+  EXPECT_FALSE(res.states.empty());
+  if (res.states.empty()) return out;
+  const Alignment a = AlignAt(res.states.front(), TruthAt(d, res.states.front().stamp_ns));
+  out.err = Score(res.states, d, a, 8.0, 30.0);
+  return out;
+}
+
+TEST(SmootherCalibration, OffByDefaultAndReportedAsSuch) {
+  const CalRun r = Drive(Params(FusionMode::kLRI), 0.0, 0.0, 5);
+  EXPECT_FALSE(r.cal.radar_time_offset_enabled);
+  EXPECT_FALSE(r.cal.radar_rotation_enabled);
+  EXPECT_FALSE(r.cal.lidar_time_offset_enabled);
+  EXPECT_EQ(r.cal.radar_time_offset_s, 0.0);
+}
+
+TEST(SmootherCalibration, TimeOffsetsAreEstimatedOnAnAcceleratingDrive) {
+  SmootherParams p = Params(FusionMode::kLRI);
+  const CalRun off = Drive(p, 0.025, 0.040, 5);
+  p.calibration.radar_time_offset = true;
+  p.calibration.lidar_time_offset = true;
+  const CalRun on = Drive(p, 0.025, 0.040, 5);
+  std::printf("radar offset %.4f ± %.4f s (held %d), LiDAR offset %.4f ± %.4f s (held %d); v_body_rmse off %.4f on %.4f\n",
+              on.cal.radar_time_offset_s, on.cal.radar_time_offset_sigma_s, on.cal.radar_time_offset_held,
+              on.cal.lidar_time_offset_s, on.cal.lidar_time_offset_sigma_s, on.cal.lidar_time_offset_held,
+              off.err.v_body_rmse, on.err.v_body_rmse);
+  EXPECT_TRUE(on.cal.radar_time_offset_enabled && on.cal.lidar_time_offset_enabled);
+  EXPECT_GT(on.cal.radar_time_offset_sigma_s, 0.0);
+  EXPECT_LT(on.cal.radar_time_offset_sigma_s, 0.05);  // below the prior: the data said something
+  // Measured (seed 5): radar 25.2 ± 0.9 ms, LiDAR 44.3 ± 3.0 ms; body-velocity RMSE 0.077 m/s
+  // without calibration, 0.022 with it. Bounds: the 2 ms for the radar, 2σ for the LiDAR.
+  EXPECT_NEAR(on.cal.radar_time_offset_s, 0.025, 0.002);
+  EXPECT_NEAR(on.cal.lidar_time_offset_s, 0.040, 0.006);
+  EXPECT_LT(on.err.v_body_rmse, 0.5 * off.err.v_body_rmse);
+}
+
+TEST(SmootherCalibration, CalibratedDataGivesOffsetsNearZero) {
+  SmootherParams p = Params(FusionMode::kLRI);
+  p.calibration.radar_time_offset = true;
+  p.calibration.lidar_time_offset = true;
+  p.calibration.radar_rotation = true;
+  const CalRun r = Drive(p, 0.0, 0.0, 6);
+  std::printf("radar offset %.4f s, LiDAR offset %.4f s, yaw %.4f deg\n", r.cal.radar_time_offset_s,
+              r.cal.lidar_time_offset_s, r.cal.radar_rotation_rad.z() * 180.0 / M_PI);
+  // Measured (seed 6): −0.3 ms, 0.8 ms, 0.015°.
+  EXPECT_NEAR(r.cal.radar_time_offset_s, 0.0, 0.002);
+  EXPECT_NEAR(r.cal.lidar_time_offset_s, 0.0, 0.003);
+  EXPECT_NEAR(r.cal.radar_rotation_rad.z(), 0.0, 0.2 * M_PI / 180.0);
+  EXPECT_EQ(r.cal.radar_rotation_rad.x(), 0.0);  // roll/pitch held unless radar_rotation_roll_pitch
+  EXPECT_EQ(r.cal.radar_rotation_rad.y(), 0.0);
+}
+
+}  // namespace
+}  // namespace roamer::smoother_test
