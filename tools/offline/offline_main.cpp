@@ -24,268 +24,36 @@
 // (default 0.6: kill, RestartSec, start-up) is lost, and a new smoother starts from that state
 // (FixedLagSmoother::InitialiseFromState) with the inputs that follow; --restart-no-prior starts it
 // without that state (no backup: it initialises in motion from radar, or waits for a standstill).
-#include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <memory>
-#include <optional>
 #include <string>
-#include <sys/stat.h>
-#include <vector>
+#include <utility>
 
-#include <nlohmann/json.hpp>
-
-#include "offline_inputs.h"
+#include "offline_run.h"
 #include "roamer/cli/cli.h"
-#include "roamer/config/estimation_yaml.h"
-#include "roamer/core/time.h"
-#include "roamer/config/vehicle_yaml.h"
-#include "roamer/estimation/estimate_writer.h"
-#include "roamer/estimation/prior_event.h"
-#include "roamer/estimation/smoother.h"
-#include "roamer/formats/tum.h"
-
-using namespace roamer;
-
-namespace {
-
-struct Options {
-  offline::InputOptions in;
-  std::string out_dir, mode, radar_factor, config_dir = ROAMER_DEFAULT_CONFIG_DIR, record, replay;
-  std::vector<double> dropout_s;                            ///< [start, end] if given
-  std::vector<std::pair<std::string, std::string>> sets;  ///< --set key=value, in order
-  bool quiet = false;
-  double restart_at_s = -1.0, restart_gap_s = 0.6;
-  bool restart_no_prior = false;
-};
-
-void AddOptions(CLI::App& app, Options* o) {
-  app.add_option("--dataset", o->in.dataset_dir, "dataset folder written by roamer_sim");
-  app.add_option("--out", o->out_dir, "output folder (created)")->required();
-  app.add_option("--mode", o->mode, "factors: overrides smoother.mode")->check(CLI::IsMember(EnumNameList<estimation::FusionMode>()));
-  app.add_option("--radar-factor", o->radar_factor, "overrides smoother.radar_factor")
-      ->check(CLI::IsMember(EnumNameList<estimation::RadarFactorType>()));
-  app.add_option("--dropout", o->dropout_s, "withhold LiDAR factors in [START_S, END_S] (dataset time)")
-      ->expected(2)
-      ->type_name("START_S END_S")
-      ->check(cli::kNonNegative);
-  app.add_option("--radar-log", o->in.radar_log, "precomputed radar measurements (roamer_radar_offline)");
-  app.add_option("--radar-threads", o->in.radar_threads, "threads for the radar pass without --radar-log")
-      ->check(cli::kUnsigned & CLI::Range(1, 256));
-  app.add_option("--radar-source", o->in.radar_source,
-                 "radar input: auto (point clouds of an imported dataset, else beams), beams or pointcloud")
-      ->check(CLI::IsMember({"auto", "beams", "pointcloud"}));
-  app.add_option("--config-dir", o->config_dir, "folder of the service YAML files");
-  app.add_option_function<std::vector<std::string>>(
-         "--set",
-         [o](const std::vector<std::string>& kvs) {
-           for (const auto& kv : kvs) {
-             const size_t eq = kv.find('=');
-             if (eq == std::string::npos || eq == 0)
-               throw CLI::ValidationError("--set", "expected smoother.key=value, got '" + kv + "'");
-             o->sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-           }
-         },
-         "override one key of fusion_smoother.yaml (repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
-  app.add_option("--record-inputs", o->record, "write the smoother's input log");
-  app.add_option("--replay-inputs", o->replay, "feed an input log instead of the dataset");
-  auto* restart = app.add_option("--restart-at", o->restart_at_s, "kill and restart the smoother T_S after the first IMU sample")
-                      ->check(cli::kNonNegative);
-  app.add_option("--restart-gap", o->restart_gap_s, "inputs lost across the restart [s]")
-      ->check(cli::kNonNegative)
-      ->needs(restart);
-  app.add_flag("--restart-no-prior", o->restart_no_prior, "restart without the backed-up state")->needs(restart);
-  app.add_flag("--quiet", o->quiet, "no progress lines");
-}
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
-  return v[i];
-}
-
-int Run(Options o) {
-  offline::InputOptions& in = o.in;
-  const std::string& out_dir = o.out_dir;
-  const std::string& config_dir = o.config_dir;
-  const std::string& record = o.record;
-  const std::string& replay = o.replay;
-  const bool quiet = o.quiet;
-  const double restart_at_s = o.restart_at_s, restart_gap_s = o.restart_gap_s;
-  const bool restart_no_prior = o.restart_no_prior;
-  if (in.dataset_dir.empty() && replay.empty()) {
-    std::fprintf(stderr, "roamer_offline: give --dataset or --replay-inputs (see --help)\n");
-    return 1;
-  }
-  if (!o.dropout_s.empty()) {
-    if (o.dropout_s[1] < o.dropout_s[0]) {
-      std::fprintf(stderr, "roamer_offline: --dropout: end %g s is before start %g s\n", o.dropout_s[1], o.dropout_s[0]);
-      return 1;
-    }
-    in.lidar_dropout = true;
-    in.dropout_start_s = o.dropout_s[0];
-    in.dropout_end_s = o.dropout_s[1];
-  }
-  if (restart_at_s >= 0.0 && !record.empty()) {
-    // A replay of such a log would feed the restart prior to the smoother that is still running.
-    std::fprintf(stderr, "roamer_offline: --record-inputs cannot record a --restart-at run (one log, two smoothers)\n");
-    return 1;
-  }
-  in.imu_config = config_dir + "/imu_can_reader.yaml";
-  in.lidar_config = config_dir + "/lidar_bridge.yaml";
-  in.radar_config = config_dir + "/radar_driver.yaml";
-  try {
-    ::mkdir(out_dir.c_str(), 0755);
-    auto cfg = config::ParamReader::FromFile(config_dir + "/fusion_smoother.yaml");
-    for (const auto& [k, val] : o.sets) cfg.Override(k, val);
-    if (!o.mode.empty()) cfg.Override("smoother.mode", o.mode);
-    if (!o.radar_factor.empty()) cfg.Override("smoother.radar_factor", o.radar_factor);
-    estimation::SmootherParams sp = config::LoadSmoother(cfg.Child("smoother"));
-    // Never wall time: degradation here follows only the load events of a replayed input log.
-    sp.degradation.solve_budget_s = 0.0;
-    const std::string vehicle_path = in.dataset_dir.empty() ? config_dir + "/vehicle.yaml"
-                                                            : in.dataset_dir + "/vehicle.yaml";
-    const VehicleParams vehicle = config::LoadVehicleFile(vehicle_path);
-
-    const auto t_inputs = std::chrono::steady_clock::now();
-    offline::InputReport rep;
-    std::vector<formats::InputEvent> events = replay.empty() ? offline::BuildInputs(in, &rep) : offline::ReadInputLog(replay);
-    const double inputs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_inputs).count();
-    if (!quiet)
-      std::fprintf(stderr, "roamer_offline: %zu events (imu %zu, lidar factors %zu of %zu poses, withheld %zu, radar %zu %s, %zu valid) in %.1f s\n",
-                   events.size(), rep.imu_samples, rep.lidar_factors, rep.lidar_poses, rep.lidar_withheld,
-                   rep.radar_beams, rep.radar_source == "pointcloud" ? "scans" : "beams", rep.radar_valid, inputs_s);
-    if (!quiet && rep.radar_source == "pointcloud")
-      std::fprintf(stderr, "roamer_offline: point-cloud radar: %zu scans degenerate, %zu without consensus, %zu points dropped\n",
-                   rep.radar_scans_degenerate, rep.radar_scans_no_consensus, rep.radar_points_dropped);
-
-    estimation::EstimateWriter writer;
-    if (auto s = writer.Open(out_dir + "/trajectory.tum", out_dir + "/velocity.csv"); !s) throw std::runtime_error(s.reason);
-    size_t states = 0;
-    std::vector<double> solve_ms;
-    std::vector<formats::TumPose> smoothed;
-    std::unique_ptr<estimation::FixedLagSmoother> smoother;
-    std::FILE* solves_csv = std::fopen((out_dir + "/solves.csv").c_str(), "w");
-    if (solves_csv) std::fprintf(solves_csv, "t_s,iterations,converged,nodes,residual_blocks,initial_cost,final_cost,solve_ms\n");
-    auto make_smoother = [&]() {
-      smoother = std::make_unique<estimation::FixedLagSmoother>(sp, vehicle);
-      smoother->SetStateCallback([&](const estimation::EstimatorState& s) {
-        writer.Write(s);
-        ++states;
-      });
-      smoother->SetSmoothedCallback([&](const estimation::SmoothedOutput& o) {
-        solve_ms.push_back(o.solve_time_s * 1e3);
-        if (solves_csv)
-          std::fprintf(solves_csv, "%.6f,%d,%d,%d,%d,%.6g,%.6g,%.4f\n", o.state.stamp_ns * 1e-9, o.iterations,
-                       o.converged ? 1 : 0, o.nodes, o.residual_blocks, o.initial_cost, o.final_cost,
-                       o.solve_time_s * 1e3);
-        smoothed.push_back({o.state.stamp_ns, o.state.T_world_imu});
-      });
-    };
-    make_smoother();
-    formats::InputLogWriter rec;
-    if (!record.empty()) {
-      if (auto s = rec.Open(record); !s) throw std::runtime_error(s.reason);
-    }
-    int64_t first_ns = 0, last_ns = 0;
-    // Restart emulation: kWaiting for T, then kDown (inputs lost) until T + G, then kNone.
-    enum class RestartPhase { kNone, kWaiting, kDown };
-    RestartPhase restart_phase = restart_at_s >= 0.0 ? RestartPhase::kWaiting : RestartPhase::kNone;
-    std::optional<estimation::EstimatorState> backup;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (const auto& e : events) {
-      if (restart_phase != RestartPhase::kNone) {
-        const auto* imu = std::get_if<ImuSample>(&e);
-        if (restart_phase == RestartPhase::kWaiting && imu && first_ns && imu->stamp_ns >= first_ns + SecondsToNs(restart_at_s)) {
-          backup = smoother->LatestState();
-          smoother.reset();
-          make_smoother();
-          restart_phase = RestartPhase::kDown;
-          if (!quiet && backup)
-            std::fprintf(stderr, "roamer_offline: smoother restarted at %.3f s from its state at %.3f s (|v| %.2f m/s)\n",
-                         NsToSeconds(imu->stamp_ns - first_ns), NsToSeconds(backup->stamp_ns - first_ns),
-                         backup->v_world_mps.norm());
-          if (!quiet && backup)
-            std::fprintf(stderr, "roamer_offline: backup sigma rot %.4f %.4f %.4f rad pos %.3f %.3f %.3f m vel %.3f %.3f %.3f m/s\n",
-                         std::sqrt(backup->pose_covariance_rot_pos(0, 0)), std::sqrt(backup->pose_covariance_rot_pos(1, 1)),
-                         std::sqrt(backup->pose_covariance_rot_pos(2, 2)), std::sqrt(backup->pose_covariance_rot_pos(3, 3)),
-                         std::sqrt(backup->pose_covariance_rot_pos(4, 4)), std::sqrt(backup->pose_covariance_rot_pos(5, 5)),
-                         std::sqrt(backup->velocity_covariance_world(0, 0)), std::sqrt(backup->velocity_covariance_world(1, 1)),
-                         std::sqrt(backup->velocity_covariance_world(2, 2)));
-        }
-        if (restart_phase == RestartPhase::kDown) {
-          if (!imu || imu->stamp_ns < first_ns + SecondsToNs(restart_at_s + restart_gap_s)) continue;
-          restart_phase = RestartPhase::kNone;
-          if (restart_no_prior) backup.reset();
-          if (backup) {
-            rec.Write(formats::InputEvent(estimation::ToPriorEvent(*backup)));
-            smoother->InitialiseFromState(*backup);
-          }
-        }
-      }
-      rec.Write(e);
-      if (const auto* imu = std::get_if<ImuSample>(&e)) {
-        if (!first_ns) first_ns = imu->stamp_ns;
-        last_ns = imu->stamp_ns;
-      }
-      smoother->AddEvent(e);
-    }
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    writer.Close();
-    rec.Close();
-    if (solves_csv) std::fclose(solves_csv);
-    if (auto st = formats::WriteTumFile(out_dir + "/smoothed.tum", smoothed); !st) throw std::runtime_error(st.reason);
-    const double data_s = (last_ns - first_ns) * 1e-9;
-    const auto& c = smoother->counters();
-    nlohmann::ordered_json run;
-    run["mode"] = estimation::ToString(sp.mode);
-    run["radar_factor"] = EnumName(sp.radar_factor);
-    run["lidar_dropout"] = in.lidar_dropout;
-    run["states"] = states;
-    run["data_s"] = data_s;
-    run["wall_s"] = wall_s;
-    run["realtime_factor"] = wall_s > 0 ? data_s / wall_s : 0.0;
-    run["solves"] = solve_ms.size();
-    run["solve_ms_p50"] = Percentile(solve_ms, 0.5);
-    run["solve_ms_p99"] = Percentile(solve_ms, 0.99);
-    run["solve_ms_max"] = Percentile(solve_ms, 1.0);
-    run["lidar_used"] = c.lidar_used;
-    run["lidar_late_inserted"] = c.lidar_late_inserted;
-    run["lidar_too_old_dropped"] = c.lidar_too_old_dropped;
-    run["radar_used"] = c.radar_used;
-    run["radar_too_old_dropped"] = c.radar_too_old_dropped;
-    run["nodes_created"] = c.nodes_created;
-    run["solve_failures"] = c.solve_failures;
-    std::ofstream js(out_dir + "/run.json");
-    js << run.dump(2) << "\n";
-    if (!js) throw std::runtime_error(out_dir + "/run.json: cannot write");
-    if (!quiet)
-      std::fprintf(stderr, "roamer_offline: %s %s: %zu states, %.1f s of data in %.2f s (%.1fx real time), solve p50 %.2f ms p99 %.2f ms max %.2f ms\n",
-                   estimation::ToString(sp.mode), out_dir.c_str(), states, data_s, wall_s, wall_s > 0 ? data_s / wall_s : 0.0,
-                   Percentile(solve_ms, 0.5), Percentile(solve_ms, 0.99), Percentile(solve_ms, 1.0));
-    if (states == 0) {
-      std::fprintf(stderr, "roamer_offline: the smoother produced no state (%s)\n", smoother->InitialisationStatus().c_str());
-      return 2;
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "roamer_offline: %s\n", e.what());
-    return 1;
-  }
-  return 0;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
-  Options o;
+  using roamer::offline::OfflineRun;
+  roamer::offline::OfflineOptions options;
   CLI::App app{"Runs the fixed-lag smoother on a simulated dataset (or an input log) without DDS.", "roamer_offline"};
-  AddOptions(app, &o);
-  if (auto code = cli::Parse(app, argc, argv, 1)) return *code;
-  return Run(std::move(o));
+  roamer::offline::AddOfflineOptions(app, &options);
+  if (auto code = roamer::cli::Parse(app, argc, argv, 1)) return *code;
+  const bool quiet = options.quiet;
+  const std::string out_dir = options.out_dir;
+  OfflineRun run(std::move(options));
+  run.SetProgress([](const std::string& line) { std::fprintf(stderr, "roamer_offline: %s\n", line.c_str()); });
+  const auto result = run.Run();
+  if (!result) {
+    std::fprintf(stderr, "roamer_offline: %s\n", result.reason.c_str());
+    return 1;
+  }
+  const roamer::offline::OfflineSummary& s = *result;
+  if (!quiet)
+    std::fprintf(stderr, "roamer_offline: %s %s: %zu states, %.1f s of data in %.2f s (%.1fx real time), solve p50 %.2f ms p99 %.2f ms max %.2f ms\n",
+                 s.mode.c_str(), out_dir.c_str(), s.states, s.data_s, s.wall_s, s.wall_s > 0 ? s.data_s / s.wall_s : 0.0,
+                 s.solve_ms_p50, s.solve_ms_p99, s.solve_ms_max);
+  if (s.states == 0) {
+    std::fprintf(stderr, "roamer_offline: the smoother produced no state (%s)\n", s.initialisation_status.c_str());
+    return 2;
+  }
+  return 0;
 }
