@@ -217,8 +217,8 @@ TEST(RadarVelocityFactors, JacobiansMatchNumericThroughManifoldAndThePaper) {
   const Mat3 R_ri = s.T_imu_radar.R.transpose();
   const Eigen::RowVector3d sx = Eigen::RowVector3d::UnitX() / ctx.sigma_mps;
   const Vec3 v = s.traj.v(s.t_node);
-  EXPECT_LT((J0.segment<3>(3) - sx * R_ri * Skew(R_iw * v)).norm(), 1e-12);
-  EXPECT_LT(J0.head<3>().norm() + std::abs(J0[6]), 1e-15);
+  EXPECT_LT((J0.segment<3>(kPoseRot) - sx * R_ri * Skew(R_iw * v)).norm(), 1e-12);
+  EXPECT_LT(J0.segment<3>(kPosePos).norm() + std::abs(J0[6]), 1e-15);
   EXPECT_LT((J1 - sx * R_ri * R_iw).norm(), 1e-12);
   EXPECT_LT((J2.tail<3>() - sx * R_ri * Skew(s.T_imu_radar.p)).norm(), 1e-12);
   EXPECT_LT(J2.head<3>().norm(), 1e-15);  // b_a does not enter on the node
@@ -322,17 +322,17 @@ TEST(PosePriorFactor, ZeroAtPriorJacobiansAndWeight) {
   EXPECT_TRUE(CheckJacobians(**f, {&pm}, {PoseVec(T1)}, 1e-6, &log)) << log;
   const CorruptedJacobian bad(f->get(), 0, 1, 4, 1.0);
   EXPECT_FALSE(CheckJacobians(bad, {&pm}, {PoseVec(T1)}, 1e-6));
-  // Weight: a diagonal Σ gives r = δ/σ in the manifold's [δp; δθ] ordering.
+  // Weight: a diagonal Σ gives r = δ/σ in the manifold's [δθ; δp] ordering.
   Mat6 cov = Mat6::Zero();
-  cov.diagonal() << 0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4;
+  cov.diagonal() << 1e-4, 1e-4, 1e-4, 0.01, 0.01, 0.01;
   auto g = PosePriorFactor::Create(T0, cov);
   ASSERT_TRUE(g);
   double x1[7];
-  PoseManifold().Plus(x0.data(), std::array<double, 6>{0.05, 0, 0, 0, 0, 0.002}.data(), x1);
+  PoseManifold().Plus(x0.data(), std::array<double, 6>{0, 0, 0.002, 0.05, 0, 0}.data(), x1);
   const double* p1[1] = {x1};
   (*g)->Evaluate(p1, r.data(), nullptr);
-  EXPECT_NEAR(r[0], 0.5, 1e-12);
-  EXPECT_NEAR(r[5], 0.2, 1e-9);
+  EXPECT_NEAR(r[2], 0.2, 1e-9);
+  EXPECT_NEAR(r[3], 0.5, 1e-12);
   EXPECT_FALSE(PosePriorFactor::Create(T0, -cov));
 }
 
@@ -359,7 +359,7 @@ TEST(GaugeAnchorFactor, HoldsPositionAndYawOnly) {
   const Pose3 T1{T0.R * ExpSO3(Vec3(0.3, -0.2, 0.4)), T0.p + Vec3(0.5, 0.2, -0.3)};
   std::string log;
   EXPECT_TRUE(CheckJacobians(f, {&pm}, {PoseVec(T1)}, 1e-6, &log)) << log;
-  const CorruptedJacobian bad(&f, 0, 3, 4, 1.0);
+  const CorruptedJacobian bad(&f, 0, 3, kPoseRot + 1, 1.0);
   EXPECT_FALSE(CheckJacobians(bad, {&pm}, {PoseVec(T1)}, 1e-6));
 }
 
@@ -394,7 +394,7 @@ TEST(TiltPriorFactor, RollPitchOnlyJacobiansAndWeight) {
   const Pose3 T1{R0 * ExpSO3(Vec3(0.2, -0.3, 0.25)), p0};
   std::string log;
   EXPECT_TRUE(CheckJacobians(**f, {&pm}, {PoseVec(T1)}, 1e-6, &log)) << log;
-  const CorruptedJacobian bad(f->get(), 0, 1, 3, 1.0);
+  const CorruptedJacobian bad(f->get(), 0, 1, kPoseRot, 1.0);
   EXPECT_FALSE(CheckJacobians(bad, {&pm}, {PoseVec(T1)}, 1e-6));
   EXPECT_FALSE(TiltPriorFactor::Create(R0, -cov));
   Eigen::Matrix2d asym = cov;

@@ -27,10 +27,11 @@ TEST(PoseManifold, PlusMinusRoundTripAndTrickJacobians) {
   ASSERT_TRUE(m.Plus(x, delta, y));
   ASSERT_TRUE(m.Minus(y, x, back));
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(back[i], delta[i], 1e-12);
-  // Plus is p + δp (world), R Exp(δθ) (body).
+  // The tangent is [δθ; δp]: Plus is R Exp(δθ) (body), p + δp (world).
   const Pose3 X = PoseFromBlock(x), Y = PoseFromBlock(y);
-  EXPECT_LT((Y.p - X.p - Vec3(0.1, -0.2, 0.3)).norm(), 1e-12);
-  EXPECT_LT((Y.R - X.R * ExpSO3(Vec3(0.05, -0.02, 0.04))).norm(), 1e-12);
+  EXPECT_LT((Y.R - X.R * ExpSO3(Vec3(0.1, -0.2, 0.3))).norm(), 1e-12);
+  EXPECT_LT((Y.p - X.p - Vec3(0.05, -0.02, 0.04)).norm(), 1e-12);
+  static_assert(kPoseRot == 0 && kPosePos == 3, "one tangent order: rotation, then translation");
   EXPECT_NEAR(Eigen::Map<const Quat>(y + 3).norm(), 1.0, 1e-14);
 
   Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
@@ -260,7 +261,7 @@ TEST(ImuFactor, JacobiansMatchNumericThroughManifold) {
   EXPECT_TRUE(CheckJacobians(f, manifolds, Blocks(i, j), 1e-6, &log, &max_err)) << log;
   std::printf("ImuFactor max relative Jacobian error %.2e\n", max_err);
   // A deliberately wrong entry (∂r_Δv/∂θ_i, 1 % of the column's scale) must fail the check.
-  const CorruptedJacobian bad(&f, 0, 4, 3, 1e-2 * pre.sqrt_information()(4, 4));
+  const CorruptedJacobian bad(&f, 0, 4, kPoseRot, 1e-2 * pre.sqrt_information()(4, 4));
   EXPECT_FALSE(CheckJacobians(bad, manifolds, Blocks(i, j), 1e-6));
 }
 

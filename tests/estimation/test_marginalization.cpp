@@ -474,9 +474,9 @@ TEST(Marginalization, NonlinearChainPriorReproducesFullSmoother) {
   std::printf(
       "prior linearised off-optimum: newest node |dp| %.2e m |dθ| %.2e rad |dv| %.2e m/s, "
       "cov rel. diff %.2e\n",
-      dpose.head<3>().norm(), dpose.tail<3>().norm(), dv, (so.cov - sf.cov).norm() / sf.cov.norm());
-  EXPECT_LT(dpose.head<3>().norm(), 2e-3);
-  EXPECT_LT(dpose.tail<3>().norm(), 1e-3);
+      dpose.segment<3>(kPosePos).norm(), dpose.segment<3>(kPoseRot).norm(), dv, (so.cov - sf.cov).norm() / sf.cov.norm());
+  EXPECT_LT(dpose.segment<3>(kPosePos).norm(), 2e-3);
+  EXPECT_LT(dpose.segment<3>(kPoseRot).norm(), 1e-3);
   EXPECT_LT(dv, 1e-2);
   EXPECT_LT((so.cov - sf.cov).norm(), 0.1 * sf.cov.norm());
 }

@@ -1,6 +1,8 @@
 // Unit tests of the smoother's seams to its users and to the factor library: the IMU-rate output
-// predictor, the one event dispatch (FixedLagSmoother::AddEvent), the tangent-order conversion,
-// and the shared linearisation.
+// predictor, the one event dispatch (FixedLagSmoother::AddEvent), the one tangent order, and the
+// shared linearisation.
+#include <ceres/covariance.h>
+#include <ceres/problem.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -169,18 +171,34 @@ TEST(FixedLagSmoother, AddEventDispatchesLikeTheTypedCalls) {
   EXPECT_EQ(ca.solves, cb.solves);
 }
 
-// The tangent order [δp; δθ] and the output's [δθ; δp]: a symmetric permutation, cross terms
-// with their blocks, each helper the other's inverse.
-TEST(TangentOrder, ConversionsMoveBlocksAndCrossTerms) {
-  Mat6 c;
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) c(i, j) = 10 * i + j;
-  const Mat6 rp = RotPosFromTangentCov(c);
-  EXPECT_EQ(rp(0, 0), c(3, 3));       // δθx variance first
-  EXPECT_EQ(rp(3, 3), c(0, 0));       // δpx variance after the rotation
-  EXPECT_EQ(rp(0, 3), c(3, 0));       // cov(δθx, δpx)
-  EXPECT_EQ(rp(5, 1), c(2, 4));       // cov(δpz, δθy)
-  EXPECT_EQ(TangentCovFromRotPos(rp), c);
+// GIVEN a pose block with only a PosePriorFactor of covariance Σ over [δθ; δp] (rotation and
+// position variances apart by 10⁴, a rotation-position cross term)
+// WHEN Ceres computes the block's covariance in its tangent space
+// THEN it is Σ itself: the prior, the manifold and the output (pose_covariance_rot_pos) share one
+//      order, and no conversion sits between them.
+TEST(TangentOrder, CeresReportsThePriorCovarianceUnpermuted) {
+  Mat6 cov = Mat6::Zero();
+  cov.diagonal() << 1e-6, 2e-6, 3e-6, 1e-2, 2e-2, 3e-2;
+  cov(0, 4) = cov(4, 0) = 5e-5;  // cov(δθx, δpy)
+  const Pose3 T0{FromRollPitchYaw(0.1, -0.2, 0.8), Vec3(4, -2, 1)};
+  auto prior = MakePosePriorFactor(T0, cov);
+  ASSERT_TRUE(prior);
+  double pose[7];
+  PoseToBlock(T0, pose);
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  problem.AddResidualBlock(prior.get(), nullptr, pose);
+  problem.SetManifold(pose, new PoseManifold);
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance c(co);
+  ASSERT_TRUE(c.Compute(std::vector<const double*>{pose}, &problem));
+  Mat6 got;
+  ASSERT_TRUE(c.GetCovarianceBlockInTangentSpace(pose, pose, got.data()));
+  EXPECT_LT((got - cov).norm(), 1e-9 * cov.norm()) << got;
+  EXPECT_LT(got(kPoseRot, kPoseRot), 1e-5);    // rotation first
+  EXPECT_GT(got(kPosePos, kPosePos), 1e-3);    // then position
 }
 
 // GIVEN a LiDAR factor off its measurement WHEN linearised THEN J is the factor's tangent

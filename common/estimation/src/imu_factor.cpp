@@ -61,10 +61,10 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
 
   if (jacobians[0] != nullptr) {  // pose_i
     RowJ<7> J = RowJ<7>::Zero();
-    J.block<3, 3>(0, 3) = -Jr_inv * Tj.R.transpose() * Ti.R;
-    J.block<3, 3>(3, 3) = Skew(v_term);
-    J.block<3, 3>(6, 0) = -RiT;
-    J.block<3, 3>(6, 3) = Skew(p_term);
+    J.block<3, 3>(0, kPoseRot) = -Jr_inv * Tj.R.transpose() * Ti.R;
+    J.block<3, 3>(3, kPoseRot) = Skew(v_term);
+    J.block<3, 3>(6, kPoseRot) = Skew(p_term);
+    J.block<3, 3>(6, kPosePos) = -RiT;
     Weight<7>(S, J, jacobians[0]);
   }
   if (jacobians[1] != nullptr) {  // vel_i
@@ -86,8 +86,8 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
   }
   if (jacobians[3] != nullptr) {  // pose_j
     RowJ<7> J = RowJ<7>::Zero();
-    J.block<3, 3>(0, 3) = Jr_inv;
-    J.block<3, 3>(6, 0) = RiT;
+    J.block<3, 3>(0, kPoseRot) = Jr_inv;
+    J.block<3, 3>(6, kPosePos) = RiT;
     Weight<7>(S, J, jacobians[3]);
   }
   if (jacobians[4] != nullptr) {  // vel_j

@@ -31,11 +31,12 @@ Mat3 BarfootQ(const Vec3& phi, const Vec3& rho) {
          c3 * (PRP * P + P * PRP);
 }
 
-// ∂ξ/∂δ for the pose block tangent δ = [δp; δθ] → SE(3) right perturbation ξ = [φ; ρ].
+// ∂ξ/∂δ for the pose block tangent δ = [δθ; δp] → SE(3) right perturbation ξ = [φ; ρ]:
+// blockdiag(I, Rᵀ).
 Eigen::Matrix<double, 6, 6> TangentToSe3(const Mat3& R) {
   Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
-  M.block<3, 3>(0, 3).setIdentity();
-  M.block<3, 3>(3, 0) = R.transpose();
+  M.block<3, 3>(0, kPoseRot).setIdentity();
+  M.block<3, 3>(3, kPosePos) = R.transpose();
   return M;
 }
 }  // namespace

@@ -190,7 +190,7 @@ bool MarginalizationFactor::Evaluate(double const* const* parameters, double* re
     if (ambient_[k] == kPoseAmbientSize) {
       const Vec6 d = PoseMinus(parameters[k], x0_[k].data());
       dx.segment<6>(offset_[k]) = d;
-      Jr_inv[k] = RightJacobianInverseSO3(d.tail<3>());
+      Jr_inv[k] = RightJacobianInverseSO3(d.segment<3>(kPoseRot));
     } else {
       for (int i = 0; i < ambient_[k]; ++i) dx[offset_[k] + i] = parameters[k][i] - x0_[k][i];
     }
@@ -202,8 +202,8 @@ bool MarginalizationFactor::Evaluate(double const* const* parameters, double* re
     Eigen::Map<RowMat> J(jacobians[k], n, ambient_[k]);
     J.setZero();
     if (ambient_[k] == kPoseAmbientSize) {
-      J.leftCols<3>() = J_lin_.middleCols<3>(offset_[k]);
-      J.middleCols<3>(3) = J_lin_.middleCols<3>(offset_[k] + 3) * Jr_inv[k];
+      J.middleCols<3>(kPoseRot) = J_lin_.middleCols<3>(offset_[k] + kPoseRot) * Jr_inv[k];
+      J.middleCols<3>(kPosePos) = J_lin_.middleCols<3>(offset_[k] + kPosePos);
     } else {
       J = J_lin_.middleCols(offset_[k], ambient_[k]);
     }

@@ -21,8 +21,8 @@ Quat ExpQuat(const Vec3& dtheta) {
 bool PoseManifold::Plus(const double* x, const double* delta, double* x_plus_delta) const {
   Eigen::Map<const Vec3> p(x);
   Eigen::Map<const Quat> q(x + 3);
-  Eigen::Map<const Vec3> dp(delta);
-  Eigen::Map<const Vec3> dtheta(delta + 3);
+  Eigen::Map<const Vec3> dtheta(delta + kPoseRot);
+  Eigen::Map<const Vec3> dp(delta + kPosePos);
   Eigen::Map<Vec3> p_out(x_plus_delta);
   Eigen::Map<Quat> q_out(x_plus_delta + 3);
   p_out = p + dp;
@@ -60,26 +60,11 @@ void PoseToBlock(const Pose3& T_world_imu, double* x) {
 
 Vec6 PoseMinus(const double* y, const double* x) {
   Vec6 d;
-  d.head<3>() = Eigen::Map<const Vec3>(y) - Eigen::Map<const Vec3>(x);
   const Quat qx = Eigen::Map<const Quat>(x + 3).normalized();
   const Quat qy = Eigen::Map<const Quat>(y + 3).normalized();
-  d.tail<3>() = LogSO3((qx.conjugate() * qy).toRotationMatrix());
+  d.segment<3>(kPoseRot) = LogSO3((qx.conjugate() * qy).toRotationMatrix());
+  d.segment<3>(kPosePos) = Eigen::Map<const Vec3>(y) - Eigen::Map<const Vec3>(x);
   return d;
 }
-
-namespace {
-/// Swaps the two 3-blocks of a 6×6 block matrix: P C Pᵀ with P = [0 I; I 0] (its own inverse).
-Mat6 SwapHalves(const Mat6& c) {
-  Mat6 out;
-  out.topLeftCorner<3, 3>() = c.bottomRightCorner<3, 3>();
-  out.bottomRightCorner<3, 3>() = c.topLeftCorner<3, 3>();
-  out.topRightCorner<3, 3>() = c.bottomLeftCorner<3, 3>();
-  out.bottomLeftCorner<3, 3>() = c.topRightCorner<3, 3>();
-  return out;
-}
-}  // namespace
-
-Mat6 RotPosFromTangentCov(const Mat6& cov_p_theta) { return SwapHalves(cov_p_theta); }
-Mat6 TangentCovFromRotPos(const Mat6& cov_rot_pos) { return SwapHalves(cov_rot_pos); }
 
 }  // namespace roamer::estimation

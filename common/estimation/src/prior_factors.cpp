@@ -9,12 +9,12 @@
 namespace roamer::estimation {
 
 Result<std::unique_ptr<PosePriorFactor>> PosePriorFactor::Create(const Pose3& T_world_imu_prior,
-                                                                 const Mat6& covariance_p_theta) {
+                                                                 const Mat6& covariance_rot_pos) {
   using R = Result<std::unique_ptr<PosePriorFactor>>;
   if (!T_world_imu_prior.R.allFinite() || !T_world_imu_prior.p.allFinite()) {
     return R::Error("pose prior has non-finite entries");
   }
-  Result<Mat6> S = SqrtInformation6(covariance_p_theta);
+  Result<Mat6> S = SqrtInformation6(covariance_rot_pos);
   if (!S) return R::Error("pose prior: " + S.reason);
   return R::Ok(std::unique_ptr<PosePriorFactor>(
       new PosePriorFactor({NormalizeRotation(T_world_imu_prior.R), T_world_imu_prior.p}, *S)));
@@ -24,14 +24,15 @@ bool PosePriorFactor::Evaluate(double const* const* parameters, double* residual
                                double** jacobians) const {
   const Pose3 T = PoseFromBlock(parameters[0]);
   Vec6 r;
-  r.head<3>() = T.p - prior_.p;
-  r.tail<3>() = LogSO3(prior_.R.transpose() * T.R);
+  r.segment<3>(kPoseRot) = LogSO3(prior_.R.transpose() * T.R);
+  r.segment<3>(kPosePos) = T.p - prior_.p;
   Eigen::Map<Vec6>{residuals} = sqrt_info_ * r;
   if (jacobians != nullptr && jacobians[0] != nullptr) {
     Eigen::Matrix<double, 6, 7, Eigen::RowMajor> J =
         Eigen::Matrix<double, 6, 7, Eigen::RowMajor>::Zero();
-    J.leftCols<3>() = sqrt_info_.leftCols<3>();
-    J.block<6, 3>(0, 3) = sqrt_info_.rightCols<3>() * RightJacobianInverseSO3(r.tail<3>());
+    J.middleCols<3>(kPoseRot) =
+        sqrt_info_.middleCols<3>(kPoseRot) * RightJacobianInverseSO3(r.segment<3>(kPoseRot));
+    J.middleCols<3>(kPosePos) = sqrt_info_.middleCols<3>(kPosePos);
     Eigen::Map<Eigen::Matrix<double, 6, 7, Eigen::RowMajor>>{jacobians[0]} = J;
   }
   return true;
@@ -47,8 +48,8 @@ bool GaugeAnchorFactor::Evaluate(double const* const* parameters, double* residu
   if (jacobians != nullptr && jacobians[0] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 4, 7, Eigen::RowMajor>> J(jacobians[0]);
     J.setZero();
-    J.topLeftCorner<3, 3>() = inv_sigma_p_ * Mat3::Identity();
-    J.block<1, 3>(3, 3) = inv_sigma_yaw_ * (LeftJacobianInverseSO3(phi) * T.R).row(2);
+    J.block<3, 3>(0, kPosePos) = inv_sigma_p_ * Mat3::Identity();
+    J.block<1, 3>(3, kPoseRot) = inv_sigma_yaw_ * (LeftJacobianInverseSO3(phi) * T.R).row(2);
   }
   return true;
 }
@@ -82,7 +83,7 @@ bool TiltPriorFactor::Evaluate(double const* const* parameters, double* residual
   if (jacobians != nullptr && jacobians[0] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 2, 7, Eigen::RowMajor>> J(jacobians[0]);
     J.setZero();
-    J.block<2, 3>(0, 3) = S_ * (LeftJacobianInverseSO3(phi) * T.R).topRows<2>();
+    J.block<2, 3>(0, kPoseRot) = S_ * (LeftJacobianInverseSO3(phi) * T.R).topRows<2>();
   }
   return true;
 }

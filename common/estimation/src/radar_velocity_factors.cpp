@@ -52,7 +52,7 @@ bool RadarVelocityFactorBase::Evaluate(double const* const* parameters, double* 
   if (jacobians[0] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 1, 7>> J(jacobians[0]);
     J.setZero();
-    J.segment<3>(3) = a_dRT * Skew(Riw);
+    J.segment<3>(kPoseRot) = a_dRT * Skew(Riw);
   }
   if (jacobians[1] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 1, 3>>{jacobians[1]} = a_dRT * Ri.transpose();

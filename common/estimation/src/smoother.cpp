@@ -378,10 +378,9 @@ struct FixedLagSmoother::Impl {
   /// The newest node's covariance after a solve (kept as is when it cannot be formed), with the
   /// anchor's position and yaw uncertainty added back; the node keeps it for when it is the anchor.
   void UpdateNewestCovariance(Node* n, const std::vector<Term>& terms) {
-    Mat6 pose_cov_tangent;
+    Mat6 rot_pos;
     Mat3 vel_cov;
-    if (!NewestNodeCovariance(window, terms, &pose_cov_tangent, &vel_cov)) return;
-    Mat6 rot_pos = RotPosFromTangentCov(pose_cov_tangent);
+    if (!NewestNodeCovariance(window, terms, &rot_pos, &vel_cov)) return;
     prior_terms.AddAnchorUncertainty(*n, &rot_pos, &vel_cov);
     newest_pose_cov = rot_pos;
     newest_vel_cov = vel_cov;
@@ -411,7 +410,7 @@ struct FixedLagSmoother::Impl {
     init_stamp_ns = st.stamp_ns;
     initialised = true;
     // Output covariance until the first solve.
-    newest_pose_cov = RotPosFromTangentCov(st.pose_cov_tangent);
+    newest_pose_cov = st.pose_cov;
     newest_vel_cov = st.vel_cov_world;
     first->abs_pose_cov = newest_pose_cov;
     first->has_abs_cov = true;

@@ -37,8 +37,8 @@ std::unique_ptr<ceres::CostFunction> MakeRadarFactor(RadarFactorType type,
       m.radial_speed_mps, RadarBearing(m.azimuth_rad, m.elevation_rad), ctx);
 }
 
-std::unique_ptr<ceres::CostFunction> MakePosePriorFactor(const Pose3& T_world_imu, const Mat6& cov_p_theta) {
-  auto r = PosePriorFactor::Create(T_world_imu, cov_p_theta);
+std::unique_ptr<ceres::CostFunction> MakePosePriorFactor(const Pose3& T_world_imu, const Mat6& cov_rot_pos) {
+  auto r = PosePriorFactor::Create(T_world_imu, cov_rot_pos);
   if (!r) return nullptr;
   return std::move(*r);
 }

@@ -1,6 +1,6 @@
 // Marginal covariance of the newest node's pose and velocity from the window's information
 // H = JᵀJ at the solution (loss-corrected as Ceres does), by block elimination in time order:
-// each term's Jacobian is split into per-node 15-column blocks ([δp δθ | δv | δb], tangent),
+// each term's Jacobian is split into per-node 15-column blocks ([δθ δp | δv | δb], tangent),
 // H is kept as 15×15 blocks per connected node pair, and nodes are eliminated oldest first,
 // H_ab −= H_kaᵀ H_kk⁻¹ H_kb over the later neighbours a, b of node k. The graph is nearly a
 // chain (IMU between neighbours, LiDAR between consecutive scan nodes, the priors on the oldest),
@@ -19,7 +19,7 @@
 
 namespace roamer::estimation {
 
-bool NewestNodeCovariance(const Window& w, const std::vector<Term>& terms, Mat6* pose_cov_tangent,
+bool NewestNodeCovariance(const Window& w, const std::vector<Term>& terms, Mat6* pose_cov,
                           Mat3* vel_cov) {
   using Mat15 = Eigen::Matrix<double, 15, 15>;
   std::unordered_map<const double*, std::pair<int, int>> where;  // block → (node index, column)
@@ -81,7 +81,7 @@ bool NewestNodeCovariance(const Window& w, const std::vector<Term>& terms, Mat6*
   if (llt.info() != Eigen::Success) return false;
   const Mat15 cov = llt.solve(Mat15::Identity());
   if (!cov.allFinite()) return false;
-  *pose_cov_tangent = cov.topLeftCorner<6, 6>();
+  *pose_cov = cov.topLeftCorner<6, 6>();
   *vel_cov = cov.block<3, 3>(6, 6);
   return true;
 }

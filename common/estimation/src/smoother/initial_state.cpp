@@ -10,12 +10,12 @@ namespace roamer::estimation {
 
 namespace {
 
-/// Diagonal pose covariance over [δp; δθ]: position, roll/pitch, yaw sigmas.
+/// Diagonal pose covariance over [δθ; δp]: position, roll/pitch, yaw sigmas.
 Mat6 DiagonalPoseCov(double position_sigma_m, double tilt_sigma_rad, double yaw_sigma_rad) {
   Mat6 c = Mat6::Zero();
-  c.topLeftCorner<3, 3>().diagonal().setConstant(std::pow(position_sigma_m, 2));
-  c(3, 3) = c(4, 4) = std::pow(tilt_sigma_rad, 2);
-  c(5, 5) = std::pow(yaw_sigma_rad, 2);
+  c(kPoseRot, kPoseRot) = c(kPoseRot + 1, kPoseRot + 1) = std::pow(tilt_sigma_rad, 2);
+  c(kPoseRot + 2, kPoseRot + 2) = std::pow(yaw_sigma_rad, 2);
+  c.block<3, 3>(kPosePos, kPosePos).diagonal().setConstant(std::pow(position_sigma_m, 2));
   return c;
 }
 
@@ -36,7 +36,7 @@ InitialState StartFromStandstill(const InitialEstimate& e, const SmootherParams&
   s.gravity_mps2 = e.gravity_mps2;
   s.T_world_imu.R = e.R_world_imu;
   s.gyro_bias_radps = e.gyro_bias_radps;
-  s.pose_cov_tangent = DiagonalPoseCov(p.prior_position_sigma_m, p.prior_roll_pitch_sigma_rad, p.prior_yaw_sigma_rad);
+  s.pose_cov = DiagonalPoseCov(p.prior_position_sigma_m, p.prior_roll_pitch_sigma_rad, p.prior_yaw_sigma_rad);
   s.vel_cov_world = Mat3::Identity() * std::pow(p.prior_velocity_sigma_mps, 2);
   s.bias_cov = DiagonalBiasCov(p.prior_accel_bias_sigma_mps2, p.prior_gyro_bias_sigma_radps);
   return s;
@@ -50,7 +50,7 @@ InitialState StartInMotion(const InMotionEstimate& e, const SmootherParams& p) {
   s.gravity_mps2 = P.gravity_mps2;
   s.T_world_imu.R = e.R_world_imu;
   // A new frame: position and yaw are 0 by definition.
-  s.pose_cov_tangent = DiagonalPoseCov(p.prior_position_sigma_m, P.tilt_sigma_rad, p.prior_yaw_sigma_rad);
+  s.pose_cov = DiagonalPoseCov(p.prior_position_sigma_m, P.tilt_sigma_rad, p.prior_yaw_sigma_rad);
   const Mat3 vc_imu = e.v_cov_imu + Mat3::Identity() * std::pow(P.velocity_sigma_mps, 2);
   s.v_world_mps = e.R_world_imu * e.v_imu_mps;
   s.vel_cov_world = e.R_world_imu * vc_imu * e.R_world_imu.transpose();
@@ -67,7 +67,7 @@ std::optional<InitialState> StartFromPrior(const EstimatorState& prior, const Sm
     t = imu.front_ns();
     const double gap_s = NsToSeconds(t - prior.stamp_ns);
     p.T_world_imu.p += prior.v_world_mps * gap_s;
-    p.pose_covariance_rot_pos.bottomRightCorner<3, 3>() +=
+    p.pose_covariance_rot_pos.block<3, 3>(kPosePos, kPosePos) +=
         Mat3::Identity() * std::pow(prior.v_world_mps.norm() * gap_s + 0.5 * 3.0 * gap_s * gap_s, 2);
     p.velocity_covariance_world += Mat3::Identity() * std::pow(3.0 * gap_s, 2);  // ≤ 3 m/s² unknown
   }
@@ -80,12 +80,13 @@ std::optional<InitialState> StartFromPrior(const EstimatorState& prior, const Sm
   s.v_world_mps = p.v_world_mps;
   s.accel_bias_mps2 = p.accel_bias_mps2;
   s.gyro_bias_radps = p.gyro_bias_radps;
-  Mat6 pc = TangentCovFromRotPos(p.pose_covariance_rot_pos);
-  pc *= k;
-  // Floors so a (too) confident prior cannot lock the restart.
-  for (int i = 0; i < 3; ++i) pc(i, i) = std::max(pc(i, i), 1e-4);
-  for (int i = 3; i < 6; ++i) pc(i, i) = std::max(pc(i, i), 1e-6);
-  s.pose_cov_tangent = pc;
+  Mat6 pc = p.pose_covariance_rot_pos * k;
+  // Floors so a (too) confident prior cannot lock the restart: 1e-6 rad², 1e-4 m².
+  for (int i = 0; i < 3; ++i) {
+    pc(kPoseRot + i, kPoseRot + i) = std::max(pc(kPoseRot + i, kPoseRot + i), 1e-6);
+    pc(kPosePos + i, kPosePos + i) = std::max(pc(kPosePos + i, kPosePos + i), 1e-4);
+  }
+  s.pose_cov = pc;
   Mat3 vc = p.velocity_covariance_world * k;
   for (int i = 0; i < 3; ++i) vc(i, i) = std::max(vc(i, i), 1e-4);
   s.vel_cov_world = vc;

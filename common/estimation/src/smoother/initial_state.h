@@ -22,9 +22,9 @@ struct InitialState {
   Vec3 accel_bias_mps2 = Vec3::Zero();
   Vec3 gyro_bias_radps = Vec3::Zero();
   double gravity_mps2 = 9.80665;
-  Mat6 pose_cov_tangent = Mat6::Identity();  ///< over [δp; δθ] (pose_manifold.h) [m², rad²]
-  Mat3 vel_cov_world = Mat3::Identity();     ///< [m²/s²]
-  Mat6 bias_cov = Mat6::Identity();          ///< over [b_a; b_g]
+  Mat6 pose_cov = Mat6::Identity();       ///< over [δθ; δp] (pose_manifold.h) [rad², m²]
+  Mat3 vel_cov_world = Mat3::Identity();  ///< [m²/s²]
+  Mat6 bias_cov = Mat6::Identity();       ///< over [b_a; b_g]
 };
 
 /// At rest: tilt and gyro bias from the rest segment, yaw and position 0, v = 0.

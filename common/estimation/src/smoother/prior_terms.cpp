@@ -29,7 +29,7 @@ Mat3 WithoutYawDirection(const Mat3& vel_cov_world, const Vec3& v_world) {
 void PriorTerms::Place(const InitialState& s) {
   node_t_ns_ = s.stamp_ns;
   const Mat3& R = s.T_world_imu.R;
-  pose_ = MakeTiltPriorFactor(R, TiltPriorFactor::WorldTiltCovariance(R, s.pose_cov_tangent.bottomRightCorner<3, 3>()));
+  pose_ = MakeTiltPriorFactor(R, TiltPriorFactor::WorldTiltCovariance(R, s.pose_cov.block<3, 3>(kPoseRot, kPoseRot)));
   Eigen::Matrix<double, 9, 9> vb_cov = Eigen::Matrix<double, 9, 9>::Zero();
   vb_cov.topLeftCorner<3, 3>() = WithoutYawDirection(s.vel_cov_world, s.v_world_mps);  // the output keeps vel_cov
   vb_cov.bottomRightCorner<6, 6>() = s.bias_cov;

@@ -34,7 +34,7 @@ struct Node {
   bool grid = true;        ///< created by the grid (no measurement tied to its time)
   bool standstill = false;
   int lidar_refs = 0;      ///< LiDAR factors using this node's time
-  /// Absolute pose covariance ([δθ; δp], the output's order) computed when this node was the
+  /// Absolute pose covariance (over [δθ; δp], pose_manifold.h) computed when this node was the
   /// newest; the gauge uncertainty it carries is handed on when the node becomes the anchor.
   bool has_abs_cov = false;
   Mat6 abs_pose_cov = Mat6::Zero();

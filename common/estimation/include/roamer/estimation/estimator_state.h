@@ -4,8 +4,7 @@
 //
 // Covariance conventions (match idl/State.idl so the service converter only copies):
 //   pose_covariance_rot_pos: 6x6 over the tangent [δθ (rad, right/body perturbation R·Exp(δθ));
-//                            δp (m, world frame, p + δp)] — the PoseManifold's perturbation with the
-//                            blocks reordered rotation first.
+//                            δp (m, world frame, p + δp)] — the PoseManifold's tangent, in its order.
 //   velocity_covariance_world: 3x3 over δv in the world frame [m²/s²].
 #include <cstdint>
 

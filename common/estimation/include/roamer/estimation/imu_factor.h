@@ -13,8 +13,8 @@
 // residual = S · [r_ΔR; r_Δv; r_Δp; r_ba; r_bg], S = ImuPreintegration::sqrt_information()
 // (Σ_preint ⊕ σ²_ba Δt I ⊕ σ²_bg Δt I), read at every evaluation so a Repropagate is picked up.
 //
-// Jacobians w.r.t. the tangent [δp (world); δθ (body)] of each pose (p ← p + δp,
-// R ← R Exp(δθ)); Jr⁻¹ = J_r⁻¹(r_ΔR), E = Exp(r_ΔR), Jb = J_r(∂ΔR/∂b_g δb_g):
+// Jacobians w.r.t. the tangent [δθ (body); δp (world)] of each pose (R ← R Exp(δθ),
+// p ← p + δp); Jr⁻¹ = J_r⁻¹(r_ΔR), E = Exp(r_ΔR), Jb = J_r(∂ΔR/∂b_g δb_g):
 //   r_ΔR: ∂/∂θ_i = −Jr⁻¹ R_jᵀ R_i,  ∂/∂θ_j = Jr⁻¹,  ∂/∂b_g,i = −Jr⁻¹ Eᵀ Jb ∂ΔR/∂b_g
 //         (Forster App. C, "Jacobians of residual errors")
 //   r_Δv: ∂/∂θ_i = (R_iᵀ (v_j − v_i − g_w Δt))^,  ∂/∂v_i = −R_iᵀ,  ∂/∂v_j = R_iᵀ,

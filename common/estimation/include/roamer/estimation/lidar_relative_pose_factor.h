@@ -14,8 +14,8 @@
 //   E(T_i Exp ξ_i) = E Exp(−Ad(T_j⁻¹T_i) ξ_i)              ⇒ ∂r/∂ξ_i = −J_r⁻¹(r) Ad(T_j⁻¹T_i)
 // with J_r⁻¹ the inverse right Jacobian of SE(3) (RightJacobianInverseSE3 below; Barfoot 2017
 // eq. 7.86 for the Q block, Solà et al. 2021 eq. 179). The pose block's tangent is not ξ but
-// δ = [δp (world); δθ (body)]: T ⊞ δ = {R Exp δθ, p + δp} = T · {Exp δθ, Rᵀδp}, so to first order
-// ξ = M δ with M = [0 I; Rᵀ 0]. The stored Jacobians are ∂r/∂ξ · M (7th column zero).
+// δ = [δθ (body); δp (world)]: T ⊞ δ = {R Exp δθ, p + δp} = T · {Exp δθ, Rᵀδp}, so to first order
+// ξ = M δ with M = blockdiag(I, Rᵀ). The stored Jacobians are ∂r/∂ξ · M (7th column zero).
 //
 // The paper wraps this factor in a Huber loss; the smoother passes the loss to Ceres.
 #include <ceres/sized_cost_function.h>

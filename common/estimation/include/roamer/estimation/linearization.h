@@ -1,7 +1,7 @@
 #pragma once
 // The one linearisation of a residual block, shared by the marginalisation (marginalization.h)
 // and the smoother's covariance: r_k(x̄ ⊞ δ) ≈ r + J δ at the current parameter values, J in
-// tangent coordinates (a pose block's columns are [δp; δθ], pose_manifold.h: the factor's ambient
+// tangent coordinates (a pose block's columns are [δθ; δp], pose_manifold.h: the factor's ambient
 // Jacobian times PoseManifold::PlusJacobian), the robust loss applied as Ceres' Corrector does
 // (ApplyLossCorrection), so that JᵀJ and Jᵀr are the Gauss-Newton information and gradient the
 // solver itself uses at x̄.

@@ -16,7 +16,7 @@
 // No eigenvalue is thresholded in the prior; rank() reports J*'s numerical rank (column-pivoted QR)
 // at the MarginalizationOptions thresholds (square-rooted: J*'s singular values are √eig(H*)).
 // MarginalizationFactor evaluates r = J* (x ⊟ x̄) + r*, with ⊟ the manifold Minus (pose:
-// [p − p̄; Log(q̄⁻¹q)]); its Jacobian is J* · ∂(x ⊟ x̄)/∂δ = J* · blockdiag(I, J_r⁻¹(Log(q̄⁻¹q)))
+// [Log(q̄⁻¹q); p − p̄]); its Jacobian is J* · ∂(x ⊟ x̄)/∂δ = J* · blockdiag(J_r⁻¹(Log(q̄⁻¹q)), I)
 // for a pose, stored with the pose_manifold.h [tangent; 0] convention.
 //
 // Which manifold: a parameter block of ambient size 7 is a pose (PoseManifold, tangent 6), every

@@ -4,17 +4,19 @@
 // Block layout (binding for all estimation code): double[7] = [px, py, pz, qx, qy, qz, qw], the
 // pose T_world_imu with the quaternion in Eigen's coefficient order (x, y, z, w).
 //
-// Tangent (6) = [δp (3, world frame, m); δθ (3, body frame, rad)]: the ORDER OF ALL ESTIMATION
-// INTERNALS (factor Jacobians, marginalisation, the window's covariance, InitialState). The output
-// (EstimatorState::pose_covariance_rot_pos, the State message, the README) and the LiDAR
-// measurement covariance use [δθ; δp]; the only conversions between the two are
-// RotPosFromTangentCov / TangentCovFromRotPos below.
-//   Plus:  p ← p + δp,  q ← q ⊗ Exp(δθ)            (right perturbation, Forster et al. 2017 eq. 5)
-//   Minus: y ⊟ x = [p_y − p_x; Log(q_x⁻¹ ⊗ q_y)]
+// Tangent (6) = [δθ (3, body frame, rad); δp (3, world frame, m)]: rotation first, as everywhere in
+// this code base (lie.h's SE(3) tangent, the IMU preintegration's [rot, vel, pos], the LiDAR
+// measurement covariance, factor Jacobians, marginalisation, the window's covariance,
+// InitialState, EstimatorState::pose_covariance_rot_pos and the State message). Covariances move
+// between them without reordering; the one conversion to another convention is to ROS's
+// [x y z rx ry rz] (roamer/core/ros_conventions.h).
+//   Plus:  q ← q ⊗ Exp(δθ),  p ← p + δp            (right perturbation, Forster et al. 2017 eq. 5)
+//   Minus: y ⊟ x = [Log(q_x⁻¹ ⊗ q_y); p_y − p_x]
 //
 // The "[I; 0] trick" (as in VINS-Fusion's PoseLocalParameterization):
 // every factor of this library computes its Jacobian analytically w.r.t. the TANGENT vector
-// [δp; δθ] and stores it in the first 6 of the 7 ambient columns, with the 7th column zero.
+// [δθ; δp] and stores it in the first 6 of the 7 ambient columns (columns kPoseRot.. rotation,
+// kPosePos.. position), with the 7th column zero.
 // PlusJacobian therefore returns [I6; 0] (7×6) rather than the true ∂Plus/∂δ, so that the
 // product Ceres forms, J_ambient · PlusJacobian, is exactly the tangent Jacobian the factor
 // wrote. Consequences:
@@ -33,6 +35,9 @@ namespace roamer::estimation {
 
 constexpr int kPoseAmbientSize = 7;
 constexpr int kPoseTangentSize = 6;
+/// First tangent index (and Jacobian column) of δθ and of δp.
+constexpr int kPoseRot = 0;
+constexpr int kPosePos = 3;
 
 class PoseManifold final : public ceres::Manifold {
  public:
@@ -50,13 +55,7 @@ class PoseManifold final : public ceres::Manifold {
 Pose3 PoseFromBlock(const double* x);
 /// Writes a Pose3 into a pose block.
 void PoseToBlock(const Pose3& T_world_imu, double* x);
-/// y ⊟ x on pose blocks (the PoseManifold's Minus), as an Eigen vector [δp; δθ].
+/// y ⊟ x on pose blocks (the PoseManifold's Minus), as an Eigen vector [δθ; δp].
 Vec6 PoseMinus(const double* y, const double* x);
-
-/// A pose covariance over the tangent [δp; δθ] reordered to the output's [δθ; δp] (a symmetric
-/// permutation P C Pᵀ, so cross terms move with their blocks).
-Mat6 RotPosFromTangentCov(const Mat6& cov_p_theta);
-/// The inverse of RotPosFromTangentCov: [δθ; δp] → [δp; δθ].
-Mat6 TangentCovFromRotPos(const Mat6& cov_rot_pos);
 
 }  // namespace roamer::estimation

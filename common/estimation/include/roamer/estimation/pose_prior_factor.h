@@ -2,9 +2,9 @@
 // Pose prior (initialisation, restart from a saved state): the pose block near T_prior.
 //
 // Parameter block: pose[7] (pose_manifold.h). Residual, in the manifold's own tangent ordering
-// [δp (world); δθ (body)] so that Σ is the covariance Ceres reports for the block:
-//   r = S [p − p₀; Log(R₀ᵀ R)],   SᵀS = Σ⁻¹ (S = L⁻¹, Σ = LLᵀ)
-// Jacobian w.r.t. [δp; δθ]: S · blockdiag(I, J_r⁻¹(Log(R₀ᵀR))) (R Exp δθ ⇒ Log(R₀ᵀR Exp δθ) ≈
+// [δθ (body); δp (world)] so that Σ is the covariance Ceres reports for the block:
+//   r = S [Log(R₀ᵀ R); p − p₀],   SᵀS = Σ⁻¹ (S = L⁻¹, Σ = LLᵀ)
+// Jacobian w.r.t. [δθ; δp]: S · blockdiag(J_r⁻¹(Log(R₀ᵀR)), I) (R Exp δθ ⇒ Log(R₀ᵀR Exp δθ) ≈
 // φ + J_r⁻¹(φ) δθ, Forster eq. 8), stored in the first 6 of 7 columns.
 #include <ceres/sized_cost_function.h>
 
@@ -17,9 +17,9 @@ namespace roamer::estimation {
 
 class PosePriorFactor final : public ceres::SizedCostFunction<6, 7> {
  public:
-  /// covariance_p_theta over [δp (m, world); δθ (rad, body)]; fails if not SPD or not finite.
+  /// covariance_rot_pos over [δθ (rad, body); δp (m, world)]; fails if not SPD or not finite.
   static Result<std::unique_ptr<PosePriorFactor>> Create(const Pose3& T_world_imu_prior,
-                                                         const Mat6& covariance_p_theta);
+                                                         const Mat6& covariance_rot_pos);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -37,8 +37,8 @@ class PosePriorFactor final : public ceres::SizedCostFunction<6, 7> {
 /// marginalises it; the window's priors carry no gauge information (TiltPriorFactor).
 /// Parameter block: pose[7]. Residual
 ///   r = [ (p − p_a) / σ_p ;  e_zᵀ Log(R R_aᵀ) / σ_ψ ]
-/// Jacobian w.r.t. [δp; δθ] (R Exp δθ R_aᵀ = Exp(R δθ) R R_aᵀ, so with φ = Log(R R_aᵀ)
-/// Log(·) ≈ φ + J_l⁻¹(φ) R δθ): [ I/σ_p, 0 ; 0, e_zᵀ J_l⁻¹(φ) R / σ_ψ ], in the first 6 of 7 columns.
+/// Jacobian w.r.t. [δθ; δp] (R Exp δθ R_aᵀ = Exp(R δθ) R R_aᵀ, so with φ = Log(R R_aᵀ)
+/// Log(·) ≈ φ + J_l⁻¹(φ) R δθ): [ 0, I/σ_p ; e_zᵀ J_l⁻¹(φ) R / σ_ψ, 0 ], in the first 6 of 7 columns.
 class GaugeAnchorFactor final : public ceres::SizedCostFunction<4, 7> {
  public:
   GaugeAnchorFactor(const Pose3& T_world_imu_anchor, double sigma_position_m, double sigma_yaw_rad)

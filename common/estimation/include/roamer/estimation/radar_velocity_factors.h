@@ -18,10 +18,11 @@
 //   e = cᵀ v_R − z,   residual = e / σ,  σ² = σ_meas² (+ optional partial-preintegration term)
 // When the measurement sits on the node, Δt = 0, ΔR = I, Δv = 0 and e is exactly the paper's.
 //
-// Jacobians (right perturbation R_i ← R_i Exp(δθ), p ← p + δp; a = cᵀ R_ri, 1×3;
+// Jacobians w.r.t. the pose tangent [δθ; δp] (pose_manifold.h; R_i ← R_i Exp(δθ), p ← p + δp;
+// a = cᵀ R_ri, 1×3;
 // y = ΔR_itᵀ (R_iᵀ w + Δv_it), w = v_i + g_w Δt; J_b = J_r(∂ΔR/∂b_g δb_g)):
-//   ∂e/∂δp   = 0
 //   ∂e/∂δθ_i = a ΔR_itᵀ (R_iᵀ w)^              (Δt = 0: s_x R_ri (R_iw v)^, the paper's)
+//   ∂e/∂δp   = 0
 //   ∂e/∂v_i  = a ΔR_itᵀ R_iᵀ                   (Δt = 0: s_x R_ri R_iw, the paper's)
 //   ∂e/∂b_a  = a ΔR_itᵀ ∂Δv/∂b_a
 //   ∂e/∂b_g  = a ( y^ J_b ∂ΔR/∂b_g + ΔR_itᵀ ∂Δv/∂b_g + p_ir^ )  (Δt = 0: s_x R_ri p_ir^, paper's)

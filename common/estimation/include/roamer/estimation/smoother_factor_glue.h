@@ -32,8 +32,8 @@ std::unique_ptr<ceres::CostFunction> MakeRadarFactor(RadarFactorType type,
                                                      const Vec3& gyro_radps, const Pose3& T_imu_radar,
                                                      const RadarVelocityMeasurement& m,
                                                      double sigma_mps, double gravity_mps2);
-/// Priors; pose covariance over the PoseManifold tangent [δp; δθ].
-std::unique_ptr<ceres::CostFunction> MakePosePriorFactor(const Pose3& T_world_imu, const Mat6& cov_p_theta);
+/// Priors; pose covariance over the PoseManifold tangent [δθ; δp].
+std::unique_ptr<ceres::CostFunction> MakePosePriorFactor(const Pose3& T_world_imu, const Mat6& cov_rot_pos);
 /// Joint prior on (velocity, bias) blocks; covariance over [v (world); b_a; b_g].
 std::unique_ptr<ceres::CostFunction> MakeVelocityBiasPriorFactor(const Vec3& v_world, const Vec3& ba,
                                                                  const Vec3& bg,
