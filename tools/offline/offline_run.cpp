@@ -216,7 +216,7 @@ Result<OfflineSummary> OfflineRun::Run() {
       smoother->AddEvent(e);
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    writer.Close();
+    if (auto s = writer.Close(); !s) throw std::runtime_error(out_dir + ": " + s.reason);
     rec.Close();
     if (solves_csv) std::fclose(solves_csv);
     if (auto st = formats::WriteTumFile(out_dir + "/smoothed.tum", smoothed); !st) throw std::runtime_error(st.reason);

@@ -85,8 +85,9 @@ std::optional<AssembledSample> XsensAssembler::Push(const TimedFrame& tf) {
     }
     return std::nullopt;
   }
-  // Keep this message's field only (decoded holds just the one message's value).
-  DecodeXsensFrame(f, m, cfg_, &sample_);
+  // Keep this message's field only (decoded holds just the one message's value). Cannot fail:
+  // the same frame decoded into `decoded` above.
+  static_cast<void>(DecodeXsensFrame(f, m, cfg_, &sample_));
   frames_[idx] = f;
   have_mask_ |= Bit(m);
 

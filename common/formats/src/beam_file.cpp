@@ -177,7 +177,8 @@ Status DecodeBeamRecord(const uint8_t* p, size_t size, RadarBeam* out) {
 // ---------------------------------------------------------------------------------------------
 
 BeamFileWriter::~BeamFileWriter() {
-  if (f_) Close();
+  // A destructor cannot report; a caller that needs to know the file is complete calls Close().
+  if (f_) static_cast<void>(Close());
 }
 
 Status BeamFileWriter::Open(const std::string& path, const RadarWaveform& wf) {

@@ -89,7 +89,8 @@ Result<std::unique_ptr<McapWriter>> McapWriter::OpenFile(const std::string& path
 }
 
 McapWriter::~McapWriter() {
-  if (!closed_) Close();
+  // A destructor cannot report (the header says so): a caller that needs the error calls Close().
+  if (!closed_) static_cast<void>(Close());
 }
 
 Status McapWriter::Emit(const std::vector<uint8_t>& bytes) {

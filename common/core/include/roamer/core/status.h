@@ -6,8 +6,10 @@
 
 namespace roamer {
 
-/// Success, or failure with a human-readable reason.
-struct Status {
+/// Success, or failure with a human-readable reason. [[nodiscard]]: every function returning one
+/// must have its result looked at; where dropping it is right, the caller says why
+/// (`static_cast<void>(...)` with a comment).
+struct [[nodiscard]] Status {
   bool ok = true;
   std::string reason;
   static Status Ok() { return {}; }
@@ -15,9 +17,9 @@ struct Status {
   explicit operator bool() const { return ok; }
 };
 
-/// A value or the reason it could not be produced.
+/// A value or the reason it could not be produced ([[nodiscard]] as Status).
 template <typename T>
-struct Result {
+struct [[nodiscard]] Result {
   std::optional<T> value;
   std::string reason;
   static Result Ok(T v) { return {std::move(v), {}}; }
