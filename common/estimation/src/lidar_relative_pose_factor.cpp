@@ -31,14 +31,14 @@ Mat3 BarfootQ(const Vec3& phi, const Vec3& rho) {
          c3 * (PRP * P + P * PRP);
 }
 
-// ∂ξ/∂δ for the pose block tangent δ = [δp; δθ] → SE(3) right perturbation ξ = [φ; ρ].
-Eigen::Matrix<double, 6, 6> TangentToSe3(const Mat3& R) {
-  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
-  M.block<3, 3>(0, 3).setIdentity();
-  M.block<3, 3>(3, 0) = R.transpose();
+}  // namespace
+
+Mat6 PoseTangentToSe3(const Mat3& R) {
+  Mat6 M = Mat6::Zero();
+  M.block<3, 3>(0, kPoseRot).setIdentity();
+  M.block<3, 3>(3, kPosePos) = R.transpose();
   return M;
 }
-}  // namespace
 
 Mat6 RightJacobianInverseSE3(const Vec6& xi) {
   // J_r(ξ) = J_l(−ξ) = [[J_r(φ), 0]; [Q(−φ, −ρ), J_r(φ)]]; invert the block-triangular matrix.
@@ -89,12 +89,12 @@ bool LidarRelativePoseFactor::Evaluate(double const* const* parameters, double* 
   const Mat6 Jr_inv = RightJacobianInverseSE3(r);
   if (jacobians[0] != nullptr) {
     RowMat67 J = RowMat67::Zero();
-    J.leftCols<6>() = -sqrt_info_ * Jr_inv * AdjointSE3(Tj.Inverse() * Ti) * TangentToSe3(Ti.R);
+    J.leftCols<6>() = -sqrt_info_ * Jr_inv * AdjointSE3(Tj.Inverse() * Ti) * PoseTangentToSe3(Ti.R);
     Eigen::Map<RowMat67>{jacobians[0]} = J;
   }
   if (jacobians[1] != nullptr) {
     RowMat67 J = RowMat67::Zero();
-    J.leftCols<6>() = sqrt_info_ * Jr_inv * TangentToSe3(Tj.R);
+    J.leftCols<6>() = sqrt_info_ * Jr_inv * PoseTangentToSe3(Tj.R);
     Eigen::Map<RowMat67>{jacobians[1]} = J;
   }
   return true;

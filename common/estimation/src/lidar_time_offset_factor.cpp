@@ -11,13 +11,6 @@ namespace {
 using RowMat67 = Eigen::Matrix<double, 6, 7, Eigen::RowMajor>;
 using RowMat63 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
 
-// ∂ξ/∂[δp; δθ] (see lidar_relative_pose_factor.cpp).
-Mat6 TangentToSe3(const Mat3& R) {
-  Mat6 M = Mat6::Zero();
-  M.block<3, 3>(0, 3).setIdentity();
-  M.block<3, 3>(3, 0) = R.transpose();
-  return M;
-}
 }  // namespace
 
 Result<std::unique_ptr<LidarTimeOffsetFactor>> LidarTimeOffsetFactor::Create(const Pose3& T_prev_curr,
@@ -48,26 +41,27 @@ bool LidarTimeOffsetFactor::Evaluate(double const* const* parameters, double* re
   Eigen::Map<Vec6>{residuals} = sqrt_info_ * r;
   if (jacobians == nullptr) return true;
   const Mat6 Jr_inv = RightJacobianInverseSE3(r);
-  const Mat6 Ga = -sqrt_info_ * Jr_inv * AdjointSE3(Tb_s.Inverse() * Ta_s) * TangentToSe3(Ta_s.R);
-  const Mat6 Gb = sqrt_info_ * Jr_inv * TangentToSe3(Tb_s.R);
+  const Mat6 Ga = -sqrt_info_ * Jr_inv * AdjointSE3(Tb_s.Inverse() * Ta_s) * PoseTangentToSe3(Ta_s.R);
+  const Mat6 Gb = sqrt_info_ * Jr_inv * PoseTangentToSe3(Tb_s.R);
   const Mat3 C = ExpSO3(omega_ * td);
   if (jacobians[0] != nullptr) {
     RowMat67 J = RowMat67::Zero();
-    J.leftCols<3>() = Ga.leftCols<3>();
-    J.middleCols<3>(3) = Ga.rightCols<3>() * C;
+    J.middleCols<3>(kPosePos) = Ga.middleCols<3>(kPosePos);
+    J.middleCols<3>(kPoseRot) = Ga.middleCols<3>(kPoseRot) * C;
     Eigen::Map<RowMat67>{jacobians[0]} = J;
   }
-  if (jacobians[1] != nullptr) Eigen::Map<RowMat63>{jacobians[1]} = -td * Ga.leftCols<3>();
+  if (jacobians[1] != nullptr) Eigen::Map<RowMat63>{jacobians[1]} = -td * Ga.middleCols<3>(kPosePos);
   if (jacobians[2] != nullptr) {
     RowMat67 J = RowMat67::Zero();
-    J.leftCols<3>() = Gb.leftCols<3>();
-    J.middleCols<3>(3) = Gb.rightCols<3>() * C;
+    J.middleCols<3>(kPosePos) = Gb.middleCols<3>(kPosePos);
+    J.middleCols<3>(kPoseRot) = Gb.middleCols<3>(kPoseRot) * C;
     Eigen::Map<RowMat67>{jacobians[2]} = J;
   }
-  if (jacobians[3] != nullptr) Eigen::Map<RowMat63>{jacobians[3]} = -td * Gb.leftCols<3>();
+  if (jacobians[3] != nullptr) Eigen::Map<RowMat63>{jacobians[3]} = -td * Gb.middleCols<3>(kPosePos);
   if (jacobians[4] != nullptr) {
     Eigen::Map<Vec6>{jacobians[4]} =
-        -Ga.leftCols<3>() * va - Ga.rightCols<3>() * omega_ - Gb.leftCols<3>() * vb - Gb.rightCols<3>() * omega_;
+        -Ga.middleCols<3>(kPosePos) * va - Ga.middleCols<3>(kPoseRot) * omega_ - Gb.middleCols<3>(kPosePos) * vb -
+        Gb.middleCols<3>(kPoseRot) * omega_;
   }
   return true;
 }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "roamer/estimation/pose_manifold.h"
+
 namespace roamer::estimation {
 
 RadarCalibratedVelocityFactor::RadarCalibratedVelocityFactor(const Vec3& c_radar, double z_mps,
@@ -67,7 +69,7 @@ bool RadarCalibratedVelocityFactor::Evaluate(double const* const* parameters, do
   if (jacobians[0] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 1, 7>> J(jacobians[0]);
     J.setZero();
-    J.segment<3>(3) = bM_dRT * Skew(Riw) - td_s * b_dRT * Skew(Rig);
+    J.segment<3>(kPoseRot) = bM_dRT * Skew(Riw) - td_s * b_dRT * Skew(Rig);
   }
   if (jacobians[1] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 1, 3>>{jacobians[1]} = bM_dRT * Ri.transpose();

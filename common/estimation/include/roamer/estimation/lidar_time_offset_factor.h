@@ -10,13 +10,13 @@
 // world velocity. Then the residual of lidar_relative_pose_factor.h on (T_a', T_b'):
 //   E = T_m⁻¹ T_a'⁻¹ T_b',  r = Log(E) [rot; trans],  residual = S r.
 // Jacobians: with G_a = −J_r⁻¹(r) Ad(T_b'⁻¹ T_a') M(R_a'), G_b = J_r⁻¹(r) M(R_b') the derivatives
-// of r w.r.t. the tangent [δp'; δθ'] of T_a', T_b' (M(R) = [0 I; Rᵀ 0], as in that factor), and
+// of r w.r.t. the tangent [δθ'; δp'] of T_a', T_b' (PoseTangentToSe3: blockdiag(I, Rᵀ)), and
 //   δp' = δp − δt δv − v ε,   δθ' = Exp(ω δt) δθ − ω ε     (ε the perturbation of δt;
 //   R Exp(δθ) Exp(−ωδt) = R Exp(−ωδt) Exp(Exp(ωδt) δθ))
 // so ∂r/∂δp_k = G_k[:, p], ∂r/∂δθ_k = G_k[:, θ] Exp(ω δt), ∂r/∂v_k = −δt G_k[:, p],
 //    ∂r/∂δt = Σ_k (−G_k[:, p] v_k − G_k[:, θ] ω).
 // Pose tangent columns: each pose block's Jacobian is 6×7 in the pose_manifold.h [tangent; 0]
-// convention with the tangent [δp (columns 0–2); δθ (columns 3–5)].
+// convention with the tangent [δθ (columns 0–2); δp (columns 3–5)].
 // At δt = 0 the residual and the pose Jacobians are LidarRelativePoseFactor's.
 #include <ceres/sized_cost_function.h>
 

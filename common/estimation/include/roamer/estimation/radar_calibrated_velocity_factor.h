@@ -21,7 +21,7 @@
 //   ∂e/∂δt   = b (ω_c × y − a_c − g_I)
 //   ∂e/∂δφ   = cᵀ m^ J_r(δφ),  m = Q u, u = v_I(s) + ω_c × p_ir   (Exp(δφ+ε)ᵀ = Exp(−J_r ε) Exp(δφ)ᵀ)
 // Pose tangent columns: the pose block's Jacobian is 1×7 in the pose_manifold.h [tangent; 0]
-// convention with the tangent [δp (columns 0–2); δθ (columns 3–5)].
+// convention with the tangent [δθ (columns 0–2); δp (columns 3–5)].
 // At δt = 0, δφ = 0 the residual and the first three Jacobians equal RadarVelocityFactorBase's.
 #include <ceres/sized_cost_function.h>
 
