@@ -1,8 +1,11 @@
-// bench_smoother: per-update solve time (p50, p99, max) and the whole run as a multiple of real
-// time, one core, on the synthetic drive of tests/estimation/synthetic_drive.h (60 s by default).
-//   bench_smoother [--policy grid|per_imu] [--mode LI|RI|LRI] [--radar radial|forward]
+// bench_smoother: thread CPU per update (p50, mean, p99, max), the newest node's covariance apart,
+// the whole run as a multiple of real time, one core, and the run's accuracy against the truth, on
+// the synthetic drive of tests/estimation/synthetic_drive.h (60 s by default).
+//   bench_smoother [--policy grid|per_imu] [--node-period S] [--solve-period S]
+//                  [--mode LI|RI|LRI] [--radar radial|forward]
 //                  [--solver dense_schur|sparse_normal_cholesky|dense_qr] [--iterations N]
 //                  [--no-covariance] [--duration S] [--seed N]
+// The last line ("bench_smoother_run: ...") is one line per run, the one the README tables quote.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -44,6 +47,12 @@ int main(int argc, char** argv) {
     };
     if (a == "--policy") {
       p.node_policy = next() == "per_imu" ? NodePolicy::kPerImu : NodePolicy::kGrid;
+    } else if (a == "--node-period") {
+      p.node_period_s = std::stod(next());
+      // A LiDAR node replaces a grid node at most half a period away (SmootherParams::Validate).
+      p.min_node_gap_s = std::min(p.min_node_gap_s, 0.5 * p.node_period_s);
+    } else if (a == "--solve-period") {
+      p.solve_period_s = std::stod(next());
     } else if (a == "--mode") {
       const std::string m = next();
       p.mode = m == "LI" ? FusionMode::kLI : m == "RI" ? FusionMode::kRI : FusionMode::kLRI;
@@ -113,22 +122,38 @@ int main(int argc, char** argv) {
     std::sort(v.begin(), v.end());
     return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
   };
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
   const Alignment al = AlignAt(states.front(), TruthAt(d, states.front().stamp_ns));
   const ErrorStats e = Score(states, d, al, 8.0, duration);
   double mean_nodes = 0;
   for (int n : nodes) mean_nodes += n;
   mean_nodes /= nodes.size();
-  std::printf("bench_smoother: policy=%s mode=%s radar=%s solver=%s iterations=%d covariance=%d drive=%.0fs\n",
-              ToString(p.node_policy), ToString(p.mode), ToString(p.radar_factor),
-              ToString(p.linear_solver), p.max_iterations, p.compute_covariance ? 1 : 0, duration);
+  std::printf("bench_smoother: policy=%s node_period=%.3fs solve_period=%.3fs mode=%s radar=%s solver=%s "
+              "iterations=%d covariance=%d drive=%.0fs seed=%u\n",
+              ToString(p.node_policy), p.node_period_s, p.solve_period_s, ToString(p.mode),
+              ToString(p.radar_factor), ToString(p.linear_solver), p.max_iterations,
+              p.compute_covariance ? 1 : 0, duration, seed);
   std::printf("  solves %zu, mean window nodes %.1f\n", solve_ms.size(), mean_nodes);
-  std::printf("  per-update time, thread CPU [ms]: p50 %.3f  p99 %.3f  max %.3f\n",
-              pct(update_cpu_ms, 0.5), pct(update_cpu_ms, 0.99), pct(update_cpu_ms, 1.0));
-  std::printf("  per-update solve time, wall [ms]: p50 %.3f  p99 %.3f  max %.3f  (covariance p50 %.3f)\n",
-              pct(solve_ms, 0.5), pct(solve_ms, 0.99), pct(solve_ms, 1.0), pct(cov_ms, 0.5));
+  std::printf("  per-update time, thread CPU [ms]: p50 %.3f  mean %.3f  p99 %.3f  max %.3f\n",
+              pct(update_cpu_ms, 0.5), mean(update_cpu_ms), pct(update_cpu_ms, 0.99), pct(update_cpu_ms, 1.0));
+  std::printf("  per-update solve time, wall [ms]: p50 %.3f  p99 %.3f  max %.3f\n",
+              pct(solve_ms, 0.5), pct(solve_ms, 0.99), pct(solve_ms, 1.0));
+  std::printf("  covariance (in the update), wall [ms]: p50 %.3f  mean %.3f  p99 %.3f\n",
+              pct(cov_ms, 0.5), mean(cov_ms), pct(cov_ms, 0.99));
   std::printf("  whole run: %.3f s CPU (%.3f s wall) for %.1f s of data = %.1fx real time on CPU (%.1fx wall), one thread\n",
               cpu_s, wall_s, duration, duration / cpu_s, duration / wall_s);
   std::printf("  accuracy (t >= 8 s): v_body_rmse %.4f m/s  fwd %.4f  lat %.4f  vert %.4f  pos_final %.3f m  rot_max %.3f deg\n",
               e.v_body_rmse, e.v_fwd_rmse, e.v_lat_rmse, e.v_vert_rmse, e.pos_final, e.rot_max_deg);
+  std::printf("bench_smoother_run: policy=%s node_period=%.3f solve_period=%.3f nodes=%.1f updates=%zu "
+              "cpu_ms p50=%.3f mean=%.3f p99=%.3f max=%.3f cov_ms mean=%.3f realtime=%.1fx "
+              "v_rmse fwd=%.4f lat=%.4f vert=%.4f\n",
+              ToString(p.node_policy), p.node_period_s, p.solve_period_s, mean_nodes, update_cpu_ms.size(),
+              pct(update_cpu_ms, 0.5), mean(update_cpu_ms), pct(update_cpu_ms, 0.99), pct(update_cpu_ms, 1.0),
+              mean(cov_ms), duration / cpu_s, e.v_fwd_rmse, e.v_lat_rmse,
+              e.v_vert_rmse);
   return 0;
 }
