@@ -3,7 +3,7 @@
 // the synthetic drive of tests/estimation/synthetic_drive.h (60 s by default).
 //   bench_smoother [--policy grid|per_imu] [--node-period S] [--solve-period S]
 //                  [--mode LI|RI|LRI] [--radar radial|forward]
-//                  [--solver dense_schur|sparse_normal_cholesky|dense_qr] [--iterations N]
+//                  [--solver dense_schur|sparse_normal_cholesky|dense_qr|block_elimination] [--iterations N]
 //                  [--no-covariance] [--duration S] [--seed N]
 // The last line ("bench_smoother_run: ...") is one line per run, the one the README tables quote.
 #include <algorithm>
@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
       const std::string s = next();
       p.linear_solver = s == "sparse_normal_cholesky" ? LinearSolver::kSparseNormalCholesky
                         : s == "dense_qr"             ? LinearSolver::kDenseQr
+                        : s == "block_elimination"    ? LinearSolver::kBlockElimination
                                                       : LinearSolver::kDenseSchur;
     } else if (a == "--iterations") {
       p.max_iterations = std::stoi(next());

@@ -3,6 +3,7 @@
 // measured on these fixed seeds (the margins are stated next to each bound).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "harness.h"
@@ -17,6 +18,7 @@ using estimation::FusionMode;
 using estimation::OutputMode;
 using estimation::RadarFactorType;
 using estimation::SmootherParams;
+using estimation::LinearSolver;
 
 struct Fixture {
   VehicleParams vehicle = TestVehicle();
@@ -417,6 +419,35 @@ TEST(FixedLagSmoother, DeterministicGivenTheSameInputs) {
     ASSERT_EQ(a.result.states[i].T_world_imu.p, b.result.states[i].T_world_imu.p) << i;
     ASSERT_EQ(a.result.states[i].v_world_mps, b.result.states[i].v_world_mps) << i;
   }
+}
+
+// The window's own solve (block_elimination) and Ceres' sparse normal Cholesky minimise the same
+// cost with the same Levenberg-Marquardt rules from the same start: the trajectories agree to far
+// below the estimate's error (not bit-equal: different summation orders), and the newest node's
+// covariance from the elimination equals the one computed from the terms at the solution.
+TEST(FixedLagSmoother, BlockEliminationMatchesCeres) {
+  SmootherParams pb = ParamsFor(FusionMode::kLRI);
+  pb.linear_solver = LinearSolver::kBlockElimination;
+  SmootherParams pc = pb;
+  pc.linear_solver = LinearSolver::kSparseNormalCholesky;
+  auto b = RunDrive(pb, 12.0, 28);
+  auto c = RunDrive(pc, 12.0, 28);
+  ASSERT_EQ(b.result.smoothed.size(), c.result.smoothed.size());
+  ASSERT_GT(b.result.smoothed.size(), 50u);
+  double max_dp = 0.0, max_dv = 0.0, max_cov_rel = 0.0;
+  for (size_t i = 0; i < b.result.smoothed.size(); ++i) {
+    const EstimatorState& sb = b.result.smoothed[i].state;
+    const EstimatorState& sc = c.result.smoothed[i].state;
+    ASSERT_EQ(sb.stamp_ns, sc.stamp_ns) << i;
+    max_dp = std::max(max_dp, (sb.T_world_imu.p - sc.T_world_imu.p).norm());
+    max_dv = std::max(max_dv, (sb.v_world_mps - sc.v_world_mps).norm());
+    max_cov_rel = std::max(max_cov_rel, (sb.pose_covariance_rot_pos - sc.pose_covariance_rot_pos).norm() /
+                                            sc.pose_covariance_rot_pos.norm());
+  }
+  EXPECT_LT(max_dp, 1e-3);
+  EXPECT_LT(max_dv, 1e-3);  // measured 2.4e-4 m/s; the velocity error itself is ~0.03 m/s
+  EXPECT_LT(max_cov_rel, 1e-3);
+  EXPECT_NEAR(b.err.v_body_rmse, c.err.v_body_rmse, 1e-4);
 }
 
 TEST(FixedLagSmoother, DegradedLidarIsWithheld) {

@@ -25,6 +25,7 @@
 #include "roamer/estimation/smoother_status.h"
 #include "roamer/estimation/standstill_detector.h"
 #include "roamer/estimation/state_propagator.h"
+#include "smoother/block_solver.h"
 #include "smoother/covariance.h"
 #include "smoother/initial_state.h"
 #include "smoother/input_checks.h"
@@ -104,6 +105,7 @@ struct FixedLagSmoother::Impl {
   StandstillTerms standstill_terms;
   PriorTerms prior_terms;
   std::unique_ptr<MarginalizationPrior> marg;
+  BlockSolver block_solver;  ///< linear_solver: block_elimination (keeps its buffers across solves)
   /// Measurements waiting for the IMU to pass their stamp (LiDAR keyed by its scan end).
   std::multimap<int64_t, formats::InputEvent> pending;
   int64_t next_grid_ns = kNoNode;
@@ -271,9 +273,55 @@ struct FixedLagSmoother::Impl {
   }
 
   // ------------------------------------------------------------------ solve
+  /// What AfterSolve needs of a solve, from Ceres or the block solver.
+  struct SolveOutcome {
+    bool usable = false;
+    bool converged = false;
+    int iterations = 0;
+    double initial_cost = 0.0, final_cost = 0.0;
+    /// The block solver's covariance of the newest node (it falls out of its elimination);
+    /// nullopt: AfterSolve computes it from the terms (Ceres path), or it could not be formed.
+    bool covariance_done = false;
+    std::optional<std::pair<Mat6, Mat3>> covariance;
+    double covariance_time_s = 0.0;
+  };
+
   void Solve() {
     const auto t_start = std::chrono::steady_clock::now();
     RefreshTerms();
+    if (params.linear_solver == LinearSolver::kBlockElimination && SolveByBlocks(t_start)) return;
+    SolveWithCeres(t_start);
+  }
+
+  /// The window's own solve (smoother/block_solver.h); false when a term is on a block that is no
+  /// node's (then Ceres solves), with nothing changed.
+  bool SolveByBlocks(std::chrono::steady_clock::time_point t_start) {
+    prior_terms.UpdateAnchor(window);
+    const Term anchor = prior_terms.AnchorTerm(window);
+    std::vector<Term> terms = CollectTerms();
+    if (marg) terms.push_back({marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode});
+    terms.push_back(anchor);
+    if (!block_solver.Handles(window, terms)) return false;
+    EvaluateNewMeasurements();  // test ratios before the measurements are fused
+    BlockSolveOptions o;
+    o.max_iterations = degradation.Iterations(params.max_iterations);
+    o.initial_trust_region_radius = params.initial_trust_region_radius;
+    o.compute_covariance = params.compute_covariance;
+    const BlockSolveSummary bs = block_solver.Solve(window, terms, o);
+    SolveOutcome out;
+    out.usable = bs.usable;
+    out.converged = bs.converged;
+    out.iterations = bs.iterations;
+    out.initial_cost = bs.initial_cost;
+    out.final_cost = bs.final_cost;
+    out.covariance_done = true;
+    out.covariance_time_s = bs.covariance_time_s;
+    if (bs.has_covariance) out.covariance = std::make_pair(bs.pose_cov_tangent, bs.vel_cov);
+    AfterSolve(out, &terms, anchor, static_cast<int>(terms.size()), t_start);
+    return true;
+  }
+
+  void SolveWithCeres(std::chrono::steady_clock::time_point t_start) {
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -309,38 +357,48 @@ struct FixedLagSmoother::Impl {
         so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
         break;
       case LinearSolver::kDenseQr: so.linear_solver_type = ceres::DENSE_QR; break;
+      case LinearSolver::kBlockElimination: so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY; break;
     }
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     so.initial_trust_region_radius = params.initial_trust_region_radius;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
-    AfterSolve(summary, &terms, anchor, blocks, t_start);
+    SolveOutcome out;
+    out.usable = summary.IsSolutionUsable();
+    out.converged = summary.termination_type == ceres::CONVERGENCE;
+    out.iterations = static_cast<int>(summary.iterations.size());
+    out.initial_cost = summary.initial_cost;
+    out.final_cost = summary.final_cost;
+    AfterSolve(out, &terms, anchor, blocks, t_start);
   }
 
   /// The one place after a solve: counters, the newest node's covariance, the smoothed output and
   /// the re-based IMU-rate output. `terms` are the solve's measurement terms (the prior and the
   /// anchor are appended here for the covariance).
-  void AfterSolve(const ceres::Solver::Summary& summary, std::vector<Term>* terms_in, const Term& anchor,
+  void AfterSolve(const SolveOutcome& summary, std::vector<Term>* terms_in, const Term& anchor,
                   int blocks, std::chrono::steady_clock::time_point t_start) {
     std::vector<Term>& terms = *terms_in;
     ++counters.solves;
-    if (!summary.IsSolutionUsable()) ++counters.solve_failures;
+    if (!summary.usable) ++counters.solve_failures;
 
     Node& newest = window.Newest();
     const auto t_cov = std::chrono::steady_clock::now();
-    if (params.compute_covariance) {
+    if (params.compute_covariance && summary.covariance_done) {
+      if (summary.covariance) SetNewestCovariance(&newest, summary.covariance->first, summary.covariance->second);
+    } else if (params.compute_covariance) {
       if (marg) terms.push_back({marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode});
       terms.push_back(anchor);
       UpdateNewestCovariance(&newest, terms);
     }
     const auto t_end = std::chrono::steady_clock::now();
     const double solve_s = std::chrono::duration<double>(t_end - t_start).count();
-    counters.last_covariance_time_s = std::chrono::duration<double>(t_end - t_cov).count();
+    counters.last_covariance_time_s = summary.covariance_done ? summary.covariance_time_s
+                                                              : std::chrono::duration<double>(t_end - t_cov).count();
     counters.last_solve_time_s = solve_s;
     counters.max_solve_time_s = std::max(counters.max_solve_time_s, solve_s);
     counters.total_solve_time_s += solve_s;
     // The solve's time and iterations, for the status and the degradation controller.
-    status.OnSolve(solve_s, static_cast<int>(summary.iterations.size()));
+    status.OnSolve(solve_s, summary.iterations);
     degradation.OnSolveTime(solve_s);
     degradation.OnSolve();
     last_solve_ns = newest.t_ns;
@@ -359,8 +417,8 @@ struct FixedLagSmoother::Impl {
       SmoothedOutput out;
       out.state = s;
       out.solve_time_s = solve_s;
-      out.iterations = static_cast<int>(summary.iterations.size());
-      out.converged = summary.termination_type == ceres::CONVERGENCE;
+      out.iterations = summary.iterations;
+      out.converged = summary.converged;
       out.initial_cost = summary.initial_cost;
       out.final_cost = summary.final_cost;
       out.nodes = static_cast<int>(window.size());
@@ -381,6 +439,10 @@ struct FixedLagSmoother::Impl {
     Mat6 pose_cov_tangent;
     Mat3 vel_cov;
     if (!NewestNodeCovariance(window, terms, &pose_cov_tangent, &vel_cov)) return;
+    SetNewestCovariance(n, pose_cov_tangent, vel_cov);
+  }
+
+  void SetNewestCovariance(Node* n, const Mat6& pose_cov_tangent, Mat3 vel_cov) {
     Mat6 rot_pos = RotPosFromTangentCov(pose_cov_tangent);
     prior_terms.AddAnchorUncertainty(*n, &rot_pos, &vel_cov);
     newest_pose_cov = rot_pos;

@@ -115,7 +115,7 @@ const ParamTable<SmootherParams>& SmootherParamTable() {
         ROAMER_PARAM(P, accel_noise_scale, "accel_noise_scale", "", Range::OpenClosed(0, 1000), "multiplies the accelerometer noise density of vehicle.yaml"),
         ROAMER_PARAM(P, gyro_noise_scale, "gyro_noise_scale", "", Range::OpenClosed(0, 1000), "multiplies the gyroscope noise density"),
         ROAMER_PARAM(P, imu_bias_walk_scale, "imu_bias_walk_scale", "", Range::OpenClosed(0, 1000), "multiplies gyro and accel bias random walks"),
-        ROAMER_PARAM(P, linear_solver, "linear_solver", "", Range::Any(), "Ceres linear solver"),
+        ROAMER_PARAM(P, linear_solver, "linear_solver", "", Range::Any(), "block_elimination: the window's own LM (block Cholesky in time order); the others: Ceres, a fresh problem per solve"),
         ROAMER_PARAM(P, compute_covariance, "compute_covariance", "", Range::Any(), "covariance of the newest node after each solve"),
         ROAMER_PARAM(P, lidar_huber_scale, "lidar_huber_scale", "sigma", Range::OpenClosed(0, 100), "Huber threshold on the whitened 6-d LiDAR residual norm"),
         ROAMER_PARAM(P, radar_huber_scale, "radar_huber_scale", "sigma", Range::OpenClosed(0, 100), "Huber threshold on the whitened radar residual"),

@@ -67,7 +67,12 @@ enum class RadarFactorType : uint8_t {
   kForward = 0,    ///< the paper's forward-velocity factor (v_fwd = −v_d / cos az)
   kRadial = 1,     ///< full radial speed along the beam bearing
 };
-enum class LinearSolver : uint8_t { kDenseSchur = 0, kSparseNormalCholesky = 1, kDenseQr = 2 };
+enum class LinearSolver : uint8_t {
+  kDenseSchur = 0,            ///< Ceres, a fresh ceres::Problem per solve
+  kSparseNormalCholesky = 1,  ///< Ceres
+  kDenseQr = 2,               ///< Ceres
+  kBlockElimination = 3,      ///< the window's own LM, block Cholesky in time order (smoother/block_solver.h)
+};
 
 /// Upper bound on SmootherParams::lag_s [s] (see Validate).
 inline constexpr double kMaxLagS = 30.0;
@@ -90,7 +95,7 @@ struct SmootherParams {
   /// each correction undone (LI v_fwd RMSE 0.23 m/s; a restarted smoother's biases ran away).
   /// Starting near Gauss-Newton converges in 1-3 iterations (with the gauge anchor, smoother.h).
   double initial_trust_region_radius = 1e10;
-  LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;  ///< measured fastest (bench_smoother)
+  LinearSolver linear_solver = LinearSolver::kBlockElimination;  ///< measured fastest (bench_smoother, README "Smoother speed")
   bool compute_covariance = true;       ///< covariance of the newest node after each solve
 
   // IMU noise used by the preintegration: the datasheet values of vehicle.yaml times these. The
@@ -177,6 +182,7 @@ struct EnumNames<estimation::LinearSolver> {
   static constexpr std::pair<estimation::LinearSolver, const char*> kValues[] = {
       {estimation::LinearSolver::kDenseSchur, "dense_schur"},
       {estimation::LinearSolver::kSparseNormalCholesky, "sparse_normal_cholesky"},
-      {estimation::LinearSolver::kDenseQr, "dense_qr"}};
+      {estimation::LinearSolver::kDenseQr, "dense_qr"},
+      {estimation::LinearSolver::kBlockElimination, "block_elimination"}};
 };
 }  // namespace roamer

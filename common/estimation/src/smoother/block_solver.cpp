@@ -1,0 +1,289 @@
+#include "block_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "roamer/estimation/linearization.h"
+#include "roamer/estimation/pose_manifold.h"
+
+namespace roamer::estimation {
+
+void BlockSolver::System::Reset(int n) {
+  diag.resize(n);
+  cols.resize(n);
+  off.resize(n);
+  g.resize(n);
+  for (int k = 0; k < n; ++k) {
+    diag[k].setZero();
+    g[k].setZero();
+    cols[k].clear();
+    off[k].clear();
+  }
+  cost = 0.0;
+}
+
+BlockSolver::Mat15& BlockSolver::System::Off(int a, int b) {
+  std::vector<int>& c = cols[a];
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (c[i] == b) return off[a][i];
+  }
+  c.push_back(b);
+  off[a].push_back(Mat15::Zero());
+  return off[a].back();
+}
+
+bool BlockSolver::Handles(const Window& w, const std::vector<Term>& terms) {
+  nodes_.clear();
+  where_.clear();
+  int k = 0;
+  for (const auto& [t, n] : w.nodes()) {
+    nodes_.push_back(n.get());
+    where_[n->pose] = {k, 0};
+    where_[n->vel] = {k, 6};
+    where_[n->bias] = {k, 9};
+    ++k;
+  }
+  if (nodes_.empty()) return false;
+  for (const Term& term : terms) {
+    if (term.cost == nullptr) return false;
+    const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
+    if (sizes.size() != term.blocks.size()) return false;
+    for (size_t i = 0; i < sizes.size(); ++i) {
+      const auto it = where_.find(term.blocks[i]);
+      if (it == where_.end()) return false;
+      const int expect = it->second.col == 0 ? kPoseAmbientSize : it->second.col == 6 ? 3 : 6;
+      if (sizes[i] != expect) return false;
+    }
+  }
+  return true;
+}
+
+bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
+  const int N = static_cast<int>(nodes_.size());
+  sys->Reset(N);
+  for (const Term& term : terms) {
+    const ceres::CostFunction& cost = *term.cost;
+    const int m = cost.num_residuals();
+    const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
+    const size_t nb = term.blocks.size();
+    if (J_amb_.size() < nb) J_amb_.resize(nb);
+    jac_ptrs_.resize(nb);
+    x_ptrs_.assign(term.blocks.begin(), term.blocks.end());
+    for (size_t i = 0; i < nb; ++i) {
+      J_amb_[i].resize(m, sizes[i]);
+      jac_ptrs_[i] = J_amb_[i].data();
+    }
+    r_.resize(m);
+    if (!cost.Evaluate(x_ptrs_.data(), r_.data(), jac_ptrs_.data())) return false;
+    // The distinct nodes of the term, in time order, and its Jacobian per node (15 columns each).
+    term_nodes_.clear();
+    for (size_t i = 0; i < nb; ++i) term_nodes_.push_back(where_.at(term.blocks[i]).node);
+    std::sort(term_nodes_.begin(), term_nodes_.end());
+    term_nodes_.erase(std::unique(term_nodes_.begin(), term_nodes_.end()), term_nodes_.end());
+    const int kn = static_cast<int>(term_nodes_.size());
+    J_.setZero(m, 15 * kn);
+    for (size_t i = 0; i < nb; ++i) {
+      const Slot s = where_.at(term.blocks[i]);
+      const int p = static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
+                                     term_nodes_.begin());
+      // A pose block's tangent Jacobian is its first 6 ambient columns (PlusJacobian = [I6; 0],
+      // pose_manifold.h); velocity and bias are Euclidean.
+      const int tangent = TangentSizeOf(sizes[i]);
+      J_.middleCols(15 * p + s.col, tangent) += J_amb_[i].leftCols(tangent);
+    }
+    if (!r_.allFinite() || !J_.allFinite()) return false;
+    const double sq = r_.squaredNorm();
+    if (term.loss != nullptr) {
+      double rho[3];
+      term.loss->Evaluate(sq, rho);
+      sys->cost += 0.5 * rho[0];
+      ApplyLossCorrection(*term.loss, &r_, &J_);
+    } else {
+      sys->cost += 0.5 * sq;
+    }
+    for (int p = 0; p < kn; ++p) {
+      const auto Jp = J_.middleCols<15>(15 * p);
+      const int a = term_nodes_[p];
+      sys->g[a].noalias() += Jp.transpose() * r_;
+      sys->diag[a].noalias() += Jp.transpose() * Jp;
+      for (int q = p + 1; q < kn; ++q) {
+        sys->Off(a, term_nodes_[q]).noalias() += Jp.transpose() * J_.middleCols<15>(15 * q);
+      }
+    }
+  }
+  return std::isfinite(sys->cost);
+}
+
+bool BlockSolver::Eliminate(const System& sys, double radius, std::vector<Vec15>* delta,
+                            Mat15* info_newest) {
+  const int N = static_cast<int>(nodes_.size());
+  work_ = sys;
+  if (std::isfinite(radius)) {
+    for (int k = 0; k < N; ++k) {
+      for (int i = 0; i < 15; ++i) {
+        work_.diag[k](i, i) += std::clamp(sys.diag[k](i, i), 1e-6, 1e32) / radius;
+      }
+    }
+  }
+  llt_.resize(N);
+  rhs_.resize(N);
+  for (int k = 0; k < N; ++k) rhs_[k] = -sys.g[k];
+  std::vector<Mat15> W;
+  for (int k = 0; k < N; ++k) {
+    if (info_newest != nullptr && k == N - 1) {
+      *info_newest = work_.diag[k];
+      if (delta == nullptr) return true;
+    }
+    llt_[k].compute(work_.diag[k]);
+    if (llt_[k].info() != Eigen::Success) return false;
+    const std::vector<int>& cols = work_.cols[k];
+    const std::vector<Mat15>& off = work_.off[k];
+    W.resize(cols.size());
+    for (size_t j = 0; j < cols.size(); ++j) W[j] = llt_[k].solve(off[j]);
+    const Vec15 y = llt_[k].solve(rhs_[k]);
+    for (size_t i = 0; i < cols.size(); ++i) {
+      const int a = cols[i];
+      rhs_[a].noalias() -= off[i].transpose() * y;
+      for (size_t j = 0; j < cols.size(); ++j) {
+        const int b = cols[j];
+        if (a == b) {
+          work_.diag[a].noalias() -= off[i].transpose() * W[j];
+        } else if (a < b) {
+          work_.Off(a, b).noalias() -= off[i].transpose() * W[j];
+        }
+      }
+    }
+  }
+  if (delta == nullptr) return true;
+  delta->resize(N);
+  for (int k = N - 1; k >= 0; --k) {
+    Vec15 v = rhs_[k];
+    const std::vector<int>& cols = work_.cols[k];
+    for (size_t j = 0; j < cols.size(); ++j) v.noalias() -= work_.off[k][j] * (*delta)[cols[j]];
+    (*delta)[k] = llt_[k].solve(v);
+  }
+  for (const Vec15& d : *delta) {
+    if (!d.allFinite()) return false;
+  }
+  return true;
+}
+
+void BlockSolver::SaveState() {
+  saved_.resize(16 * nodes_.size());
+  double* s = saved_.data();
+  for (const Node* n : nodes_) {
+    std::copy(n->pose, n->pose + 7, s);
+    std::copy(n->vel, n->vel + 3, s + 7);
+    std::copy(n->bias, n->bias + 6, s + 10);
+    s += 16;
+  }
+}
+
+void BlockSolver::RestoreState() {
+  const double* s = saved_.data();
+  for (Node* n : nodes_) {
+    std::copy(s, s + 7, n->pose);
+    std::copy(s + 7, s + 10, n->vel);
+    std::copy(s + 10, s + 16, n->bias);
+    s += 16;
+  }
+}
+
+void BlockSolver::ApplyStep(const std::vector<Vec15>& delta) {
+  PoseManifold manifold;
+  double pose[7];
+  for (size_t k = 0; k < nodes_.size(); ++k) {
+    Node& n = *nodes_[k];
+    const Vec15& d = delta[k];
+    manifold.Plus(n.pose, d.data(), pose);
+    std::copy(pose, pose + 7, n.pose);
+    for (int i = 0; i < 3; ++i) n.vel[i] += d[6 + i];
+    for (int i = 0; i < 6; ++i) n.bias[i] += d[9 + i];
+  }
+}
+
+BlockSolveSummary BlockSolver::Solve(const Window& w, const std::vector<Term>& terms,
+                                     const BlockSolveOptions& o) {
+  (void)w;
+  BlockSolveSummary out;
+  const int N = static_cast<int>(nodes_.size());
+  if (!Accumulate(terms, &sys_)) return out;
+  out.initial_cost = sys_.cost;
+  out.iterations = 1;
+  auto max_gradient = [](const System& s) {
+    double m = 0.0;
+    for (const Vec15& g : s.g) m = std::max(m, g.cwiseAbs().maxCoeff());
+    return m;
+  };
+  double radius = o.initial_trust_region_radius;
+  double decrease_factor = 2.0;
+  out.converged = max_gradient(sys_) <= 1e-10;
+  std::vector<Vec15> delta;
+  for (int step = 0; step < o.max_iterations && !out.converged; ++step) {
+    ++out.iterations;
+    if (!Eliminate(sys_, radius, &delta, nullptr)) {
+      radius /= decrease_factor;
+      decrease_factor *= 2.0;
+      continue;
+    }
+    // Model decrease −(gᵀδ + ½ δᵀHδ) with the undamped H.
+    double g_delta = 0.0, dHd = 0.0, delta_sq = 0.0, x_sq = 0.0;
+    for (int k = 0; k < N; ++k) {
+      g_delta += sys_.g[k].dot(delta[k]);
+      dHd += delta[k].dot(sys_.diag[k] * delta[k]);
+      for (size_t j = 0; j < sys_.cols[k].size(); ++j) {
+        dHd += 2.0 * delta[k].dot(sys_.off[k][j] * delta[sys_.cols[k][j]]);
+      }
+      delta_sq += delta[k].squaredNorm();
+      const Node& n = *nodes_[k];
+      for (int i = 0; i < 7; ++i) x_sq += n.pose[i] * n.pose[i];
+      for (int i = 0; i < 3; ++i) x_sq += n.vel[i] * n.vel[i];
+      for (int i = 0; i < 6; ++i) x_sq += n.bias[i] * n.bias[i];
+    }
+    if (std::sqrt(delta_sq) <= 1e-8 * (std::sqrt(x_sq) + 1e-8)) {
+      out.converged = true;
+      break;
+    }
+    const double model_decrease = -(g_delta + 0.5 * dHd);
+    SaveState();
+    ApplyStep(delta);
+    const bool evaluated = Accumulate(terms, &trial_);
+    const double actual_decrease = evaluated ? sys_.cost - trial_.cost : 0.0;
+    const double rho = model_decrease > 0.0 ? actual_decrease / model_decrease : -1.0;
+    if (evaluated && rho > 1e-3) {
+      const double old_cost = sys_.cost;
+      std::swap(sys_, trial_);
+      radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
+      decrease_factor = 2.0;
+      if (std::abs(actual_decrease) <= 1e-6 * old_cost || max_gradient(sys_) <= 1e-10) out.converged = true;
+    } else {
+      RestoreState();
+      radius /= decrease_factor;
+      decrease_factor *= 2.0;
+    }
+  }
+  out.final_cost = sys_.cost;
+  out.usable = std::isfinite(out.final_cost);
+  if (o.compute_covariance) {
+    const auto t_cov = std::chrono::steady_clock::now();
+    Mat15 info;
+    if (Eliminate(sys_, std::numeric_limits<double>::infinity(), nullptr, &info)) {
+      const Mat15 sym = 0.5 * (info + info.transpose());
+      const Eigen::LLT<Mat15> llt(sym);
+      if (llt.info() == Eigen::Success) {
+        const Mat15 cov = llt.solve(Mat15::Identity());
+        if (cov.allFinite()) {
+          out.has_covariance = true;
+          out.pose_cov_tangent = cov.topLeftCorner<6, 6>();
+          out.vel_cov = cov.block<3, 3>(6, 6);
+        }
+      }
+    }
+    out.covariance_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cov).count();
+  }
+  return out;
+}
+
+}  // namespace roamer::estimation
