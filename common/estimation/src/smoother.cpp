@@ -307,7 +307,7 @@ struct FixedLagSmoother::Impl {
     o.max_iterations = degradation.Iterations(params.max_iterations);
     o.initial_trust_region_radius = params.initial_trust_region_radius;
     o.compute_covariance = params.compute_covariance;
-    const BlockSolveSummary bs = block_solver.Solve(window, terms, o);
+    const BlockSolveSummary bs = block_solver.Solve(terms, o);
     SolveOutcome out;
     out.usable = bs.usable;
     out.converged = bs.converged;

@@ -204,9 +204,7 @@ void BlockSolver::ApplyStep(const std::vector<Vec15>& delta) {
   }
 }
 
-BlockSolveSummary BlockSolver::Solve(const Window& w, const std::vector<Term>& terms,
-                                     const BlockSolveOptions& o) {
-  (void)w;
+BlockSolveSummary BlockSolver::Solve(const std::vector<Term>& terms, const BlockSolveOptions& o) {
   BlockSolveSummary out;
   const int N = static_cast<int>(nodes_.size());
   if (!Accumulate(terms, &sys_)) return out;

@@ -58,9 +58,9 @@ class BlockSolver {
   /// Whether every term's blocks are node blocks of w (the solver handles nothing else; the
   /// smoother falls back to Ceres for a term on any other block).
   bool Handles(const Window& w, const std::vector<Term>& terms);
-  /// Optimises the window's node blocks in place over `terms` (all of them: measurements, prior,
-  /// anchor). Handles() must have been true for the same window and terms.
-  BlockSolveSummary Solve(const Window& w, const std::vector<Term>& terms, const BlockSolveOptions& o);
+  /// Optimises the node blocks of the window last given to Handles() in place over `terms` (all
+  /// of them: measurements, prior, anchor); Handles() must have been true for the same terms.
+  BlockSolveSummary Solve(const std::vector<Term>& terms, const BlockSolveOptions& o);
 
  private:
   struct Slot {
