@@ -22,7 +22,7 @@ smoother:
   accel_noise_scale: 40.0     # x datasheet accel noise density: vehicle vibration and shocks (see smoother_params.h)
   gyro_noise_scale: 10.0      # x datasheet gyro noise density
   imu_bias_walk_scale: 10.0   # x datasheet bias random walks
-  linear_solver: block_elimination  # | sparse_normal_cholesky | dense_schur | dense_qr (Ceres); README "Smoother speed"
+  linear_solver: sparse_normal_cholesky  # Ceres (| dense_schur | dense_qr), or block_elimination: the window's own block solve, ~2x faster (README "Smoother speed")
   compute_covariance: true    # pose/velocity covariance of the newest node after each solve
   lidar_huber_scale: 3.55     # Huber threshold on the whitened 6-d LiDAR residual norm [sigma]: sqrt(chi2_6(0.95)); 1.0 made LI diverge
   radar_huber_scale: 1.0      # Huber scale on the whitened radar residual [sigma]

@@ -120,7 +120,7 @@ struct SmootherParams {
   /// each correction undone (LI v_fwd RMSE 0.23 m/s; a restarted smoother's biases ran away).
   /// Starting near Gauss-Newton converges in 1-3 iterations (with the gauge anchor, smoother.h).
   double initial_trust_region_radius = 1e10;
-  LinearSolver linear_solver = LinearSolver::kBlockElimination;  ///< measured fastest (bench_smoother, README "Smoother speed")
+  LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;  ///< Ceres; block_elimination is measured faster (README "Smoother speed")
   bool compute_covariance = true;       ///< covariance of the newest node after each solve
 
   // IMU noise used by the preintegration: the datasheet values of vehicle.yaml times these. The
