@@ -15,18 +15,9 @@ RadarCalibratedVelocityFactor::RadarCalibratedVelocityFactor(const Vec3& c_radar
       gyro_radps_(ctx.gyro_radps),
       accel_mps2_(accel_mps2),
       partial_(ctx.partial),
-      g_world_(0.0, 0.0, -ctx.gravity_mps2) {
-  // σ as the uncalibrated factor (at the nominal mounting; δφ changes it to second order).
-  double var = ctx.sigma_mps * ctx.sigma_mps;
-  if (ctx.add_partial_variance) {
-    const Eigen::RowVector3d a = c_radar_.transpose() * R_radar_imu_;
-    Eigen::Matrix<double, 1, 6> Jn;
-    Jn.head<3>() = a * Skew(ctx.v_imu_mps_for_noise);
-    Jn.tail<3>() = a * partial_.dR.transpose();
-    var += (Jn * partial_.cov_rot_vel * Jn.transpose())(0, 0);
-  }
-  sigma_mps_ = std::sqrt(var);
-}
+      g_world_(0.0, 0.0, -ctx.gravity_mps2),
+      // σ as the uncalibrated factor's (at the nominal mounting; δφ changes it to second order).
+      sigma_mps_(RadarFactorSigma(c_radar, ctx)) {}
 
 bool RadarCalibratedVelocityFactor::Evaluate(double const* const* parameters, double* residuals,
                                              double** jacobians) const {

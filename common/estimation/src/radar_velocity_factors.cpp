@@ -14,16 +14,20 @@ RadarVelocityFactorBase::RadarVelocityFactorBase(const Vec3& c_radar, double z_m
       p_imu_radar_(ctx.T_imu_radar.p),
       gyro_radps_(ctx.gyro_radps),
       partial_(ctx.partial),
-      g_world_(0.0, 0.0, -ctx.gravity_mps2) {
+      g_world_(0.0, 0.0, -ctx.gravity_mps2),
+      sigma_mps_(RadarFactorSigma(c_radar, ctx)) {}
+
+double RadarFactorSigma(const Vec3& c_radar, const RadarFactorContext& ctx) {
   double var = ctx.sigma_mps * ctx.sigma_mps;
   if (ctx.add_partial_variance) {
-    const Eigen::RowVector3d a = c_radar_.transpose() * R_radar_imu_;
+    const Mat3 R_radar_imu = ctx.T_imu_radar.R.transpose();
+    const Eigen::RowVector3d a = c_radar.transpose() * R_radar_imu;
     Eigen::Matrix<double, 1, 6> Jn;
     Jn.head<3>() = a * Skew(ctx.v_imu_mps_for_noise);
-    Jn.tail<3>() = a * partial_.dR.transpose();
-    var += (Jn * partial_.cov_rot_vel * Jn.transpose())(0, 0);
+    Jn.tail<3>() = a * ctx.partial.dR.transpose();
+    var += (Jn * ctx.partial.cov_rot_vel * Jn.transpose())(0, 0);
   }
-  sigma_mps_ = std::sqrt(var);
+  return std::sqrt(var);
 }
 
 bool RadarVelocityFactorBase::Evaluate(double const* const* parameters, double* residuals,

@@ -51,6 +51,10 @@ struct RadarFactorContext {
   Vec3 v_imu_mps_for_noise = Vec3::Zero();  ///< approx. IMU-frame velocity at t, for σ²_extra [m/s]
 };
 
+/// The σ [m/s] of a radar factor along direction c_radar: the measurement's, plus (when
+/// ctx.add_partial_variance) the preintegrated rotation/velocity uncertainty projected on c.
+double RadarFactorSigma(const Vec3& c_radar, const RadarFactorContext& ctx);
+
 /// Shared model: e = cᵀ R_ri (v_I(t) + (ω − b_g) × p_ir) − z. Not used directly.
 class RadarVelocityFactorBase : public ceres::SizedCostFunction<1, 7, 3, 6> {
  public:
