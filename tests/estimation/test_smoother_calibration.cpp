@@ -89,9 +89,11 @@ TEST(SmootherCalibration, CalibratedDataGivesOffsetsNearZero) {
   const CalRun r = Drive(p, 0.0, 0.0, 6);
   std::printf("radar offset %.4f s, LiDAR offset %.4f s, yaw %.4f deg\n", r.cal.radar_time_offset_s,
               r.cal.lidar_time_offset_s, r.cal.radar_rotation_rad.z() * 180.0 / M_PI);
-  // Measured (seed 6): −0.3 ms, 0.8 ms, 0.015°.
+  // Measured (seed 6): gcc −0.3 ms, 0.8 ms, 0.015°; clang −0.1 ms, −3.3 ms, 0.018° (another noise
+  // realisation: the drive's noise vectors draw in the compiler's argument order). The LiDAR
+  // offset's σ on this drive is ~3 ms (the accelerating case above): bound 2σ, as there.
   EXPECT_NEAR(r.cal.radar_time_offset_s, 0.0, 0.002);
-  EXPECT_NEAR(r.cal.lidar_time_offset_s, 0.0, 0.003);
+  EXPECT_NEAR(r.cal.lidar_time_offset_s, 0.0, 0.006);
   EXPECT_NEAR(r.cal.radar_rotation_rad.z(), 0.0, 0.2 * M_PI / 180.0);
   EXPECT_EQ(r.cal.radar_rotation_rad.x(), 0.0);  // roll/pitch held unless radar_rotation_roll_pitch
   EXPECT_EQ(r.cal.radar_rotation_rad.y(), 0.0);
