@@ -98,4 +98,14 @@ ErrorStats Score(const std::vector<EstimatorState>& states, const SyntheticData&
   return e;
 }
 
+estimation::SmootherParams SyntheticDriveParams(estimation::FusionMode mode) {
+  estimation::SmootherParams p;
+  p.mode = mode;
+  p.radar_sigma_mps = 0.05;
+  p.accel_noise_scale = 1.0;
+  p.gyro_noise_scale = 1.0;
+  p.imu_bias_walk_scale = 1.0;
+  return p;
+}
+
 }  // namespace roamer::smoother_test

@@ -26,6 +26,11 @@ struct RunResult {
   std::vector<estimation::SmoothedOutput> smoothed;  ///< per solve
 };
 
+/// Smoother parameters for the synthetic drive: its IMU is the datasheet's white noise and bias
+/// walk without the vehicle vibration the default scales account for (smoother_params.h), so the
+/// estimator is told so; radar σ 0.05 m/s as the drive's radar noise.
+estimation::SmootherParams SyntheticDriveParams(estimation::FusionMode mode);
+
 RunResult RunStream(estimation::FixedLagSmoother& s, const std::vector<StreamItem>& stream,
               const RunOptions& opt = {});
 

@@ -27,15 +27,8 @@ struct Fixture {
 };
 
 SmootherParams ParamsFor(FusionMode mode, RadarFactorType radar = RadarFactorType::kRadial) {
-  SmootherParams p;
-  p.mode = mode;
+  SmootherParams p = SyntheticDriveParams(mode);
   p.radar_factor = radar;
-  p.radar_sigma_mps = 0.05;
-  // This synthetic IMU is the datasheet's white noise and bias walk, without the vehicle
-  // vibration the default scales account for (smoother_params.h): the estimator is told so.
-  p.accel_noise_scale = 1.0;
-  p.gyro_noise_scale = 1.0;
-  p.imu_bias_walk_scale = 1.0;
   return p;
 }
 

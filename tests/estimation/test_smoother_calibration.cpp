@@ -17,15 +17,7 @@ using estimation::FixedLagSmoother;
 using estimation::FusionMode;
 using estimation::SmootherParams;
 
-SmootherParams Params(FusionMode mode) {
-  SmootherParams p;
-  p.mode = mode;
-  p.radar_sigma_mps = 0.05;
-  p.accel_noise_scale = 1.0;  // the synthetic IMU has no vibration (test_smoother.cpp)
-  p.gyro_noise_scale = 1.0;
-  p.imu_bias_walk_scale = 1.0;
-  return p;
-}
+SmootherParams Params(FusionMode mode) { return SyntheticDriveParams(mode); }
 
 struct CalRun {
   estimation::CalibrationEstimate cal;
