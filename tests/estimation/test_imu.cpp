@@ -191,6 +191,41 @@ TEST(ImuPreintegration, RejectsBadSamplesAndValidatesParams) {
   EXPECT_NE(s.reason.find("gyro_noise_density"), std::string::npos);
 }
 
+// GIVEN the same noisy samples, one bad among them
+// WHEN integrated one by one, as one batch, and deltas-only
+// THEN the batch equals the one-by-one accumulator (the square-root information formed once at
+// the end is the one-by-one's last), and the deltas-only one has the same deltas and covariance
+TEST(ImuPreintegration, BatchAndDeltasOnlyEqualOneByOne) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<ImuIntegrationSample> samples;
+  for (int k = 0; k < 40; ++k) {
+    samples.push_back({Vec3(n(rng), n(rng), kGravity + n(rng)), Vec3(n(rng), n(rng), n(rng)) * 0.3,
+                       0.0025 * (1.0 + 0.1 * n(rng))});
+  }
+  samples[17].dt_s = 0.0;  // rejected by all three
+  const Vec3 ba(0.02, -0.01, 0.03), bg(0.001, 0.002, -0.001);
+  ImuPreintegration one(ba, bg, Noise()), batch(ba, bg, Noise());
+  ImuPreintegration deltas(ba, bg, Noise(), ImuPreintegration::Keep::kDeltasOnly);
+  for (const ImuIntegrationSample& s : samples) {
+    one.Integrate(s.accel_mps2, s.gyro_radps, s.dt_s);
+    deltas.Integrate(s.accel_mps2, s.gyro_radps, s.dt_s);
+  }
+  batch.Integrate(samples);
+  EXPECT_EQ(batch.rejected_samples(), 1);
+  EXPECT_EQ(batch.samples().size(), one.samples().size());
+  EXPECT_TRUE(deltas.samples().empty());
+  EXPECT_EQ((batch.sqrt_information() - one.sqrt_information()).cwiseAbs().maxCoeff(), 0.0);
+  for (const ImuPreintegration* p : {&batch, &deltas}) {
+    EXPECT_EQ(p->dt_s(), one.dt_s());
+    EXPECT_EQ((p->dR() - one.dR()).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((p->dv() - one.dv()).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((p->dp() - one.dp()).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((p->covariance() - one.covariance()).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((p->dv_dbg() - one.dv_dbg()).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
 // ---------------------------------------------------------------- ImuFactor
 
 struct NodeState {

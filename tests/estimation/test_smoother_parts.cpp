@@ -9,6 +9,7 @@
 #include "roamer/config/estimation_yaml.h"
 #include "roamer/core/time.h"
 #include "roamer/estimation/estimate_writer.h"
+#include "roamer/estimation/imu_partial_preintegrator.h"
 #include "roamer/estimation/initializer.h"
 #include "roamer/estimation/smoother_imu_buffer.h"
 #include "roamer/estimation/standstill_detector.h"
@@ -148,6 +149,65 @@ TEST(SmootherImuBuffer, SegmentsClipAndInterpolate) {
   EXPECT_NEAR(w.z(), 5.0, 1e-9);
   EXPECT_TRUE(b.Covers(StampOf(0.0), StampOf(10 * P)));
   EXPECT_FALSE(b.Covers(StampOf(0.0), StampOf(11 * P)));
+}
+
+// GIVEN jittered noisy IMU samples and a node between two of them
+// WHEN the partial preintegrations to the beam times of its interval are taken from one shared
+//      walk (beams between samples, on a sample, on the node, twice at one time, past the buffer,
+//      and one out of order)
+// THEN each equals a fresh preintegration from the node to that beam (the per-beam way) to 1e-12
+//      relative, and the deltas are not all the same (the comparison can fail)
+TEST(ImuPartialPreintegrator, SharedWalkEqualsPerBeamPreintegration) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  SmootherImuBuffer b;
+  int64_t t_ns = StampOf(10.0);
+  for (int k = 0; k < 60; ++k) {
+    ImuSample s;
+    s.stamp_ns = t_ns;
+    s.accel_mps2 = Vec3(1.0 + n(rng), 0.5 * n(rng), 9.81 + n(rng));
+    s.gyro_radps = Vec3(0.1 * n(rng), 0.1 * n(rng), 0.3 + 0.1 * n(rng));
+    ASSERT_TRUE(b.Add(s));
+    t_ns += SecondsToNs(0.0025) + static_cast<int64_t>(20000.0 * n(rng));
+  }
+  ImuNoiseParams noise;
+  const Vec3 ba(0.05, -0.02, 0.01), bg(0.002, -0.001, 0.003);
+  const int64_t node_ns = StampOf(10.0) + SecondsToNs(0.0011);
+  std::vector<int64_t> beams = {node_ns, node_ns + SecondsToNs(0.0007), node_ns + SecondsToNs(0.013),
+                                node_ns + SecondsToNs(0.013), node_ns + SecondsToNs(0.0377)};
+  int64_t on_sample = 0;
+  ASSERT_TRUE(b.LastStampAtOrBefore(node_ns + SecondsToNs(0.06), &on_sample));
+  beams.push_back(on_sample);
+  beams.push_back(on_sample + SecondsToNs(0.021));
+  beams.push_back(b.back_ns() + SecondsToNs(0.01));  // past the buffered samples
+  beams.push_back(node_ns + SecondsToNs(0.05));      // earlier than the one before: answered from the node
+  auto max_rel = [](const auto& a, const auto& e) {
+    return (a - e).cwiseAbs().maxCoeff() / std::max(1e-300, e.cwiseAbs().maxCoeff());
+  };
+  ImuPartialPreintegrator shared(b, node_ns, ba, bg, noise);
+  double previous_dv = 0.0;
+  int distinct = 0;
+  for (int64_t beam_ns : beams) {
+    const ImuPartialDelta got = shared.To(beam_ns);
+    ImuPreintegration fresh(ba, bg, noise);
+    b.Segments(node_ns, beam_ns, [&fresh](const Vec3& a, const Vec3& w, double dt) { fresh.Integrate(a, w, dt); });
+    const ImuPartialDelta want = ImuPartialDelta::From(fresh);
+    SCOPED_TRACE(beam_ns - node_ns);
+    EXPECT_NEAR(got.dt_s, want.dt_s, 1e-12);
+    EXPECT_LE(max_rel(got.dR, want.dR), 1e-12);
+    EXPECT_LE((got.dv - want.dv).cwiseAbs().maxCoeff(), 1e-12);
+    if (beam_ns != node_ns) {
+      EXPECT_LE(max_rel(got.dR_dbg, want.dR_dbg), 1e-12);
+      EXPECT_LE(max_rel(got.dv_dba, want.dv_dba), 1e-12);
+      EXPECT_LE(max_rel(got.dv_dbg, want.dv_dbg), 1e-12);
+      EXPECT_LE(max_rel(got.cov_rot_vel, want.cov_rot_vel), 1e-12);
+    }
+    EXPECT_EQ(got.ba_lin, ba);
+    EXPECT_EQ(got.bg_lin, bg);
+    if (want.dv.norm() != previous_dv) ++distinct;
+    previous_dv = want.dv.norm();
+  }
+  EXPECT_GE(distinct, 6);
 }
 
 TEST(StatePropagator, FollowsAnalyticDriveAndGrowsCovariance) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <string>
 
@@ -32,8 +33,8 @@ Status ImuNoiseParams::Validate() const {
 }
 
 ImuPreintegration::ImuPreintegration(const Vec3& ba_lin, const Vec3& bg_lin,
-                                     const ImuNoiseParams& noise)
-    : ba_lin_(ba_lin), bg_lin_(bg_lin), noise_(noise) {
+                                     const ImuNoiseParams& noise, Keep keep)
+    : ba_lin_(ba_lin), bg_lin_(bg_lin), noise_(noise), keep_(keep) {
   Reset();
 }
 
@@ -48,7 +49,11 @@ void ImuPreintegration::Reset() {
   dv_dbg_.setZero();
   dp_dba_.setZero();
   dp_dbg_.setZero();
-  UpdateSqrtInformation();
+  if (keep_ == Keep::kAll) {
+    UpdateSqrtInformation();
+  } else {
+    sqrt_info_.setZero();
+  }
 }
 
 void ImuPreintegration::Integrate(const Vec3& accel_mps2, const Vec3& gyro_radps, double dt_s) {
@@ -56,12 +61,29 @@ void ImuPreintegration::Integrate(const Vec3& accel_mps2, const Vec3& gyro_radps
     ++rejected_;
     return;
   }
-  samples_.push_back({accel_mps2, gyro_radps, dt_s});
   Step(accel_mps2, gyro_radps, dt_s);
-  UpdateSqrtInformation();
+  if (keep_ == Keep::kAll) {
+    samples_.push_back({accel_mps2, gyro_radps, dt_s});
+    UpdateSqrtInformation();
+  }
+}
+
+void ImuPreintegration::Integrate(const std::vector<ImuIntegrationSample>& samples) {
+  bool stepped = false;
+  for (const ImuIntegrationSample& s : samples) {
+    if (!(s.dt_s > 0.0) || !std::isfinite(s.dt_s) || !Finite(s.accel_mps2) || !Finite(s.gyro_radps)) {
+      ++rejected_;
+      continue;
+    }
+    Step(s.accel_mps2, s.gyro_radps, s.dt_s);
+    if (keep_ == Keep::kAll) samples_.push_back(s);
+    stepped = true;
+  }
+  if (stepped && keep_ == Keep::kAll) UpdateSqrtInformation();
 }
 
 void ImuPreintegration::Repropagate(const Vec3& ba, const Vec3& bg) {
+  assert(keep_ == Keep::kAll && "a kDeltasOnly preintegration keeps no samples to repropagate");
   ba_lin_ = ba;
   bg_lin_ = bg;
   Reset();

@@ -107,6 +107,8 @@ struct FixedLagSmoother::Impl {
   StandstillTerms standstill_terms;
   PriorTerms prior_terms;
   std::unique_ptr<MarginalizationPrior> marg;
+  std::vector<int64_t> leaving;       ///< MarginaliseOld's scratch: the nodes leaving the lag
+  std::set<const double*> drop;       ///< and their blocks
   BlockSolver block_solver;  ///< linear_solver: block_elimination (keeps its buffers across solves)
   /// Measurements waiting for the IMU to pass their stamp (LiDAR keyed by its scan end).
   std::multimap<int64_t, formats::InputEvent> pending;
@@ -243,36 +245,52 @@ struct FixedLagSmoother::Impl {
   }
 
   // ------------------------------------------------------------------ marginalisation
+  /// Marginalises every node that left the lag in one elimination: the leaving nodes' blocks are
+  /// dropped together, so the terms are refreshed and collected once per window move, and the
+  /// previous prior's rows pass through one QR instead of one per node. (The Schur complement of
+  /// several blocks equals that of one after another at the same linearisation point, and no
+  /// solve runs between them.)
   void MarginaliseOld() {
     const int64_t lag_ns = SecondsToNs(params.lag_s);
-    while (window.size() > 2 && window.NewestNs() - window.OldestNs() > lag_ns) {
-      RefreshTerms();
-      Node& old = window.Oldest();
-      std::set<const double*> drop = {old.pose, old.vel, old.bias};
-      auto info = std::make_unique<MarginalizationPrior>();
-      if (marg) info->AddPrevious(*marg, drop);
-      for (const Term& term : CollectTerms()) {
-        bool touches = false;
-        for (double* b : term.blocks) touches |= drop.count(b) > 0;
-        if (touches) info->AddTerm(term.cost, term.huber_scale, term.blocks, drop);
-      }
-      if (info->Marginalise()) {
-        marg = std::move(info);
-      } else {
-        // The factor library refused (e.g. non-finite terms). The previous prior refers to the
-        // old node's blocks, which are freed below, so it cannot be kept: the window goes on
-        // without a prior (its information is lost; the anchor still holds the gauge); counted.
-        marg.reset();
-        ++counters.marginalisation_failures;
-      }
-      const int64_t t = old.t_ns;
+    leaving.clear();
+    const auto& nodes = window.nodes();
+    for (auto it = nodes.begin(); it != nodes.end(); ++it) {
+      if (window.size() - leaving.size() <= 2 || window.NewestNs() - it->first <= lag_ns) break;
+      leaving.push_back(it->first);
+    }
+    if (leaving.empty()) return;
+    RefreshTerms();
+    drop.clear();
+    for (int64_t t : leaving) {
+      const Node& n = window.At(t);
+      drop.insert(n.pose);
+      drop.insert(n.vel);
+      drop.insert(n.bias);
+    }
+    auto info = std::make_unique<MarginalizationPrior>();
+    if (marg) info->AddPrevious(*marg, drop);
+    for (const Term& term : CollectTerms()) {
+      bool touches = false;
+      for (double* b : term.blocks) touches |= drop.count(b) > 0;
+      if (touches) info->AddTerm(term.cost, term.huber_scale, term.blocks, drop);
+    }
+    if (info->Marginalise()) {
+      marg = std::move(info);
+    } else {
+      // The factor library refused (e.g. non-finite terms). The previous prior refers to the
+      // old nodes' blocks, which are freed below, so it cannot be kept: the window goes on
+      // without a prior (its information is lost; the anchor still holds the gauge); counted.
+      marg.reset();
+      ++counters.marginalisation_failures;
+    }
+    for (int64_t t : leaving) {
       radar_terms.OnNodeMarginalised(t);
       lidar_terms.OnNodeMarginalised(t, window);
       prior_terms.OnNodeMarginalised(t);
       RemoveNode(t);
       ++counters.nodes_marginalised;
-      imu.TrimBefore(window.OldestNs());
     }
+    imu.TrimBefore(window.OldestNs());
   }
 
   // ------------------------------------------------------------------ solve
@@ -442,6 +460,12 @@ struct FixedLagSmoother::Impl {
   void UpdateNewestCovariance(Node* n, const std::vector<Term>& terms) {
     Mat6 rot_pos;
     Mat3 vel_cov;
+    // Without calibration blocks every term is on node blocks: the block solver's elimination
+    // (buffers kept across solves) gives the same marginal as covariance.h's general pass.
+    if (calibration_terms.Blocks(window).empty() && block_solver.Handles(window, terms)) {
+      if (block_solver.NewestCovariance(terms, &rot_pos, &vel_cov)) SetNewestCovariance(n, rot_pos, vel_cov);
+      return;
+    }
     Eigen::MatrixXd calib_cov;
     if (!NewestNodeCovariance(window, terms, &rot_pos, &vel_cov, calibration_terms.Blocks(window), &calib_cov))
       return;

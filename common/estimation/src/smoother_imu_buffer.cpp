@@ -1,6 +1,7 @@
 #include "roamer/estimation/smoother_imu_buffer.h"
 
 #include <algorithm>
+#include <iterator>
 
 #include "roamer/core/time.h"
 
@@ -71,6 +72,14 @@ double SmootherImuBuffer::Segments(
     if (s1.stamp_ns >= tb_ns) break;
   }
   return total_s;
+}
+
+bool SmootherImuBuffer::LastStampAtOrBefore(int64_t t_ns, int64_t* stamp_ns) const {
+  auto hi = std::upper_bound(samples_.begin(), samples_.end(), t_ns,
+                             [](int64_t t, const ImuSample& s) { return t < s.stamp_ns; });
+  if (hi == samples_.begin()) return false;
+  *stamp_ns = std::prev(hi)->stamp_ns;
+  return true;
 }
 
 void SmootherImuBuffer::TrimBefore(int64_t t_ns) {

@@ -266,22 +266,28 @@ BlockSolveSummary BlockSolver::Solve(const std::vector<Term>& terms, const Block
   out.usable = std::isfinite(out.final_cost);
   if (o.compute_covariance) {
     const auto t_cov = std::chrono::steady_clock::now();
-    Mat15 info;
-    if (Eliminate(sys_, std::numeric_limits<double>::infinity(), nullptr, &info)) {
-      const Mat15 sym = 0.5 * (info + info.transpose());
-      const Eigen::LLT<Mat15> llt(sym);
-      if (llt.info() == Eigen::Success) {
-        const Mat15 cov = llt.solve(Mat15::Identity());
-        if (cov.allFinite()) {
-          out.has_covariance = true;
-          out.pose_cov_tangent = cov.topLeftCorner<6, 6>();
-          out.vel_cov = cov.block<3, 3>(6, 6);
-        }
-      }
-    }
+    out.has_covariance = CovarianceFrom(sys_, &out.pose_cov_tangent, &out.vel_cov);
     out.covariance_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cov).count();
   }
   return out;
+}
+
+bool BlockSolver::CovarianceFrom(const System& sys, Mat6* pose_cov, Mat3* vel_cov) {
+  Mat15 info;
+  if (!Eliminate(sys, std::numeric_limits<double>::infinity(), nullptr, &info)) return false;
+  const Mat15 sym = 0.5 * (info + info.transpose());
+  const Eigen::LLT<Mat15> llt(sym);
+  if (llt.info() != Eigen::Success) return false;
+  const Mat15 cov = llt.solve(Mat15::Identity());
+  if (!cov.allFinite()) return false;
+  *pose_cov = cov.topLeftCorner<6, 6>();
+  *vel_cov = cov.block<3, 3>(6, 6);
+  return true;
+}
+
+bool BlockSolver::NewestCovariance(const std::vector<Term>& terms, Mat6* pose_cov, Mat3* vel_cov) {
+  if (!Accumulate(terms, &sys_)) return false;
+  return CovarianceFrom(sys_, pose_cov, vel_cov);
 }
 
 }  // namespace roamer::estimation

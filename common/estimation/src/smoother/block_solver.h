@@ -61,6 +61,12 @@ class BlockSolver {
   /// Optimises the node blocks of the window last given to Handles() in place over `terms` (all
   /// of them: measurements, prior, anchor); Handles() must have been true for the same terms.
   BlockSolveSummary Solve(const std::vector<Term>& terms, const BlockSolveOptions& o);
+  /// The newest node's marginal covariance (pose over [δθ; δp], velocity) at the nodes' current
+  /// values, by the same undamped elimination Solve() ends with: for a window another solver
+  /// optimised (Ceres), in place of covariance.h's pass, which builds its blocks in maps per term.
+  /// Handles() must have been true for the same terms; false if the information is not positive
+  /// definite or the terms do not evaluate.
+  bool NewestCovariance(const std::vector<Term>& terms, Mat6* pose_cov, Mat3* vel_cov);
 
  private:
   struct Slot {
@@ -85,6 +91,8 @@ class BlockSolver {
   /// Solves (H + damping) δ = −g by block elimination in time order (damping: diag(H)/μ, or none
   /// for μ = ∞); with info_newest, the newest node's information left after eliminating the rest.
   bool Eliminate(const System& sys, double radius, std::vector<Vec15>* delta, Mat15* info_newest);
+  /// The newest node's covariance from the information in sys (no damping).
+  bool CovarianceFrom(const System& sys, Mat6* pose_cov, Mat3* vel_cov);
   void SaveState();
   void RestoreState();
   void ApplyStep(const std::vector<Vec15>& delta);

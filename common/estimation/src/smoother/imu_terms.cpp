@@ -27,10 +27,12 @@ void ImuTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const ImuN
     if (e.t_end_ns != b.t_ns || !e.pre) {
       e.t_end_ns = b.t_ns;
       e.pre = std::make_unique<ImuPreintegration>(a.ba(), a.bg(), noise);
-      ImuPreintegration* pre = e.pre.get();
-      imu.Segments(a.t_ns, b.t_ns,
-                   [pre](const Vec3& acc, const Vec3& w_radps, double dt) { pre->Integrate(acc, w_radps, dt); });
-      e.factor = std::make_unique<ImuFactor>(pre, gravity_mps2);
+      samples_.clear();
+      imu.Segments(a.t_ns, b.t_ns, [this](const Vec3& acc, const Vec3& w_radps, double dt) {
+        samples_.push_back({acc, w_radps, dt});
+      });
+      e.pre->Integrate(samples_);  // one square-root information at the end, not one per sample
+      e.factor = std::make_unique<ImuFactor>(e.pre.get(), gravity_mps2);
     } else if (e.pre->ShouldRepropagate(a.ba(), a.bg(), params.repropagate_accel_bias_mps2,
                                         params.repropagate_gyro_bias_radps)) {
       e.pre->Repropagate(a.ba(), a.bg());

@@ -1,12 +1,14 @@
 // Radar velocity factors (radar_velocity_factors.h): radar beams (~63 Hz) get no node of their
 // own; each is tied to its exact time through the partial preintegration from the preceding node
-// (ImuPartialDelta), with ω the gyro interpolated at the beam time. The factor is rebuilt when
+// (ImuPartialDelta, shared by the beams of one node interval), with ω the gyro interpolated at the
+// beam time. The factor is rebuilt when
 // the preceding node changed (a node inserted between) or its bias moved past the thresholds.
 // With online calibration (smoother.calibration.*) the factor also takes the window's radar time
 // offset and mounting correction blocks (radar_calibrated_velocity_factor.h).
 #include <algorithm>
 
 #include "roamer/core/time.h"
+#include "roamer/estimation/imu_partial_preintegrator.h"
 #include "roamer/estimation/smoother_factor_glue.h"
 #include "terms.h"
 
@@ -70,6 +72,9 @@ Vec3 MeanAccel(const SmootherImuBuffer& imu, int64_t stamp_ns) {
 
 void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const ImuNoiseParams& noise,
                          const Pose3& T_imu_radar, double gravity_mps2) {
+  // The entries whose factor is out of date, by node and beam time: the beams of one node
+  // interval share one walk over its samples (imu_partial_preintegrator.h).
+  stale_.clear();
   for (auto& r : entries_) {
     Node* n = w.AtOrBefore(r->m.stamp_ns);
     if (n == nullptr) {
@@ -82,17 +87,25 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     r->node_t_ns = n->t_ns;
     r->bias_lin_a = n->ba();
     r->bias_lin_g = n->bg();
-    ImuPreintegration pre(n->ba(), n->bg(), noise);
-    imu.Segments(n->t_ns, r->m.stamp_ns,
-                 [&pre](const Vec3& acc, const Vec3& w_radps, double dt) { pre.Integrate(acc, w_radps, dt); });
-    const ImuPartialDelta partial = ImuPartialDelta::From(pre);
-    Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
-    imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
-    r->factor = params_.calibration.Any()
-                    ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t, MeanAccel(imu, r->m.stamp_ns),
-                                                T_imu_radar, r->m, params_.radar_sigma_mps, gravity_mps2)
-                    : MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
-                                      params_.radar_sigma_mps, gravity_mps2);
+    stale_.push_back(r.get());
+  }
+  std::stable_sort(stale_.begin(), stale_.end(), [](const Entry* a, const Entry* b) {
+    return a->node_t_ns != b->node_t_ns ? a->node_t_ns < b->node_t_ns : a->m.stamp_ns < b->m.stamp_ns;
+  });
+  for (size_t i = 0; i < stale_.size();) {
+    const int64_t node_t_ns = stale_[i]->node_t_ns;
+    ImuPartialPreintegrator partials(imu, node_t_ns, stale_[i]->bias_lin_a, stale_[i]->bias_lin_g, noise);
+    for (; i < stale_.size() && stale_[i]->node_t_ns == node_t_ns; ++i) {
+      Entry* r = stale_[i];
+      const ImuPartialDelta partial = partials.To(r->m.stamp_ns);
+      Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
+      imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
+      r->factor = params_.calibration.Any()
+                      ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t, MeanAccel(imu, r->m.stamp_ns),
+                                                  T_imu_radar, r->m, params_.radar_sigma_mps, gravity_mps2)
+                      : MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
+                                        params_.radar_sigma_mps, gravity_mps2);
+    }
   }
 }
 

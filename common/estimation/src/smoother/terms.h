@@ -49,6 +49,7 @@ class ImuTerms {
     std::unique_ptr<ceres::CostFunction> factor;
   };
   std::map<int64_t, Edge> edges_;  ///< keyed by start node time
+  std::vector<ImuIntegrationSample> samples_;  ///< Refresh's scratch: one edge's segments
 };
 
 /// LiDAR relative poses between the nodes at the scan times, Huber (lidar_terms.cpp).
@@ -122,6 +123,7 @@ class RadarTerms {
   const SmootherParams& params_;
   std::unique_ptr<ceres::LossFunction> huber_;
   std::vector<std::unique_ptr<Entry>> entries_;
+  std::vector<Entry*> stale_;  ///< Refresh's scratch: the entries to rebuild
 };
 
 /// Online calibration of the radar (calibration_terms.cpp): the priors on the window's

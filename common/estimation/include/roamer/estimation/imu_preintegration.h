@@ -64,11 +64,22 @@ struct ImuIntegrationSample {
 
 class ImuPreintegration {
  public:
-  ImuPreintegration(const Vec3& ba_lin, const Vec3& bg_lin, const ImuNoiseParams& noise);
+  /// What an accumulator keeps beside the deltas, their covariance and bias Jacobians.
+  enum class Keep {
+    kAll,         ///< the raw samples (Repropagate) and sqrt_information(), for the ImuFactor
+    kDeltasOnly,  ///< neither: for ImuPartialDelta::From, which reads only the deltas (the
+                  ///< 9×9 Cholesky of every step is most of a step's cost); Repropagate and
+                  ///< sqrt_information() are not available
+  };
+  ImuPreintegration(const Vec3& ba_lin, const Vec3& bg_lin, const ImuNoiseParams& noise,
+                    Keep keep = Keep::kAll);
 
   /// Adds one sample held for dt_s. Samples with dt_s ≤ 0 or non-finite values are ignored and
   /// counted (rejected_samples()); the caller checks order and duplicates by stamp.
   void Integrate(const Vec3& accel_mps2, const Vec3& gyro_radps, double dt_s);
+  /// Integrate() of each sample in order, sqrt_information() formed once at the end: the same
+  /// result bit for bit (S depends only on the final Σ and Δt), without a Cholesky per sample.
+  void Integrate(const std::vector<ImuIntegrationSample>& samples);
   /// Re-integrates all kept raw samples with new linearisation biases.
   void Repropagate(const Vec3& ba, const Vec3& bg);
   /// True if |b_a − b̄_a| > ba_threshold or |b_g − b̄_g| > bg_threshold (Euclidean norms).
@@ -118,6 +129,7 @@ class ImuPreintegration {
   Mat15 sqrt_info_;
   std::vector<ImuIntegrationSample> samples_;
   int rejected_ = 0;
+  Keep keep_ = Keep::kAll;
 };
 
 /// The part of a preintegration the radar factors need, copied by value so a factor does not

@@ -28,6 +28,8 @@ class SmootherImuBuffer {
   /// integrated duration [s] (less than tb − ta only if the buffer does not cover the interval).
   double Segments(int64_t ta_ns, int64_t tb_ns,
                   const std::function<void(const Vec3&, const Vec3&, double)>& f) const;
+  /// The stamp of the last sample at or before t; false if there is none.
+  bool LastStampAtOrBefore(int64_t t_ns, int64_t* stamp_ns) const;
   /// Drops samples strictly older than the last sample at or before t (keeps one at/before t).
   void TrimBefore(int64_t t_ns);
 
