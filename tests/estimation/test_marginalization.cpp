@@ -163,6 +163,48 @@ TEST(Marginalization, PriorEqualsDenseSchurComplement) {
   EXPECT_LT((MatrixXd(J) - info.linearized_jacobian()).norm(), 1e-12);
 }
 
+// GIVEN the linear problem with two blocks a, b leaving
+// WHEN both are marginalised in one elimination (the smoother's window move), or a first and then
+//      b with the first prior as one of b's terms (one node at a time)
+// THEN the two priors on c are the same information and gradient
+TEST(Marginalization, TwoBlocksAtOnceEqualOneAfterAnother) {
+  LinearProblem lp(13);
+  MarginalizationInfo joint;
+  for (const auto& s : lp.specs) {
+    if (lp.TouchesDropped(s)) joint.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
+  }
+  ASSERT_TRUE(joint.Marginalize());
+
+  auto indices_of = [](const std::vector<double*>& blocks, const double* drop) {
+    std::vector<int> out;
+    for (size_t k = 0; k < blocks.size(); ++k)
+      if (blocks[k] == drop) out.push_back(static_cast<int>(k));
+    return out;
+  };
+  MarginalizationInfo first;  // drops a
+  for (const auto& s : lp.specs) {
+    const std::vector<double*> blocks = lp.Blocks(s);
+    const std::vector<int> drop = indices_of(blocks, lp.a.data());
+    if (!drop.empty()) first.AddResidualBlock(lp.Make(s), nullptr, blocks, drop);
+  }
+  ASSERT_TRUE(first.Marginalize());
+  MarginalizationInfo second;  // then b: the first prior and b's remaining terms
+  const std::vector<double*> prior_blocks = first.KeptBlocks();
+  second.AddResidualBlock(new MarginalizationFactor(first), nullptr, prior_blocks,
+                          indices_of(prior_blocks, lp.b.data()));
+  for (const auto& s : lp.specs) {
+    const std::vector<double*> blocks = lp.Blocks(s);
+    if (!indices_of(blocks, lp.a.data()).empty()) continue;
+    const std::vector<int> drop = indices_of(blocks, lp.b.data());
+    if (!drop.empty()) second.AddResidualBlock(lp.Make(s), nullptr, blocks, drop);
+  }
+  ASSERT_TRUE(second.Marginalize());
+  ASSERT_EQ(joint.KeptBlocks(), second.KeptBlocks());
+  EXPECT_LT((joint.information() - second.information()).norm(), 1e-10 * joint.information().norm());
+  EXPECT_LT((joint.gradient() - second.gradient()).norm(), 1e-10 * (1.0 + joint.gradient().norm()));
+  EXPECT_GT(joint.information().norm(), 0.0);
+}
+
 // Solves a problem and returns the blocks' values and joint covariance.
 struct Solution {
   VectorXd x;

@@ -16,21 +16,22 @@ int TangentSizeOf(int ambient_size) {
 }
 
 // Triggs et al., "Bundle Adjustment — A Modern Synthesis", Sec. 4.3, as Ceres implements it.
-void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
-  const double sq_norm = r->squaredNorm();
+void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::Ref<Eigen::VectorXd> r,
+                         Eigen::Ref<Eigen::MatrixXd> J) {
+  const double sq_norm = r.squaredNorm();
   double rho[3];
   loss.Evaluate(sq_norm, rho);
   const double sqrt_rho1 = std::sqrt(std::max(rho[1], 0.0));
   if (sq_norm == 0.0 || rho[2] <= 0.0) {
-    *J *= sqrt_rho1;
-    *r *= sqrt_rho1;
+    J *= sqrt_rho1;
+    r *= sqrt_rho1;
     return;
   }
   const double D = 1.0 + 2.0 * sq_norm * rho[2] / rho[1];
   const double alpha = 1.0 - std::sqrt(D);
   const double alpha_sq_norm = alpha / sq_norm;
-  *J = sqrt_rho1 * (*J - alpha_sq_norm * (*r) * (r->transpose() * (*J)));
-  *r *= sqrt_rho1 / (1.0 - alpha);
+  J = sqrt_rho1 * (J - alpha_sq_norm * r * (r.transpose() * J));
+  r *= sqrt_rho1 / (1.0 - alpha);
 }
 
 Status Linearize(const ceres::CostFunction& cost, const ceres::LossFunction* loss,

@@ -68,22 +68,26 @@ bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
     const int m = cost.num_residuals();
     const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
     const size_t nb = term.blocks.size();
+    // Scratch grown to the largest term seen, never shrunk: no allocation per term.
     if (J_amb_.size() < nb) J_amb_.resize(nb);
     jac_ptrs_.resize(nb);
     x_ptrs_.assign(term.blocks.begin(), term.blocks.end());
     for (size_t i = 0; i < nb; ++i) {
-      J_amb_[i].resize(m, sizes[i]);
+      if (J_amb_[i].size() < static_cast<size_t>(m * sizes[i])) J_amb_[i].resize(m * sizes[i]);
       jac_ptrs_[i] = J_amb_[i].data();
     }
-    r_.resize(m);
-    if (!cost.Evaluate(x_ptrs_.data(), r_.data(), jac_ptrs_.data())) return false;
+    if (r_.size() < static_cast<size_t>(m)) r_.resize(m);
+    Eigen::Map<Eigen::VectorXd> r(r_.data(), m);
+    if (!cost.Evaluate(x_ptrs_.data(), r.data(), jac_ptrs_.data())) return false;
     // The distinct nodes of the term, in time order, and its Jacobian per node (15 columns each).
     term_nodes_.clear();
     for (size_t i = 0; i < nb; ++i) term_nodes_.push_back(where_.at(term.blocks[i]).node);
     std::sort(term_nodes_.begin(), term_nodes_.end());
     term_nodes_.erase(std::unique(term_nodes_.begin(), term_nodes_.end()), term_nodes_.end());
     const int kn = static_cast<int>(term_nodes_.size());
-    J_.setZero(m, 15 * kn);
+    if (J_.size() < static_cast<size_t>(m * 15 * kn)) J_.resize(m * 15 * kn);
+    Eigen::Map<Eigen::MatrixXd> J(J_.data(), m, 15 * kn);
+    J.setZero();
     for (size_t i = 0; i < nb; ++i) {
       const Slot s = where_.at(term.blocks[i]);
       const int p = static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
@@ -91,25 +95,27 @@ bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
       // A pose block's tangent Jacobian is its first 6 ambient columns (PlusJacobian = [I6; 0],
       // pose_manifold.h); velocity and bias are Euclidean.
       const int tangent = TangentSizeOf(sizes[i]);
-      J_.middleCols(15 * p + s.col, tangent) += J_amb_[i].leftCols(tangent);
+      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J_amb(
+          J_amb_[i].data(), m, sizes[i]);
+      J.middleCols(15 * p + s.col, tangent) += J_amb.leftCols(tangent);
     }
-    if (!r_.allFinite() || !J_.allFinite()) return false;
-    const double sq = r_.squaredNorm();
+    if (!r.allFinite() || !J.allFinite()) return false;
+    const double sq = r.squaredNorm();
     if (term.loss != nullptr) {
       double rho[3];
       term.loss->Evaluate(sq, rho);
       sys->cost += 0.5 * rho[0];
-      ApplyLossCorrection(*term.loss, &r_, &J_);
+      ApplyLossCorrection(*term.loss, r, J);
     } else {
       sys->cost += 0.5 * sq;
     }
     for (int p = 0; p < kn; ++p) {
-      const auto Jp = J_.middleCols<15>(15 * p);
+      const auto Jp = J.middleCols<15>(15 * p);
       const int a = term_nodes_[p];
-      sys->g[a].noalias() += Jp.transpose() * r_;
+      sys->g[a].noalias() += Jp.transpose() * r;
       sys->diag[a].noalias() += Jp.transpose() * Jp;
       for (int q = p + 1; q < kn; ++q) {
-        sys->Off(a, term_nodes_[q]).noalias() += Jp.transpose() * J_.middleCols<15>(15 * q);
+        sys->Off(a, term_nodes_[q]).noalias() += Jp.transpose() * J.middleCols<15>(15 * q);
       }
     }
   }
