@@ -171,7 +171,8 @@ TEST(Marginalization, TwoBlocksAtOnceEqualOneAfterAnother) {
   LinearProblem lp(13);
   MarginalizationInfo joint;
   for (const auto& s : lp.specs) {
-    if (lp.TouchesDropped(s)) joint.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
+    if (lp.TouchesDropped(s))
+      joint.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
   }
   ASSERT_TRUE(joint.Marginalize());
 
@@ -200,7 +201,8 @@ TEST(Marginalization, TwoBlocksAtOnceEqualOneAfterAnother) {
   }
   ASSERT_TRUE(second.Marginalize());
   ASSERT_EQ(joint.KeptBlocks(), second.KeptBlocks());
-  EXPECT_LT((joint.information() - second.information()).norm(), 1e-10 * joint.information().norm());
+  EXPECT_LT((joint.information() - second.information()).norm(),
+            1e-10 * joint.information().norm());
   EXPECT_LT((joint.gradient() - second.gradient()).norm(), 1e-10 * (1.0 + joint.gradient().norm()));
   EXPECT_GT(joint.information().norm(), 0.0);
 }

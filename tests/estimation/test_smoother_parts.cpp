@@ -173,14 +173,16 @@ TEST(ImuPartialPreintegrator, SharedWalkEqualsPerBeamPreintegration) {
   ImuNoiseParams noise;
   const Vec3 ba(0.05, -0.02, 0.01), bg(0.002, -0.001, 0.003);
   const int64_t node_ns = StampOf(10.0) + SecondsToNs(0.0011);
-  std::vector<int64_t> beams = {node_ns, node_ns + SecondsToNs(0.0007), node_ns + SecondsToNs(0.013),
-                                node_ns + SecondsToNs(0.013), node_ns + SecondsToNs(0.0377)};
+  std::vector<int64_t> beams = {node_ns, node_ns + SecondsToNs(0.0007),
+                                node_ns + SecondsToNs(0.013), node_ns + SecondsToNs(0.013),
+                                node_ns + SecondsToNs(0.0377)};
   int64_t on_sample = 0;
   ASSERT_TRUE(b.LastStampAtOrBefore(node_ns + SecondsToNs(0.06), &on_sample));
   beams.push_back(on_sample);
   beams.push_back(on_sample + SecondsToNs(0.021));
   beams.push_back(b.back_ns() + SecondsToNs(0.01));  // past the buffered samples
-  beams.push_back(node_ns + SecondsToNs(0.05));      // earlier than the one before: answered from the node
+  // Earlier than the one before: answered from the node.
+  beams.push_back(node_ns + SecondsToNs(0.05));
   auto max_rel = [](const auto& a, const auto& e) {
     return (a - e).cwiseAbs().maxCoeff() / std::max(1e-300, e.cwiseAbs().maxCoeff());
   };
@@ -190,7 +192,8 @@ TEST(ImuPartialPreintegrator, SharedWalkEqualsPerBeamPreintegration) {
   for (int64_t beam_ns : beams) {
     const ImuPartialDelta got = shared.To(beam_ns);
     ImuPreintegration fresh(ba, bg, noise);
-    b.Segments(node_ns, beam_ns, [&fresh](const Vec3& a, const Vec3& w, double dt) { fresh.Integrate(a, w, dt); });
+    b.Segments(node_ns, beam_ns,
+               [&fresh](const Vec3& a, const Vec3& w, double dt) { fresh.Integrate(a, w, dt); });
     const ImuPartialDelta want = ImuPartialDelta::From(fresh);
     SCOPED_TRACE(beam_ns - node_ns);
     EXPECT_NEAR(got.dt_s, want.dt_s, 1e-12);

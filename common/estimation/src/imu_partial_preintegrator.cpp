@@ -12,7 +12,9 @@ ImuPartialPreintegrator::ImuPartialPreintegrator(const SmootherImuBuffer& imu, i
 
 ImuPartialDelta ImuPartialPreintegrator::To(int64_t t_ns) {
   auto into = [](ImuPreintegration* pre) {
-    return [pre](const Vec3& acc, const Vec3& w_radps, double dt) { pre->Integrate(acc, w_radps, dt); };
+    return [pre](const Vec3& acc, const Vec3& w_radps, double dt) {
+      pre->Integrate(acc, w_radps, dt);
+    };
   };
   if (t_ns < reached_ns_) {
     ImuPreintegration fresh(whole_.ba_lin(), whole_.bg_lin(), whole_.noise(),

@@ -71,7 +71,8 @@ void ImuPreintegration::Integrate(const Vec3& accel_mps2, const Vec3& gyro_radps
 void ImuPreintegration::Integrate(const std::vector<ImuIntegrationSample>& samples) {
   bool stepped = false;
   for (const ImuIntegrationSample& s : samples) {
-    if (!(s.dt_s > 0.0) || !std::isfinite(s.dt_s) || !Finite(s.accel_mps2) || !Finite(s.gyro_radps)) {
+    if (!(s.dt_s > 0.0) || !std::isfinite(s.dt_s) || !Finite(s.accel_mps2) ||
+        !Finite(s.gyro_radps)) {
       ++rejected_;
       continue;
     }

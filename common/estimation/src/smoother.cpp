@@ -107,8 +107,8 @@ struct FixedLagSmoother::Impl {
   StandstillTerms standstill_terms;
   PriorTerms prior_terms;
   std::unique_ptr<MarginalizationPrior> marg;
-  std::vector<int64_t> leaving;       ///< MarginaliseOld's scratch: the nodes leaving the lag
-  std::set<const double*> drop;       ///< and their blocks
+  std::vector<int64_t> leaving;  ///< MarginaliseOld's scratch: the nodes leaving the lag
+  std::set<const double*> drop;  ///< and their blocks
   BlockSolver block_solver;  ///< linear_solver: block_elimination (keeps its buffers across solves)
   /// Measurements waiting for the IMU to pass their stamp (LiDAR keyed by its scan end).
   std::multimap<int64_t, formats::InputEvent> pending;
@@ -463,7 +463,8 @@ struct FixedLagSmoother::Impl {
     // Without calibration blocks every term is on node blocks: the block solver's elimination
     // (buffers kept across solves) gives the same marginal as covariance.h's general pass.
     if (calibration_terms.Blocks(window).empty() && block_solver.Handles(window, terms)) {
-      if (block_solver.NewestCovariance(terms, &rot_pos, &vel_cov)) SetNewestCovariance(n, rot_pos, vel_cov);
+      if (block_solver.NewestCovariance(terms, &rot_pos, &vel_cov))
+        SetNewestCovariance(n, rot_pos, vel_cov);
       return;
     }
     Eigen::MatrixXd calib_cov;

@@ -95,8 +95,8 @@ bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
       // A pose block's tangent Jacobian is its first 6 ambient columns (PlusJacobian = [I6; 0],
       // pose_manifold.h); velocity and bias are Euclidean.
       const int tangent = TangentSizeOf(sizes[i]);
-      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J_amb(
-          J_amb_[i].data(), m, sizes[i]);
+      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+          J_amb(J_amb_[i].data(), m, sizes[i]);
       J.middleCols(15 * p + s.col, tangent) += J_amb.leftCols(tangent);
     }
     if (!r.allFinite() || !J.allFinite()) return false;

@@ -106,8 +106,8 @@ class BlockSolver {
   std::vector<Vec15> rhs_;
   std::vector<double> saved_;
   // Per-term scratch.
-  std::vector<double> r_, J_;                 ///< residual; Jacobian per node, column-major
-  std::vector<std::vector<double>> J_amb_;    ///< per block, ambient, row-major (Ceres' layout)
+  std::vector<double> r_, J_;               ///< residual; Jacobian per node, column-major
+  std::vector<std::vector<double>> J_amb_;  ///< per block, ambient, row-major (Ceres' layout)
   std::vector<double*> jac_ptrs_;
   std::vector<const double*> x_ptrs_;
   std::vector<int> term_nodes_;

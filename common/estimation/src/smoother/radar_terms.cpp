@@ -90,19 +90,22 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     stale_.push_back(r.get());
   }
   std::stable_sort(stale_.begin(), stale_.end(), [](const Entry* a, const Entry* b) {
-    return a->node_t_ns != b->node_t_ns ? a->node_t_ns < b->node_t_ns : a->m.stamp_ns < b->m.stamp_ns;
+    return a->node_t_ns != b->node_t_ns ? a->node_t_ns < b->node_t_ns
+                                        : a->m.stamp_ns < b->m.stamp_ns;
   });
   for (size_t i = 0; i < stale_.size();) {
     const int64_t node_t_ns = stale_[i]->node_t_ns;
-    ImuPartialPreintegrator partials(imu, node_t_ns, stale_[i]->bias_lin_a, stale_[i]->bias_lin_g, noise);
+    ImuPartialPreintegrator partials(imu, node_t_ns, stale_[i]->bias_lin_a, stale_[i]->bias_lin_g,
+                                     noise);
     for (; i < stale_.size() && stale_[i]->node_t_ns == node_t_ns; ++i) {
       Entry* r = stale_[i];
       const ImuPartialDelta partial = partials.To(r->m.stamp_ns);
       Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
       imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
       r->factor = params_.calibration.Any()
-                      ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t, MeanAccel(imu, r->m.stamp_ns),
-                                                  T_imu_radar, r->m, params_.radar_sigma_mps, gravity_mps2)
+                      ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t,
+                                                  MeanAccel(imu, r->m.stamp_ns), T_imu_radar, r->m,
+                                                  params_.radar_sigma_mps, gravity_mps2)
                       : MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
                                         params_.radar_sigma_mps, gravity_mps2);
     }

@@ -20,7 +20,8 @@ namespace roamer::estimation {
 /// order (Triggs et al. 2000, Sec. 4.3).
 void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::Ref<Eigen::VectorXd> r,
                          Eigen::Ref<Eigen::MatrixXd> J);
-inline void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+inline void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::VectorXd* r,
+                                Eigen::MatrixXd* J) {
   ApplyLossCorrection(loss, Eigen::Ref<Eigen::VectorXd>(*r), Eigen::Ref<Eigen::MatrixXd>(*J));
 }
 
