@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <random>
 
 #include "imu_test_helpers.h"
@@ -161,6 +162,45 @@ TEST(Marginalization, PriorEqualsDenseSchurComplement) {
   ASSERT_TRUE(f.Evaluate(p, r.data(), jp));
   EXPECT_LT((r - info.linearized_residual()).norm(), 1e-12);
   EXPECT_LT((MatrixXd(J) - info.linearized_jacobian()).norm(), 1e-12);
+}
+
+TEST(Marginalization, RandomWalkIsTheKalmanTimeUpdateOfTheBlock) {
+  // GIVEN a prior on c (3-d), WHEN c random-walks with variance q (one axis 0), THEN the prior's
+  // covariance is Σ + diag(q) and its mean is unchanged; bad requests leave the prior unchanged.
+  LinearProblem lp(7);
+  MarginalizationInfo info;
+  for (const auto& s : lp.specs) {
+    if (lp.TouchesDropped(s))
+      info.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
+  }
+  EXPECT_FALSE(info.AddRandomWalk(lp.c.data(), Vec3(1.0, 1.0, 1.0)));  // before Marginalize()
+  ASSERT_TRUE(info.Marginalize());
+  const MatrixXd H0 = info.information();
+  const VectorXd b0 = info.gradient();
+  const MatrixXd cov0 = H0.inverse();
+  const VectorXd mean0 = -H0.ldlt().solve(b0);  // the prior's minimum, about x̄
+  const Vec3 q(0.3, 0.0, 2.0);
+  ASSERT_TRUE(info.AddRandomWalk(lp.c.data(), q));
+  const MatrixXd cov1 = info.information().inverse();
+  const MatrixXd expected = cov0 + MatrixXd(q.asDiagonal());
+  EXPECT_LT((cov1 - expected).norm(), 1e-10 * expected.norm()) << cov1 << "\n" << expected;
+  const VectorXd mean1 = -info.information().ldlt().solve(info.gradient());
+  EXPECT_LT((mean1 - mean0).norm(), 1e-10 * (1.0 + mean0.norm()));
+  EXPECT_EQ(info.rank(), 3);
+  // The factor built afterwards carries the updated prior.
+  MarginalizationFactor f(info);
+  const double* p[1] = {lp.c.data()};
+  VectorXd r(3);
+  RowMat J(3, 3);
+  double* jp[1] = {J.data()};
+  ASSERT_TRUE(f.Evaluate(p, r.data(), jp));
+  EXPECT_LT((MatrixXd(J).transpose() * MatrixXd(J) - info.information()).norm(), 1e-10 * H0.norm());
+  const MatrixXd H1 = info.information();
+  EXPECT_FALSE(info.AddRandomWalk(lp.d.data(), Vec3(1.0, 1.0, 1.0)));  // d is not in the prior
+  EXPECT_FALSE(info.AddRandomWalk(lp.c.data(), Vec3(-1.0, 1.0, 1.0)));
+  EXPECT_FALSE(info.AddRandomWalk(lp.c.data(), Vec3(std::nan(""), 1.0, 1.0)));
+  EXPECT_FALSE(info.AddRandomWalk(lp.c.data(), VectorXd::Ones(2)));
+  EXPECT_EQ(info.information(), H1);
 }
 
 // Solves a problem and returns the blocks' values and joint covariance.

@@ -19,20 +19,27 @@ using estimation::SmootherParams;
 
 SmootherParams Params(FusionMode mode) { return SyntheticDriveParams(mode); }
 
+
+
 struct CalRun {
   estimation::CalibrationEstimate cal;
   ErrorStats err;
 };
 
-// A measurement stamped t taken at t − offset: the stamps are moved later by the offset.
-CalRun Drive(const SmootherParams& p, double radar_offset_s, double lidar_offset_s, uint32_t seed) {
+// A measurement stamped t taken at t − offset(t): the stamps are moved later by the offset, which
+// is offset + drift · t (t the drive time the measurement was taken at).
+CalRun Drive(const SmootherParams& p, double radar_offset_s, double lidar_offset_s, uint32_t seed,
+             double radar_drift_s_per_s = 0.0, double lidar_drift_s_per_s = 0.0,
+             const DriveSpec& spec = DriveSpec{}) {
   const VehicleParams vehicle = TestVehicle();
-  DriveSpec spec;
   SyntheticData d = Generate(AnalyticDrive(spec), vehicle, NoiseSpec{}, 30.0, seed);
-  for (auto& r : d.radar) r.stamp_ns += SecondsToNs(radar_offset_s);
+  auto shift = [](int64_t stamp_ns, double offset_s, double drift_s_per_s) {
+    return stamp_ns + SecondsToNs(offset_s + drift_s_per_s * TimeOf(stamp_ns));
+  };
+  for (auto& r : d.radar) r.stamp_ns = shift(r.stamp_ns, radar_offset_s, radar_drift_s_per_s);
   for (auto& l : d.lidar) {
-    l.stamp_ns += SecondsToNs(lidar_offset_s);
-    l.stamp_prev_ns += SecondsToNs(lidar_offset_s);
+    l.stamp_ns = shift(l.stamp_ns, lidar_offset_s, lidar_drift_s_per_s);
+    l.stamp_prev_ns = shift(l.stamp_prev_ns, lidar_offset_s, lidar_drift_s_per_s);
   }
   FixedLagSmoother s(p, vehicle);
   const RunResult res = RunStream(s, MakeStream(d, 0.08, 0.03));
@@ -89,6 +96,35 @@ TEST(SmootherCalibration, CalibratedDataGivesOffsetsNearZero) {
   EXPECT_NEAR(r.cal.radar_rotation_rad.z(), 0.0, 0.2 * M_PI / 180.0);
   EXPECT_EQ(r.cal.radar_rotation_rad.x(), 0.0);  // roll/pitch held unless radar_rotation_roll_pitch
   EXPECT_EQ(r.cal.radar_rotation_rad.y(), 0.0);
+}
+
+TEST(SmootherCalibration, RandomWalkFollowsADriftingOffset) {
+  // GIVEN radar and LiDAR offsets that ramp from 0 by 1 ms/s and a drive that accelerates at 2–6 s
+  // and brakes to a stop at 22–26 s (the offsets are 24 ms in the middle of the braking), WHEN the
+  // offsets are estimated as constants, THEN the radar offset lags the ramp (the prior keeps the
+  // early, small offset); WITH the random walk (1 ms/√s) the marginalisation prior forgets it and
+  // the estimate follows. After the stop the offsets are held (no acceleration).
+  SmootherParams p = Params(FusionMode::kLRI);
+  p.calibration.radar_time_offset = true;
+  p.calibration.lidar_time_offset = true;
+  const double drift = 1e-3, t_braking = 24.0;
+  DriveSpec spec;
+  spec.stop_at_s = 22.0;
+  const CalRun constant = Drive(p, 0.0, 0.0, 5, drift, drift, spec);
+  p.calibration.radar_time_offset_random_walk_s_per_sqrt_s = 1e-3;
+  p.calibration.lidar_time_offset_random_walk_s_per_sqrt_s = 1e-3;
+  const CalRun walk = Drive(p, 0.0, 0.0, 5, drift, drift, spec);
+  std::printf("offsets in the braking %.4f s; constant: radar %.4f LiDAR %.4f; walk: radar %.4f ± %.4f LiDAR %.4f ± %.4f\n",
+              drift * t_braking, constant.cal.radar_time_offset_s, constant.cal.lidar_time_offset_s,
+              walk.cal.radar_time_offset_s, walk.cal.radar_time_offset_sigma_s, walk.cal.lidar_time_offset_s,
+              walk.cal.lidar_time_offset_sigma_s);
+  // Measured (seed 5): constant radar 12.2 ms, LiDAR 15.5 ms; walk radar 22.3 ± 2.3 ms, LiDAR
+  // 16.8 ± 3.7 ms. The LiDAR offset has too little information on this drive (σ 3.7 ms) to show the
+  // difference, so only the radar's is asserted: the constant lags by more than 8 ms, the walk is
+  // within 1.5σ (3.5 ms) of the offset in the braking.
+  EXPECT_LT(constant.cal.radar_time_offset_s, drift * t_braking - 0.008);
+  EXPECT_NEAR(walk.cal.radar_time_offset_s, drift * t_braking, 0.0035);
+  EXPECT_GT(walk.cal.radar_time_offset_s, constant.cal.radar_time_offset_s + 0.005);
 }
 
 }  // namespace

@@ -15,6 +15,26 @@ namespace roamer::estimation {
 
 namespace {
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// A = [J_e | J_k | r] (n_elim, n_keep, 1 columns) → [J* | r*] with ½|J* δ_k + r*|² = the minimum
+/// over δ_e of ½|J_e δ_e + J_k δ_k + r|² (+ a constant):
+///  1. column-pivoted QR of the eliminated columns: Q₁ᵀ J_e = [R_ee; 0] with rank ρ;
+///  2. the rows of Q₁ᵀ [J_k | r] below ρ are what δ_e cannot absorb;
+///  3. a second QR compresses them to n_keep rows (J* upper triangular).
+void EliminateLeading(const Eigen::MatrixXd& A, int n_elim, int n_keep, Eigen::MatrixXd* J,
+                      Eigen::VectorXd* r) {
+  const Eigen::MatrixXd elim = A.leftCols(n_elim);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_m(elim);
+  const Eigen::MatrixXd rest = qr_m.householderQ().transpose() * A.rightCols(n_keep + 1);
+  const int rho = static_cast<int>(qr_m.rank());
+  const Eigen::MatrixXd marg_rows = rest.bottomRows(rest.rows() - rho);
+  Eigen::MatrixXd Rk = Eigen::MatrixXd::Zero(std::max<Eigen::Index>(marg_rows.rows(), n_keep + 1), n_keep + 1);
+  Rk.topRows(marg_rows.rows()) = marg_rows;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr_k(Rk);
+  const Eigen::MatrixXd R = qr_k.matrixQR().topRows(n_keep + 1).triangularView<Eigen::Upper>();
+  *J = R.topLeftCorner(n_keep, n_keep);
+  *r = R.topRightCorner(n_keep, 1);
+}
 }  // namespace
 
 void MarginalizationInfo::AddResidualBlock(ceres::CostFunction* cost_function,
@@ -122,35 +142,11 @@ Status MarginalizationInfo::Marginalize() {
   // relative motion, the absolute position ~1). QR works on A and loses only ε·cond(A). (Measured
   // on default_s1, both forms give the same estimate to the printed digits; QR is kept for its
   // margin, not for a difference observed.)
-  //  1. Column-pivoted QR of the dropped columns: Q₁ᵀ J_m = [R_mm; 0] with rank ρ.
-  //  2. The rows of Q₁ᵀ [J_r | r] below ρ are what the dropped states cannot absorb: the marginal.
-  //  3. A second QR compresses them to n_kept rows: ½|R_rr δ_r + r̃|² = the prior (+ a constant).
-  const Eigen::MatrixXd elim = A.leftCols(n_drop);
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_m(elim);
-  const Eigen::MatrixXd rest = qr_m.householderQ().transpose() * A.rightCols(n_kept + 1);
-  const int rho = static_cast<int>(qr_m.rank());
-  const Eigen::MatrixXd marg_rows = rest.bottomRows(rest.rows() - rho);
-  Eigen::MatrixXd Rk = Eigen::MatrixXd::Zero(std::max<Eigen::Index>(marg_rows.rows(), n_kept + 1), n_kept + 1);
-  Rk.topRows(marg_rows.rows()) = marg_rows;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr_k(Rk);
-  const Eigen::MatrixXd R = qr_k.matrixQR().topRows(n_kept + 1).triangularView<Eigen::Upper>();
-  J_lin_ = R.topLeftCorner(n_kept, n_kept);
-  r_lin_ = R.topRightCorner(n_kept, 1);
+  EliminateLeading(A, n_drop, n_kept, &J_lin_, &r_lin_);
   if (!J_lin_.allFinite() || !r_lin_.allFinite()) {
     return Status::Error("marginalisation produced a non-finite prior");
   }
-  {
-    // Rank for reporting: a column-pivoted QR of J* with the options' thresholds (square-rooted,
-    // since J*'s singular values are the square roots of H*'s eigenvalues).
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_rank(J_lin_);
-    const double smax = qr_rank.maxPivot();
-    const double thr = std::max(std::sqrt(options_.eigenvalue_threshold_absolute),
-                                std::sqrt(options_.eigenvalue_threshold_relative) * smax);
-    qr_rank.setThreshold(smax > 0.0 ? thr / smax : 0.0);
-    rank_ = static_cast<int>(qr_rank.rank());
-  }
-  H_ = J_lin_.transpose() * J_lin_;
-  b_ = J_lin_.transpose() * r_lin_;
+  UpdateRankAndInformation();
 
   kept_blocks_ = kept;
   kept_ambient_.clear();
@@ -163,6 +159,65 @@ Status MarginalizationInfo::Marginalize() {
     x0_.emplace_back(b, b + amb);
   }
   marginalized_ = true;
+  return Status::Ok();
+}
+
+void MarginalizationInfo::UpdateRankAndInformation() {
+  // Rank for reporting: a column-pivoted QR of J* with the options' thresholds (square-rooted,
+  // since J*'s singular values are the square roots of H*'s eigenvalues).
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_rank(J_lin_);
+  const double smax = qr_rank.maxPivot();
+  const double thr = std::max(std::sqrt(options_.eigenvalue_threshold_absolute),
+                              std::sqrt(options_.eigenvalue_threshold_relative) * smax);
+  qr_rank.setThreshold(smax > 0.0 ? thr / smax : 0.0);
+  rank_ = static_cast<int>(qr_rank.rank());
+  H_ = J_lin_.transpose() * J_lin_;
+  b_ = J_lin_.transpose() * r_lin_;
+}
+
+Status MarginalizationInfo::AddRandomWalk(const double* block, const Eigen::VectorXd& variance) {
+  if (!marginalized_) return Status::Error("AddRandomWalk() before Marginalize()");
+  const auto it = std::find(kept_blocks_.begin(), kept_blocks_.end(), block);
+  if (it == kept_blocks_.end()) return Status::Error("AddRandomWalk(): the block is not in the prior");
+  const size_t k = static_cast<size_t>(it - kept_blocks_.begin());
+  if (kept_ambient_[k] == kPoseAmbientSize) return Status::Error("AddRandomWalk(): a pose block");
+  if (variance.size() != kept_tangent_[k]) {
+    return Status::Error("AddRandomWalk(): variance size differs from the block's");
+  }
+  int offset = 0;
+  for (size_t i = 0; i < k; ++i) offset += kept_tangent_[i];
+  std::vector<int> axes;
+  for (int i = 0; i < variance.size(); ++i) {
+    if (!std::isfinite(variance[i]) || variance[i] < 0.0) {
+      return Status::Error("AddRandomWalk(): a variance is negative or not finite");
+    }
+    if (variance[i] > 0.0) axes.push_back(i);
+  }
+  if (axes.empty()) return Status::Ok();
+  // The prior is on the value c₀ at marginalisation; the window's block is c₁ = c₀ + w,
+  // w ~ N(0, diag(variance)). Stack ½|J*_c δc₀ + J*_rest δ_rest + r*|² + ½|W (δc₁ − δc₀)|²
+  // (W = diag(variance)^(−1/2); both δ about the same x̄, so the walk's residual has zero mean)
+  // and eliminate δc₀: what is left is the prior on [δ_rest, δc₁], covariance Σ + G Q Gᵀ.
+  const int n = static_cast<int>(J_lin_.cols());
+  const int m = static_cast<int>(axes.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + m, m + n + 1);
+  A.block(0, m, n, n) = J_lin_;
+  A.block(0, m + n, n, 1) = r_lin_;
+  for (int j = 0; j < m; ++j) {
+    const int col = offset + axes[j];
+    A.block(0, j, n, 1) = J_lin_.col(col);
+    A.block(0, m + col, n, 1).setZero();
+    const double w = 1.0 / std::sqrt(variance[axes[j]]);
+    A(n + j, j) = -w;
+    A(n + j, m + col) = w;
+  }
+  Eigen::MatrixXd J;
+  Eigen::VectorXd r;
+  EliminateLeading(A, m, n, &J, &r);
+  if (!J.allFinite() || !r.allFinite()) return Status::Error("AddRandomWalk(): non-finite prior");
+  J_lin_ = std::move(J);
+  r_lin_ = std::move(r);
+  UpdateRankAndInformation();
   return Status::Ok();
 }
 

@@ -256,13 +256,22 @@ struct FixedLagSmoother::Impl {
         for (double* b : term.blocks) touches |= drop.count(b) > 0;
         if (touches) info->AddTerm(term.cost, term.huber_scale, term.blocks, drop);
       }
+      // The calibration priors join the marginalisation prior, so that their information also
+      // takes part in the random walk of the calibration blocks over the window's step.
+      for (const Term& term : calibration_terms.PendingPriors(window)) {
+        info->AddTerm(term.cost, term.huber_scale, term.blocks, drop);
+      }
+      calibration_terms.AddRandomWalks(window, NsToSeconds(std::next(window.nodes().begin())->first - old.t_ns),
+                                       info.get());
       if (info->Marginalise()) {
         marg = std::move(info);
+        calibration_terms.SetPriorsInMarginal(true);
       } else {
         // The factor library refused (e.g. non-finite terms). The previous prior refers to the
         // old node's blocks, which are freed below, so it cannot be kept: the window goes on
         // without a prior (its information is lost; the anchor still holds the gauge); counted.
         marg.reset();
+        calibration_terms.SetPriorsInMarginal(false);
         ++counters.marginalisation_failures;
       }
       const int64_t t = old.t_ns;

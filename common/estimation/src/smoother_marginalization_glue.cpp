@@ -50,8 +50,18 @@ void MarginalizationPrior::AddTerm(const ceres::CostFunction* cost, double huber
                           DropIndices(blocks, drop));
 }
 
+void MarginalizationPrior::AddRandomWalk(const double* block, Eigen::VectorXd variance) {
+  random_walks_.emplace_back(block, std::move(variance));
+}
+
 bool MarginalizationPrior::Marginalise() {
-  const Status s = info_->Marginalize();
+  Status s = info_->Marginalize();
+  for (const auto& [block, variance] : random_walks_) {
+    if (!s) break;
+    const std::vector<double*> kept = info_->KeptBlocks();
+    if (std::find(kept.begin(), kept.end(), block) == kept.end()) continue;
+    s = info_->AddRandomWalk(block, variance);
+  }
   if (!s) {
     error_ = s.reason;
     info_.reset();

@@ -16,6 +16,7 @@
 #include "roamer/core/time.h"
 #include "roamer/estimation/calibration_prior_factor.h"
 #include "roamer/estimation/pose_manifold.h"
+#include "roamer/estimation/smoother_factor_glue.h"
 #include "terms.h"
 
 namespace roamer::estimation {
@@ -32,12 +33,40 @@ CalibrationTerms::CalibrationTerms(const SmootherParams& params) : params_(param
 }
 
 void CalibrationTerms::Collect(const Window& w, std::vector<Term>* out) const {
-  if (!params_.calibration.Any()) return;
+  if (priors_in_marginal_) return;
+  for (Term& t : PendingPriors(w)) out->push_back(std::move(t));
+}
+
+std::vector<Term> CalibrationTerms::PendingPriors(const Window& w) const {
+  if (!params_.calibration.Any() || priors_in_marginal_) return {};
   CalibrationBlocks& c = const_cast<Window&>(w).calib;
-  out->push_back({prior_td_.get(), nullptr, 0.0, {c.radar_td}, kNoNode});
-  out->push_back({prior_dphi_.get(), nullptr, 0.0, {c.radar_dphi}, kNoNode});
+  std::vector<Term> out;
+  out.push_back({prior_td_.get(), nullptr, 0.0, {c.radar_td}, kNoNode});
+  out.push_back({prior_dphi_.get(), nullptr, 0.0, {c.radar_dphi}, kNoNode});
   if (params_.calibration.lidar_time_offset)
-    out->push_back({prior_lidar_td_.get(), nullptr, 0.0, {c.lidar_td}, kNoNode});
+    out.push_back({prior_lidar_td_.get(), nullptr, 0.0, {c.lidar_td}, kNoNode});
+  return out;
+}
+
+void CalibrationTerms::AddRandomWalks(const Window& w, double dt_s, MarginalizationPrior* prior) const {
+  const CalibrationParams& p = params_.calibration;
+  if (!p.Any() || !(dt_s > 0.0)) return;
+  // A walk of q [unit/√s] over dt adds q²·dt to the variance (only of what is estimated: a block
+  // that is never freed keeps its prior).
+  auto variance = [dt_s](double q) { return q * q * dt_s; };
+  if (p.radar_time_offset && p.radar_time_offset_random_walk_s_per_sqrt_s > 0.0) {
+    prior->AddRandomWalk(w.calib.radar_td,
+                         Eigen::VectorXd::Constant(1, variance(p.radar_time_offset_random_walk_s_per_sqrt_s)));
+  }
+  if (p.radar_rotation && p.radar_rotation_random_walk_rad_per_sqrt_s > 0.0) {
+    const double v = variance(p.radar_rotation_random_walk_rad_per_sqrt_s);
+    const double v_rp = p.radar_rotation_roll_pitch ? v : 0.0;
+    prior->AddRandomWalk(w.calib.radar_dphi, Eigen::Vector3d(v_rp, v_rp, v));
+  }
+  if (p.lidar_time_offset && p.lidar_time_offset_random_walk_s_per_sqrt_s > 0.0) {
+    prior->AddRandomWalk(w.calib.lidar_td,
+                         Eigen::VectorXd::Constant(1, variance(p.lidar_time_offset_random_walk_s_per_sqrt_s)));
+  }
 }
 
 std::vector<std::pair<double*, int>> CalibrationTerms::Blocks(const Window& w) const {

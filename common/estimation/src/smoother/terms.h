@@ -23,6 +23,7 @@
 #include "roamer/estimation/degradation.h"
 #include "roamer/estimation/imu_preintegration.h"
 #include "roamer/estimation/smoother.h"
+#include "roamer/estimation/smoother_factor_glue.h"
 #include "roamer/estimation/smoother_imu_buffer.h"
 #include "roamer/estimation/smoother_params.h"
 #include "roamer/estimation/smoother_status.h"
@@ -125,12 +126,22 @@ class RadarTerms {
 };
 
 /// Online calibration of the radar (calibration_terms.cpp): the priors on the window's
-/// calibration blocks (placed once, never marginalised), the observability decision per solve,
-/// and the estimate with its standard deviation after the solve.
+/// calibration blocks (in the window until the first marginalisation folds them into the
+/// marginalisation prior), their random walk as the window moves, the observability decision per
+/// solve, and the estimate with its standard deviation after the solve.
 class CalibrationTerms {
  public:
   explicit CalibrationTerms(const SmootherParams& params);
+  /// The priors, while they are not yet part of the marginalisation prior.
   void Collect(const Window& w, std::vector<Term>* out) const;
+  /// The priors to fold into a marginalisation (empty once folded or when calibration is off).
+  std::vector<Term> PendingPriors(const Window& w) const;
+  /// After a marginalisation: true if it succeeded (the priors now live in its prior), false if
+  /// the prior was lost (the priors return to the window).
+  void SetPriorsInMarginal(bool in_marginal) { priors_in_marginal_ = in_marginal; }
+  /// The random walk of each estimated calibration block over dt_s [s] of window motion
+  /// (CalibrationParams::*_random_walk_*), to apply to the marginalisation prior.
+  void AddRandomWalks(const Window& w, double dt_s, MarginalizationPrior* prior) const;
   /// Adds the calibration blocks to the solve's problem, each held (constant, or a subset of the
   /// rotation's axes) where the window's motion does not excite it (CalibrationParams).
   void AddToProblem(ceres::Problem* problem, const Window& w);
@@ -146,6 +157,7 @@ class CalibrationTerms {
   ceres::SubsetManifold hold_yaw_{3, {2}};
   ceres::SubsetManifold hold_roll_pitch_{3, {0, 1}};
   bool td_held_ = true, yaw_held_ = true, roll_pitch_held_ = true, lidar_td_held_ = true;
+  bool priors_in_marginal_ = false;
   bool has_cov_ = false;
   Eigen::MatrixXd cov_;
 };

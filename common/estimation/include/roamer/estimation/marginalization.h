@@ -66,6 +66,14 @@ class MarginalizationInfo {
   /// drop or nothing kept. Call once.
   Status Marginalize();
 
+  /// After Marginalize(): a random walk of a kept Euclidean block between the marginalisation
+  /// and now (a Kalman time update of a parameter the window holds as one constant): the prior's
+  /// covariance of that block grows by diag(variance) [block units²], Σ ← Σ + G diag(variance) Gᵀ,
+  /// its mean and linearisation point are unchanged. Done in square-root form (no Σ is formed, so
+  /// a singular prior is fine); axes with variance 0 are untouched. Fails (prior unchanged) on a
+  /// block not in the prior, a pose, a size mismatch or a negative/non-finite variance.
+  Status AddRandomWalk(const double* block, const Eigen::VectorXd& variance);
+
   /// The blocks the prior acts on, in the order MarginalizationFactor expects them.
   std::vector<double*> KeptBlocks() const { return kept_blocks_; }
   bool marginalized() const { return marginalized_; }
@@ -88,6 +96,8 @@ class MarginalizationInfo {
     std::vector<double*> blocks;
     std::vector<int> drop;
   };
+  void UpdateRankAndInformation();  ///< rank_, H_, b_ from J_lin_, r_lin_
+
   MarginalizationOptions options_;
   std::vector<Residual> residuals_;
   bool marginalized_ = false;

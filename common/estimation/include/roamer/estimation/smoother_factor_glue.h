@@ -6,6 +6,8 @@
 #include <ceres/loss_function.h>
 #include <ceres/manifold.h>
 
+#include <Eigen/Core>
+
 #include <memory>
 #include <set>
 #include <string>
@@ -67,8 +69,12 @@ class MarginalizationPrior {
   /// `drop` are marginalised.
   void AddTerm(const ceres::CostFunction* cost, double huber_scale,
                const std::vector<double*>& blocks, const std::set<const double*>& drop);
-  /// Linearises all terms at the current block values and forms the prior; false (with the
-  /// reason in last_error()) if the factor library refuses.
+  /// A random walk of a Euclidean block over the time the window moves on (variance per axis
+  /// [units²]), applied to the prior by Marginalise() (MarginalizationInfo::AddRandomWalk); a
+  /// block the prior does not reach has no information to diffuse and is skipped.
+  void AddRandomWalk(const double* block, Eigen::VectorXd variance);
+  /// Linearises all terms at the current block values and forms the prior (then the random
+  /// walks); false (with the reason in last_error()) if the factor library refuses.
   bool Marginalise();
   /// Whether the prior constrains this block.
   bool Involves(const double* block) const;
@@ -78,6 +84,7 @@ class MarginalizationPrior {
 
  private:
   std::unique_ptr<MarginalizationInfo> info_;
+  std::vector<std::pair<const double*, Eigen::VectorXd>> random_walks_;
   std::unique_ptr<ceres::CostFunction> factor_;
   std::vector<double*> blocks_;
   std::string error_;

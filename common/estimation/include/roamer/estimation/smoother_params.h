@@ -93,6 +93,11 @@ struct CalibrationParams {
   double prior_sigma_radar_time_offset_s = 0.05;  ///< prior σ of δt around 0 [s]
   double prior_sigma_radar_rotation_rad = 0.05;   ///< prior σ per axis of δφ around 0 [rad]
   double prior_sigma_lidar_time_offset_s = 0.05;  ///< prior σ of δt_lidar around 0 [s]
+  // Random walks: what the window's marginalisation prior forgets of a block per √s of window
+  // motion (its variance grows by q²·Δt), so a drifting value is followed; 0 = a constant.
+  double radar_time_offset_random_walk_s_per_sqrt_s = 0.0;  ///< q of δt_radar [s/√s]
+  double radar_rotation_random_walk_rad_per_sqrt_s = 0.0;   ///< q per estimated axis of δφ [rad/√s]
+  double lidar_time_offset_random_walk_s_per_sqrt_s = 0.0;  ///< q of δt_lidar [s/√s]
   double min_accel_mps2 = 0.5;                  ///< window max |Δv/Δt| between nodes to free δt [m/s²]
   double min_yaw_rate_radps = 0.1;              ///< window max |yaw rate| to free the yaw of δφ [rad/s]
   double min_speed_mps = 1.0;                   ///< window min speed to free roll/pitch of δφ [m/s]
