@@ -9,18 +9,18 @@ lidar_time_offset on).
 
 Asserted (measured figures in OUT/metrics.json; the issue's targets are printed next to them):
   yaw        |δφ_z − 2°| <= 0.2° at every solve from 60 s on (issue target: met; measured within
-             0.2° for good from 15.3 s, 2.02° at the end)
+             0.2° for good from 5.4 s, 2.01° at the end)
   LiDAR time |δt_L − 40 ms| <= 3.5 ms at every solve in [10 s, 60 s] and within 2 ms at 60 s
-             (measured: within 2 ms from 4.4 s, but 132 of 910 solves in [10 s, 60 s] between 2 and
-             3.0 ms, all between 12.6 s and 28.3 s; 40.5 ms at 60 s), and <= 4 ms from 60 s to the
-             end: from 98 s (hairpin and return) it drifts to 36.7 ms (3.3 ms short). The issue's
-             2 ms is met at 60 s but not held everywhere
-  radar time the estimate ends between 5 ms and the true 25 ms. The issue's 2 ms is NOT met:
-             17.7 ms at 60 s, 14.9 ms (σ 2.8 ms) at the end, while on the calibrated drive it stays
-             at −1.9 ms and on the smoother's synthetic drive it is recovered (test_smoother_calibration)
-  velocity   Miscal-Online lateral RMSE <= 0.35 x Miscal's (measured 0.22 x), and forward /
-             lateral / vertical RMSE <= 1.45 / 2.7 / 1.75 x Calibrated's (measured 1.22 / 2.49 /
-             1.58 x). The issue's 1.2 x is NOT met.
+             (measured: at most 2.9 ms off in [10 s, 60 s]; 41.0 ms at 60 s), and <= 4 ms from 60 s
+             to the end (measured 2.9 ms; 37.2 ms at the end). The issue's 2 ms is met at 60 s but
+             not held everywhere
+  radar time |δt_R − 25 ms| <= 2 ms at every solve from 60 s (issue target: met; measured within
+             2 ms for good from 20.4 s, at most 1.3 ms off from 60 s, 24.5 ms at 60 s, 25.1 ms
+             (σ 2.7 ms) at the end). The offset term uses the IMU's 50 ms means (radar_terms.cpp):
+             with the instantaneous gyro in ω × v it ended at 14.9 ms
+  velocity   Miscal-Online lateral RMSE <= 0.25 x Miscal's (measured 0.17 x), and forward /
+             lateral / vertical RMSE <= 1.3 / 2.1 / 1.45 x Calibrated's (measured 1.10 / 1.89 /
+             1.28 x). The issue's 1.2 x is NOT met (lateral, vertical).
 These bounds are the measured figures with a margin, not the issue's targets: they guard what was
 reached, and the printed lines say which targets are not met.
 """
@@ -82,8 +82,17 @@ def main():
     lidar_err_max_after_60 = 0.0
     lidar_err_max_10_60 = 0.0
     lidar_first = None
+    radar_err_max_after_60 = 0.0
+    radar_first = None
     for r in rows:
         t = float(r["t_s"]) - t0
+        radar_err = abs(float(r["radar_time_offset_s"]) - 0.025)
+        if radar_err <= 0.002 and radar_first is None:
+            radar_first = t
+        if radar_err > 0.002:
+            radar_first = None
+        if t >= 60.0:
+            radar_err_max_after_60 = max(radar_err_max_after_60, radar_err)
         lidar_err = abs(float(r["lidar_time_offset_s"]) - 0.040)
         if lidar_err <= 0.002 and lidar_first is None:
             lidar_first = t
@@ -106,7 +115,8 @@ def main():
     td_60 = next(float(r["radar_time_offset_s"]) for r in rows if float(r["t_s"]) - t0 >= 60.0)
     lidar_60 = next(float(r["lidar_time_offset_s"]) for r in rows if float(r["t_s"]) - t0 >= 60.0)
     m["calibration"] = {"yaw_within_0.2deg_from_s": t_first, "yaw_err_max_after_60s_deg": yaw_err_max_after_60,
-                        "radar_time_offset_at_60s_s": td_60, "radar_time_offset_end_s": td_end,
+                        "radar_time_offset_at_60s_s": td_60, "radar_within_2ms_from_s": radar_first,
+                        "radar_err_max_after_60s_s": radar_err_max_after_60, "radar_time_offset_end_s": td_end,
                         "radar_time_offset_sigma_end_s": float(rows[-1]["radar_time_offset_sigma_s"]),
                         "radar_yaw_end_deg": float(rows[-1]["radar_rot_z_rad"]) / DEG,
                         "lidar_within_2ms_from_s": lidar_first, "lidar_err_max_after_60s_s": lidar_err_max_after_60,
@@ -131,11 +141,11 @@ def main():
         ("LiDAR time offset within 3.5 ms of truth at every solve in [10 s, 60 s]", lidar_err_max_10_60 <= 0.0035),
         ("LiDAR time offset within 2 ms of truth at 60 s", abs(lidar_60 - 0.040) <= 0.002),
         ("LiDAR time offset within 4 ms of truth at every solve from 60 s", lidar_err_max_after_60 <= 0.004),
-        ("radar time offset ends in [5 ms, 25 ms]", 0.005 <= td_end <= 0.025),
-        ("lateral RMSE <= 0.35 x uncalibrated", o["vel_lat_rmse_mps"] <= 0.35 * x["vel_lat_rmse_mps"]),
-        ("fwd RMSE <= 1.45 x calibrated run", ratio["vel_fwd_rmse_mps"] <= 1.45),
-        ("lat RMSE <= 2.7 x calibrated run", ratio["vel_lat_rmse_mps"] <= 2.7),
-        ("vert RMSE <= 1.75 x calibrated run", ratio["vel_vert_rmse_mps"] <= 1.75),
+        ("radar time offset within 2 ms of truth at every solve from 60 s", radar_err_max_after_60 <= 0.002),
+        ("lateral RMSE <= 0.25 x uncalibrated", o["vel_lat_rmse_mps"] <= 0.25 * x["vel_lat_rmse_mps"]),
+        ("fwd RMSE <= 1.3 x calibrated run", ratio["vel_fwd_rmse_mps"] <= 1.3),
+        ("lat RMSE <= 2.1 x calibrated run", ratio["vel_lat_rmse_mps"] <= 2.1),
+        ("vert RMSE <= 1.45 x calibrated run", ratio["vel_vert_rmse_mps"] <= 1.45),
     ]
     for name, ok in checks:
         print("%s %s" % ("ok  " if ok else "FAIL", name))

@@ -51,20 +51,32 @@ void RadarTerms::Evaluate(const Window& w, SmootherStatusTracker* status) {
 }
 
 namespace {
-// The time-offset term needs v(t) − v(t − δt) ≈ δt·v̇: the accelerometer's mean over the last
-// kMeanAccelS before the stamp, not its instantaneous sample. Engine vibration and terrain shocks
-// ring at 18–60 Hz with several m/s² (smoother_params.h), periods comparable to δt: in an
-// instantaneous sample they are regressor noise, which shrinks the estimated offset towards 0
-// (measured on the miscalibrated drive with the raw sample: 12–14 ms for a true 25 ms).
-constexpr double kMeanAccelS = 0.05;
-Vec3 MeanAccel(const SmootherImuBuffer& imu, int64_t stamp_ns) {
-  Vec3 sum = Vec3::Zero();
-  const double T = imu.Segments(stamp_ns - SecondsToNs(kMeanAccelS), stamp_ns,
-                                [&sum](const Vec3& a, const Vec3&, double dt) { sum += a * dt; });
-  if (T > 0.0) return sum / T;
-  Vec3 acc = Vec3::Zero(), gyro = Vec3::Zero();
-  imu.Interpolate(stamp_ns, &acc, &gyro);
-  return acc;
+// The time-offset term needs v(t) − v(t − δt) ≈ δt·v̇, v̇_I = a + g_I − ω × v_I: the IMU's mean
+// over the last kMeanImuS before the stamp, accelerometer AND gyro, not the instantaneous samples.
+// Engine vibration and terrain shocks ring at 18–60 Hz with several m/s² and, through the mount,
+// several 0.01 rad/s (smoother_params.h), periods comparable to δt: in an instantaneous sample they
+// are noise in the regressor δt·v̇ (ω × v_I at 10 m/s turns 0.05 rad/s into 0.5 m/s²), and regressor
+// noise shrinks the estimated offset towards 0 (errors in variables: the estimate is scaled by
+// var(v̇)/(var(v̇) + var(noise))). Measured on the miscalibrated drive (true 25 ms, LRI, seed 1):
+// instantaneous accelerometer and gyro 12–14 ms, mean accelerometer only 14.9 ms at the end, both
+// means 25.1 ms. The calibrated factor's lever arm ω × p takes the same mean: the beam was taken at
+// t − δt, so the rate at t is not the sample's either.
+constexpr double kMeanImuS = 0.05;
+struct MeanImu {
+  Vec3 accel_mps2 = Vec3::Zero();
+  Vec3 gyro_radps = Vec3::Zero();
+};
+MeanImu MeanImuBefore(const SmootherImuBuffer& imu, int64_t stamp_ns) {
+  MeanImu sum;
+  const double T = imu.Segments(stamp_ns - SecondsToNs(kMeanImuS), stamp_ns,
+                                [&sum](const Vec3& a, const Vec3& w, double dt) {
+                                  sum.accel_mps2 += a * dt;
+                                  sum.gyro_radps += w * dt;
+                                });
+  if (T > 0.0) return {sum.accel_mps2 / T, sum.gyro_radps / T};
+  MeanImu now;
+  imu.Interpolate(stamp_ns, &now.accel_mps2, &now.gyro_radps);
+  return now;
 }
 }  // namespace
 
@@ -88,8 +100,9 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     const ImuPartialDelta partial = ImuPartialDelta::From(pre);
     Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
     imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
+    const MeanImu mean = params_.calibration.Any() ? MeanImuBefore(imu, r->m.stamp_ns) : MeanImu{};
     r->factor = params_.calibration.Any()
-                    ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t, MeanAccel(imu, r->m.stamp_ns),
+                    ? MakeRadarCalibratedFactor(params_.radar_factor, partial, mean.gyro_radps, mean.accel_mps2,
                                                 T_imu_radar, r->m, params_.radar_sigma_mps, gravity_mps2)
                     : MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
                                       params_.radar_sigma_mps, gravity_mps2);

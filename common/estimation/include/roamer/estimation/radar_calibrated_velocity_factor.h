@@ -9,8 +9,8 @@
 // s = t − δt. The IMU-frame velocity at s from the state at t (first order in δt; the IMU
 // samples give its derivative, v̇_I = a_c + R(t)ᵀ g_w − ω_c × v_I):
 //   v_I(s) ≈ y − δt (a_c + g_I − ω_c × y),  y = v_I(t) (radar_velocity_factors.h),
-//   a_c = a − b_a, ω_c = ω − b_g (IMU at t; a averaged, see the constructor), g_I = R(t)ᵀ g_w.
-// The lever-arm term keeps ω_c at t (the angular acceleration over δt is second order).
+//   a_c = a − b_a, ω_c = ω − b_g (IMU at t; a and ω averaged, see the constructor), g_I = R(t)ᵀ g_w.
+// The lever-arm term uses the same ω_c (the angular acceleration over δt is second order).
 // Mounting: R_imu_radar = R_nom Exp(δφ), so R_radar_imu = Exp(δφ)ᵀ R_ri,nom = Q.
 //   v_R = Q (v_I(s) + ω_c × p_ir),   e = cᵀ v_R − z,  residual = e / σ.
 // Jacobians (b = cᵀ Q, M = ∂v_I(s)/∂y = I + δt ω_c^; ∂y/∂· as radar_velocity_factors.h):
@@ -33,8 +33,9 @@ namespace roamer::estimation {
 class RadarCalibratedVelocityFactor final : public ceres::SizedCostFunction<1, 7, 3, 6, 1, 3> {
  public:
   /// c_radar: the measurement direction (forward: +x; radial: −u); z the measured value [m/s];
-  /// accel_mps2 the accelerometer at the stamp (IMU frame) [m/s²]: the smoother passes its mean
-  /// over the 50 ms before the stamp (radar_terms.cpp: vibration would be regressor noise).
+  /// accel_mps2 the accelerometer at the stamp (IMU frame) [m/s²], ctx.gyro_radps the gyro: the
+  /// smoother passes both as their means over the 50 ms before the stamp (radar_terms.cpp:
+  /// vibration in instantaneous samples is regressor noise that shrinks δt).
   RadarCalibratedVelocityFactor(const Vec3& c_radar, double z_mps, const RadarFactorContext& ctx,
                                 const Vec3& accel_mps2);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;

@@ -35,7 +35,7 @@ std::unique_ptr<ceres::CostFunction> MakeRadarFactor(RadarFactorType type,
                                                      const RadarVelocityMeasurement& m,
                                                      double sigma_mps, double gravity_mps2);
 /// Radar factor with the calibration blocks (radar_calibrated_velocity_factor.h) on
-/// (pose_i, vel_i, bias_i, δt_radar, δφ_radar); accel_mps2 the accelerometer at the stamp.
+/// (pose_i, vel_i, bias_i, δt_radar, δφ_radar); gyro_radps, accel_mps2 the IMU at the stamp.
 std::unique_ptr<ceres::CostFunction> MakeRadarCalibratedFactor(RadarFactorType type,
                                                                const ImuPartialDelta& partial,
                                                                const Vec3& gyro_radps, const Vec3& accel_mps2,
