@@ -79,8 +79,8 @@ TEST(RadarCalibratedVelocityFactor, ZeroResidualAtTheTrueOffsetAndMounting) {
   const double t_stamp = s.t_node + n / 400.0;
   const Vec3 v_R = s.RadarVelocity(t_stamp - td, dphi);
   const RadarFactorContext ctx = s.Context(n);
-  const RadarCalibratedVelocityFactor fwd(Vec3::UnitX(), v_R.x(), ctx, s.Accel(n));
-  const RadarCalibratedVelocityFactor rad(-u, -u.dot(v_R), ctx, s.Accel(n));
+  const RadarCalibratedVelocityFactor fwd(Vec3::UnitX(), v_R.x(), ctx, s.Accel(n), ctx.gyro_radps);
+  const RadarCalibratedVelocityFactor rad(-u, -u.dot(v_R), ctx, s.Accel(n), ctx.gyro_radps);
   const auto x = s.Blocks(s.ba, s.bg, td, dphi);
   // First order in δt: the remainder is ½ δt² |v̈_I| (|v̈| ≲ 3 m/s³ here: ~1e-3 m/s) plus the
   // preintegration's Euler error (≤ 3e-4 m/s).
@@ -97,7 +97,7 @@ TEST(RadarCalibratedVelocityFactor, ReducesToTheUncalibratedFactorAtZeroCalibrat
   for (const int n : {0, 30}) {
     const RadarFactorContext ctx = s.Context(n);
     const RadarRadialSpeedFactor plain(-2.0, u, ctx);
-    const RadarCalibratedVelocityFactor cal(-u, -2.0, ctx, s.Accel(n));
+    const RadarCalibratedVelocityFactor cal(-u, -2.0, ctx, s.Accel(n), ctx.gyro_radps);
     const auto x = s.Blocks(s.ba + Vec3(0.05, 0.02, -0.03), s.bg + Vec3(0.01, -0.02, 0.015), 0.0, Vec3::Zero());
     const double* p[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
     double r0, r1;
@@ -124,8 +124,10 @@ TEST(RadarCalibratedVelocityFactor, JacobiansMatchNumericThroughManifold) {
                           Vec3(0.01, -0.02, 0.04));
   for (const int n : {0, 30}) {
     const RadarFactorContext ctx = s.Context(n);
-    const RadarCalibratedVelocityFactor fwd(Vec3::UnitX(), 3.0, ctx, s.Accel(n));
-    const RadarCalibratedVelocityFactor rad(-u, -2.0, ctx, s.Accel(n));
+    // A mean gyro unlike the instantaneous one: the offset term's and the lever arm's rates differ.
+    const Vec3 gyro_mean = ctx.gyro_radps + Vec3(0.02, -0.01, 0.03);
+    const RadarCalibratedVelocityFactor fwd(Vec3::UnitX(), 3.0, ctx, s.Accel(n), gyro_mean);
+    const RadarCalibratedVelocityFactor rad(-u, -2.0, ctx, s.Accel(n), gyro_mean);
     std::string log;
     double err = 0;
     EXPECT_TRUE(CheckJacobians(fwd, m, x, 1e-6, &log, &err)) << "n " << n << log;
@@ -143,7 +145,7 @@ TEST(RadarCalibratedVelocityFactor, EffectOfTimeOffsetAndMounting) {
   const int n = 0;
   const RadarFactorContext ctx = s.Context(n);
   const Vec3 v_R = s.RadarVelocity(s.t_node, Vec3::Zero());
-  const RadarCalibratedVelocityFactor fwd(Vec3::UnitX(), v_R.x(), ctx, s.Accel(n));
+  const RadarCalibratedVelocityFactor fwd(Vec3::UnitX(), v_R.x(), ctx, s.Accel(n), ctx.gyro_radps);
   // δt: the residual moves by −δt · s_xᵀ R_ri v̇_I (first order), the acceleration the IMU sees.
   const double td = 0.02;
   const Vec3 y = s.traj.R(s.t_node).transpose() * s.traj.v(s.t_node);

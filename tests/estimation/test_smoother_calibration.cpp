@@ -73,7 +73,7 @@ TEST(SmootherCalibration, TimeOffsetsAreEstimatedOnAnAcceleratingDrive) {
   EXPECT_TRUE(on.cal.radar_time_offset_enabled && on.cal.lidar_time_offset_enabled);
   EXPECT_GT(on.cal.radar_time_offset_sigma_s, 0.0);
   EXPECT_LT(on.cal.radar_time_offset_sigma_s, 0.05);  // below the prior: the data said something
-  // Measured (seed 5): radar 25.3 ± 0.9 ms, LiDAR 44.4 ± 3.0 ms; body-velocity RMSE 0.077 m/s
+  // Measured (seed 5): radar 25.2 ± 0.9 ms, LiDAR 44.4 ± 3.0 ms; body-velocity RMSE 0.077 m/s
   // without calibration, 0.022 with it. Bounds: the 2 ms for the radar, 2σ for the LiDAR.
   EXPECT_NEAR(on.cal.radar_time_offset_s, 0.025, 0.002);
   EXPECT_NEAR(on.cal.lidar_time_offset_s, 0.040, 0.006);
@@ -88,7 +88,7 @@ TEST(SmootherCalibration, CalibratedDataGivesOffsetsNearZero) {
   const CalRun r = Drive(p, 0.0, 0.0, 6);
   std::printf("radar offset %.4f s, LiDAR offset %.4f s, yaw %.4f deg\n", r.cal.radar_time_offset_s,
               r.cal.lidar_time_offset_s, r.cal.radar_rotation_rad.z() * 180.0 / M_PI);
-  // Measured (seed 6): gcc −0.4 ms, 0.8 ms, 0.015°; clang −0.1 ms, −3.3 ms, 0.018° (another noise
+  // Measured (seed 6): gcc −0.3 ms, 0.8 ms, 0.015°; clang −0.1 ms, −3.3 ms, 0.018° (another noise
   // realisation: the drive's noise vectors draw in the compiler's argument order). The LiDAR
   // offset's σ on this drive is ~3 ms (the accelerating case above): bound 2σ, as there.
   EXPECT_NEAR(r.cal.radar_time_offset_s, 0.0, 0.002);

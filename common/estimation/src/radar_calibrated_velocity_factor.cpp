@@ -7,13 +7,15 @@
 namespace roamer::estimation {
 
 RadarCalibratedVelocityFactor::RadarCalibratedVelocityFactor(const Vec3& c_radar, double z_mps,
-                                                             const RadarFactorContext& ctx, const Vec3& accel_mps2)
+                                                             const RadarFactorContext& ctx, const Vec3& accel_mps2,
+                                                             const Vec3& gyro_mean_radps)
     : c_radar_(c_radar),
       z_mps_(z_mps),
       R_radar_imu_(ctx.T_imu_radar.R.transpose()),
       p_imu_radar_(ctx.T_imu_radar.p),
       gyro_radps_(ctx.gyro_radps),
       accel_mps2_(accel_mps2),
+      gyro_mean_radps_(gyro_mean_radps),
       partial_(ctx.partial),
       g_world_(0.0, 0.0, -ctx.gravity_mps2),
       // σ as the uncalibrated factor's (at the nominal mounting; δφ changes it to second order).
@@ -39,9 +41,10 @@ bool RadarCalibratedVelocityFactor::Evaluate(double const* const* parameters, do
   const Vec3 Rig = Ri.transpose() * g_world_;
   const Vec3 y = dR.transpose() * (Riw + dv);  // v_I(t)
   const Vec3 g_imu = dR.transpose() * Rig;      // R(t)ᵀ g_w
-  const Vec3 w_c = gyro_radps_ - bg;
+  const Vec3 w_c = gyro_radps_ - bg;        // lever arm: the rate at t
+  const Vec3 w_m = gyro_mean_radps_ - bg;   // offset term: the mean rate before t
   const Vec3 a_c = accel_mps2_ - ba;
-  const Vec3 v_dot = a_c + g_imu - w_c.cross(y);  // d/dt v_I at t
+  const Vec3 v_dot = a_c + g_imu - w_m.cross(y);  // d/dt v_I at t
   const Vec3 v_s = y - td_s * v_dot;              // v_I(t − δt)
   const Vec3 u = v_s + w_c.cross(p_imu_radar_);
   const Mat3 E = ExpSO3(dphi);
@@ -52,7 +55,7 @@ bool RadarCalibratedVelocityFactor::Evaluate(double const* const* parameters, do
   if (jacobians == nullptr) return true;
 
   const Eigen::RowVector3d b = inv_sigma * c_radar_.transpose() * Q;
-  const Mat3 M = Mat3::Identity() + td_s * Skew(w_c);
+  const Mat3 M = Mat3::Identity() + td_s * Skew(w_m);
   const Eigen::RowVector3d bM = b * M;
   const Eigen::RowVector3d bM_dRT = bM * dR.transpose();
   const Eigen::RowVector3d b_dRT = b * dR.transpose();

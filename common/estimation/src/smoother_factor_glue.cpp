@@ -42,6 +42,7 @@ std::unique_ptr<ceres::CostFunction> MakeRadarFactor(RadarFactorType type,
 std::unique_ptr<ceres::CostFunction> MakeRadarCalibratedFactor(RadarFactorType type,
                                                                const ImuPartialDelta& partial,
                                                                const Vec3& gyro_radps, const Vec3& accel_mps2,
+                                                               const Vec3& gyro_mean_radps,
                                                                const Pose3& T_imu_radar,
                                                                const RadarVelocityMeasurement& m,
                                                                double sigma_mps, double gravity_mps2) {
@@ -52,9 +53,10 @@ std::unique_ptr<ceres::CostFunction> MakeRadarCalibratedFactor(RadarFactorType t
   ctx.gravity_mps2 = gravity_mps2;
   ctx.sigma_mps = sigma_mps;
   if (type == RadarFactorType::kForward)
-    return std::make_unique<RadarCalibratedVelocityFactor>(Vec3::UnitX(), m.forward_speed_mps, ctx, accel_mps2);
+    return std::make_unique<RadarCalibratedVelocityFactor>(Vec3::UnitX(), m.forward_speed_mps, ctx, accel_mps2,
+                                                           gyro_mean_radps);
   return std::make_unique<RadarCalibratedVelocityFactor>(-RadarBearing(m.azimuth_rad, m.elevation_rad),
-                                                         m.radial_speed_mps, ctx, accel_mps2);
+                                                         m.radial_speed_mps, ctx, accel_mps2, gyro_mean_radps);
 }
 
 std::unique_ptr<ceres::CostFunction> MakePosePriorFactor(const Pose3& T_world_imu, const Mat6& cov_rot_pos) {

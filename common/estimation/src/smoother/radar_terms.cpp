@@ -5,6 +5,7 @@
 // With online calibration (smoother.calibration.*) the factor also takes the window's radar time
 // offset and mounting correction blocks (radar_calibrated_velocity_factor.h).
 #include <algorithm>
+#include <cmath>
 
 #include "roamer/core/time.h"
 #include "roamer/estimation/smoother_factor_glue.h"
@@ -59,9 +60,14 @@ namespace {
 // noise shrinks the estimated offset towards 0 (errors in variables: the estimate is scaled by
 // var(v̇)/(var(v̇) + var(noise))). Measured on the miscalibrated drive (true 25 ms, LRI, seed 1):
 // instantaneous accelerometer and gyro 12–14 ms, mean accelerometer only 14.9 ms at the end, both
-// means 25.1 ms. The calibrated factor's lever arm ω × p takes the same mean: the beam was taken at
-// t − δt, so the rate at t is not the sample's either.
+// means 25.1 ms.
 constexpr double kMeanImuS = 0.05;
+// The lever arm's ω × p is the rate at the instant the beam was taken, t − δt: the gyro there, at
+// the current estimate δt̂ (not ω(t): its change over δt, δt·ω̇ × p, is first order in δt like
+// δt·v̇, and at turn entries and in the mount's vibration ω̇ × p is of the order of v̇). The factor
+// is rebuilt when δt̂ moves by more than kLeverRebuildS; its δt Jacobian leaves this dependence
+// out, so a solve sees ω fixed and the rebuilds iterate it to the consistent point.
+constexpr double kLeverRebuildS = 0.001;
 struct MeanImu {
   Vec3 accel_mps2 = Vec3::Zero();
   Vec3 gyro_radps = Vec3::Zero();
@@ -90,8 +96,12 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     }
     const bool bias_moved = (n->ba() - r->bias_lin_a).norm() > params_.repropagate_accel_bias_mps2 ||
                             (n->bg() - r->bias_lin_g).norm() > params_.repropagate_gyro_bias_radps;
-    if (r->factor && r->node_t_ns == n->t_ns && !bias_moved) continue;
+    const bool calibrating = params_.calibration.Any();
+    const double td_s = calibrating ? w.calib.radar_td[0] : 0.0;
+    const bool td_moved = std::abs(td_s - r->td_lin_s) > kLeverRebuildS;
+    if (r->factor && r->node_t_ns == n->t_ns && !bias_moved && !td_moved) continue;
     r->node_t_ns = n->t_ns;
+    r->td_lin_s = td_s;
     r->bias_lin_a = n->ba();
     r->bias_lin_g = n->bg();
     ImuPreintegration pre(n->ba(), n->bg(), noise);
@@ -100,9 +110,14 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     const ImuPartialDelta partial = ImuPartialDelta::From(pre);
     Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
     imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
-    const MeanImu mean = params_.calibration.Any() ? MeanImuBefore(imu, r->m.stamp_ns) : MeanImu{};
-    r->factor = params_.calibration.Any()
-                    ? MakeRadarCalibratedFactor(params_.radar_factor, partial, mean.gyro_radps, mean.accel_mps2,
+    const MeanImu mean = calibrating ? MeanImuBefore(imu, r->m.stamp_ns) : MeanImu{};
+    Vec3 gyro_taken = gyro_t;
+    if (calibrating) {
+      Vec3 acc_taken = Vec3::Zero();
+      imu.Interpolate(r->m.stamp_ns - SecondsToNs(td_s), &acc_taken, &gyro_taken);
+    }
+    r->factor = calibrating
+                    ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_taken, mean.accel_mps2, mean.gyro_radps,
                                                 T_imu_radar, r->m, params_.radar_sigma_mps, gravity_mps2)
                     : MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
                                       params_.radar_sigma_mps, gravity_mps2);

@@ -117,6 +117,7 @@ class RadarTerms {
     RadarVelocityMeasurement m;
     int64_t node_t_ns = kNoNode;  ///< preceding node the factor is built on
     Vec3 bias_lin_a = Vec3::Zero(), bias_lin_g = Vec3::Zero();
+    double td_lin_s = 0.0;  ///< radar time offset the lever arm's gyro was taken at (calibrating)
     std::unique_ptr<ceres::CostFunction> factor;
     bool status_evaluated = false;  ///< test ratio taken (smoother_status.h)
   };

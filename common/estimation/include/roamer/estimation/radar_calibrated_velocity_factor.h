@@ -7,18 +7,19 @@
 //
 // Time offset (roamer/sim/calibration_error.h convention): a beam stamped t was taken at
 // s = t − δt. The IMU-frame velocity at s from the state at t (first order in δt; the IMU
-// samples give its derivative, v̇_I = a_c + R(t)ᵀ g_w − ω_c × v_I):
-//   v_I(s) ≈ y − δt (a_c + g_I − ω_c × y),  y = v_I(t) (radar_velocity_factors.h),
-//   a_c = a − b_a, ω_c = ω − b_g (IMU at t; a and ω averaged, see the constructor), g_I = R(t)ᵀ g_w.
-// The lever-arm term uses the same ω_c (the angular acceleration over δt is second order).
+// samples give its derivative, v̇_I = a_c + R(t)ᵀ g_w − ω̄_c × v_I):
+//   v_I(s) ≈ y − δt (a_c + g_I − ω̄_c × y),  y = v_I(t) (radar_velocity_factors.h),
+//   a_c = a − b_a, ω̄_c = ω̄ − b_g (the IMU's means before t, see the constructor), g_I = R(t)ᵀ g_w.
+// The lever-arm term keeps the instantaneous ω_c = ω − b_g at t (the angular acceleration over δt
+// is second order).
 // Mounting: R_imu_radar = R_nom Exp(δφ), so R_radar_imu = Exp(δφ)ᵀ R_ri,nom = Q.
 //   v_R = Q (v_I(s) + ω_c × p_ir),   e = cᵀ v_R − z,  residual = e / σ.
-// Jacobians (b = cᵀ Q, M = ∂v_I(s)/∂y = I + δt ω_c^; ∂y/∂· as radar_velocity_factors.h):
+// Jacobians (b = cᵀ Q, M = ∂v_I(s)/∂y = I + δt ω̄_c^; ∂y/∂· as radar_velocity_factors.h):
 //   ∂e/∂δθ_i = b M ΔR_itᵀ (R_iᵀ w)^ − δt b ΔR_itᵀ (R_iᵀ g_w)^
 //   ∂e/∂v_i  = b M ΔR_itᵀ R_iᵀ
 //   ∂e/∂b_a  = b M ΔR_itᵀ ∂Δv/∂b_a + δt b
 //   ∂e/∂b_g  = b M (y^ J_b ∂ΔR/∂b_g + ΔR_itᵀ ∂Δv/∂b_g) − δt b g_I^ J_b ∂ΔR/∂b_g + δt b y^ + b p_ir^
-//   ∂e/∂δt   = b (ω_c × y − a_c − g_I)
+//   ∂e/∂δt   = b (ω̄_c × y − a_c − g_I)
 //   ∂e/∂δφ   = cᵀ m^ J_r(δφ),  m = Q u, u = v_I(s) + ω_c × p_ir   (Exp(δφ+ε)ᵀ = Exp(−J_r ε) Exp(δφ)ᵀ)
 // Pose tangent columns: the pose block's Jacobian is 1×7 in the pose_manifold.h [tangent; 0]
 // convention with the tangent [δθ (columns 0–2); δp (columns 3–5)].
@@ -33,11 +34,12 @@ namespace roamer::estimation {
 class RadarCalibratedVelocityFactor final : public ceres::SizedCostFunction<1, 7, 3, 6, 1, 3> {
  public:
   /// c_radar: the measurement direction (forward: +x; radial: −u); z the measured value [m/s];
-  /// accel_mps2 the accelerometer at the stamp (IMU frame) [m/s²], ctx.gyro_radps the gyro: the
-  /// smoother passes both as their means over the 50 ms before the stamp (radar_terms.cpp:
-  /// vibration in instantaneous samples is regressor noise that shrinks δt).
+  /// accel_mps2 [m/s²] and gyro_mean_radps [rad/s] (IMU frame) the accelerometer and the gyro of
+  /// the time-offset term v̇_I: the smoother passes their means over the 50 ms before the stamp
+  /// (radar_terms.cpp: vibration in instantaneous samples is regressor noise that shrinks δt);
+  /// ctx.gyro_radps, the gyro at the stamp, is the lever arm's.
   RadarCalibratedVelocityFactor(const Vec3& c_radar, double z_mps, const RadarFactorContext& ctx,
-                                const Vec3& accel_mps2);
+                                const Vec3& accel_mps2, const Vec3& gyro_mean_radps);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   double sigma_mps() const { return sigma_mps_; }
 
@@ -48,6 +50,7 @@ class RadarCalibratedVelocityFactor final : public ceres::SizedCostFunction<1, 7
   Vec3 p_imu_radar_;
   Vec3 gyro_radps_;
   Vec3 accel_mps2_;
+  Vec3 gyro_mean_radps_;
   ImuPartialDelta partial_;
   Vec3 g_world_;
   double sigma_mps_;

@@ -35,10 +35,12 @@ std::unique_ptr<ceres::CostFunction> MakeRadarFactor(RadarFactorType type,
                                                      const RadarVelocityMeasurement& m,
                                                      double sigma_mps, double gravity_mps2);
 /// Radar factor with the calibration blocks (radar_calibrated_velocity_factor.h) on
-/// (pose_i, vel_i, bias_i, δt_radar, δφ_radar); gyro_radps, accel_mps2 the IMU at the stamp.
+/// (pose_i, vel_i, bias_i, δt_radar, δφ_radar); gyro_radps the gyro at the stamp (lever arm),
+/// accel_mps2 and gyro_mean_radps those of the time-offset term (the factor's constructor).
 std::unique_ptr<ceres::CostFunction> MakeRadarCalibratedFactor(RadarFactorType type,
                                                                const ImuPartialDelta& partial,
                                                                const Vec3& gyro_radps, const Vec3& accel_mps2,
+                                                               const Vec3& gyro_mean_radps,
                                                                const Pose3& T_imu_radar,
                                                                const RadarVelocityMeasurement& m,
                                                                double sigma_mps, double gravity_mps2);
