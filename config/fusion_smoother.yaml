@@ -87,9 +87,12 @@ smoother:
     prior_sigma_radar_time_offset_s: 0.05   # prior sigma around 0 [s]
     prior_sigma_radar_rotation_rad: 0.05    # prior sigma per axis around 0 [rad]
     prior_sigma_lidar_time_offset_s: 0.05   # prior sigma around 0 [s]
+    radar_time_offset_random_walk_s_per_sqrt_s: 0.0   # random walk [s/sqrt(s)]; 0: a constant
+    radar_rotation_random_walk_rad_per_sqrt_s: 0.0    # per estimated axis [rad/sqrt(s)]
+    lidar_time_offset_random_walk_s_per_sqrt_s: 0.0   # [s/sqrt(s)]
     min_accel_mps2: 0.5       # time offsets held while the window's max dv/dt between nodes is below [m/s^2]
-    min_yaw_rate_radps: 0.1   # mounting yaw held while the window's max yaw rate is below [rad/s]
-    min_speed_mps: 1.0        # roll/pitch held while the window's min speed is below [m/s]
+    min_yaw_rate_radps: 0.1   # RI: mounting yaw held while the window's max yaw rate is below [rad/s]
+    min_speed_mps: 1.0        # roll/pitch (and in LRI the yaw) held while the window's min speed is below [m/s]
 
 # The service around the smoother (services/fusion_smoother).
 node:

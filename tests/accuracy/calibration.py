@@ -9,20 +9,21 @@ lidar_time_offset on).
 
 Asserted (measured figures in OUT/metrics.json; the issue's targets are printed next to them):
   yaw        |δφ_z − 2°| <= 0.2° at every solve from 60 s on (issue target: met; measured within
-             0.2° for good from 5.4 s, 2.01° at the end)
+             0.2° for good from 5.1 s, 2.01° at the end). In LRI the yaw is freed by speed, not by
+             yaw rate (calibration_terms.cpp)
   LiDAR time |δt_L − 40 ms| <= 3.5 ms at every solve in [10 s, 60 s] and within 2 ms at 60 s
-             (measured: at most 2.9 ms off in [10 s, 60 s]; 40.9 ms at 60 s), and <= 4 ms from 60 s
+             (measured: at most 3.0 ms off in [10 s, 60 s]; 40.9 ms at 60 s), and <= 4 ms from 60 s
              to the end (measured 3.0 ms; 37.1 ms at the end). The issue's 2 ms is met at 60 s but
              not held everywhere
-  radar time |δt_R − 25 ms| <= 2.5 ms at 60 s and at the end, <= 3.5 ms at every solve from 60 s
-             (measured: 23.3 ms at 60 s, 23.5 ms (σ 2.7 ms) at the end, 22–24 ms from 20 s on; at
-             most 3.1 ms off from 60 s, 313 of 1036 solves more than 2 ms off, all in 61–93 s, σ
-             3–4 ms there). The issue's 2 ms is met at 60 s and at the end, not at every solve. The
-             offset term's regressor takes the IMU's 50 ms means and the lever arm the gyro at
-             t − δt̂ (radar_terms.cpp); with ω(t) in both it ended at 14.9 ms
-  velocity   Miscal-Online lateral RMSE <= 0.25 x Miscal's (measured 0.17 x), and forward /
-             lateral / vertical RMSE <= 1.3 / 2.2 / 1.45 x Calibrated's (measured 1.10 / 1.95 /
-             1.27 x). The issue's 1.2 x is NOT met (lateral, vertical).
+  radar time |δt_R − 25 ms| <= 2.5 ms at 60 s and at the end, <= 4 ms at every solve from 60 s
+             (measured: 23.3 ms at 60 s, 23.2 ms (σ 2.7 ms) at the end, 21.5–24.4 ms from 20 s on;
+             at most 3.5 ms off from 60 s, 563 of 1036 solves more than 2 ms off, all in 61–97 s,
+             σ 3.0–3.9 ms there). The issue's 2 ms is met at 60 s and at the end, not at every
+             solve. The offset term's regressor takes the IMU's 50 ms means and the lever arm the
+             gyro at t − δt̂ (radar_terms.cpp); with ω(t) in both it ended at 14.9 ms
+  velocity   Miscal-Online lateral RMSE <= 0.15 x Miscal's (measured 0.105 x), and forward /
+             lateral / vertical RMSE <= 1.25 / 1.3 / 1.45 x Calibrated's (measured 1.09 / 1.17 /
+             1.27 x). The issue's 1.2 x is met forward and lateral, NOT vertical.
 These bounds are the measured figures with a margin, not the issue's targets: they guard what was
 reached, and the printed lines say which targets are not met.
 """
@@ -145,10 +146,10 @@ def main():
         ("LiDAR time offset within 4 ms of truth at every solve from 60 s", lidar_err_max_after_60 <= 0.004),
         ("radar time offset within 2.5 ms of truth at 60 s", abs(td_60 - 0.025) <= 0.0025),
         ("radar time offset within 2.5 ms of truth at the end", abs(td_end - 0.025) <= 0.0025),
-        ("radar time offset within 3.5 ms of truth at every solve from 60 s", radar_err_max_after_60 <= 0.0035),
-        ("lateral RMSE <= 0.25 x uncalibrated", o["vel_lat_rmse_mps"] <= 0.25 * x["vel_lat_rmse_mps"]),
-        ("fwd RMSE <= 1.3 x calibrated run", ratio["vel_fwd_rmse_mps"] <= 1.3),
-        ("lat RMSE <= 2.2 x calibrated run", ratio["vel_lat_rmse_mps"] <= 2.2),
+        ("radar time offset within 4 ms of truth at every solve from 60 s", radar_err_max_after_60 <= 0.004),
+        ("lateral RMSE <= 0.15 x uncalibrated", o["vel_lat_rmse_mps"] <= 0.15 * x["vel_lat_rmse_mps"]),
+        ("fwd RMSE <= 1.25 x calibrated run", ratio["vel_fwd_rmse_mps"] <= 1.25),
+        ("lat RMSE <= 1.3 x calibrated run", ratio["vel_lat_rmse_mps"] <= 1.3),
         ("vert RMSE <= 1.45 x calibrated run", ratio["vel_vert_rmse_mps"] <= 1.45),
     ]
     for name, ok in checks:

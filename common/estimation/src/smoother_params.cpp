@@ -111,8 +111,8 @@ const ParamTable<CalibrationParams>& CalibrationParamTable() {
       ROAMER_PARAM(P, radar_rotation_random_walk_rad_per_sqrt_s, "radar_rotation_random_walk_rad_per_sqrt_s", "rad/sqrt(s)", Range::Closed(0, 0.01), "random walk per estimated axis of the mounting correction (0: a constant)"),
       ROAMER_PARAM(P, lidar_time_offset_random_walk_s_per_sqrt_s, "lidar_time_offset_random_walk_s_per_sqrt_s", "s/sqrt(s)", Range::Closed(0, 0.01), "random walk of the LiDAR time offset (0: a constant)"),
       ROAMER_PARAM(P, min_accel_mps2, "min_accel_mps2", "m/s^2", Range::Closed(0, 50), "window max of dv/dt between nodes below which the time offsets are held"),
-      ROAMER_PARAM(P, min_yaw_rate_radps, "min_yaw_rate_radps", "rad/s", Range::Closed(0, 10), "window max yaw rate below which the mounting yaw is held"),
-      ROAMER_PARAM(P, min_speed_mps, "min_speed_mps", "m/s", Range::Closed(0, 100), "window min speed below which the mounting roll and pitch are held"),
+      ROAMER_PARAM(P, min_yaw_rate_radps, "min_yaw_rate_radps", "rad/s", Range::Closed(0, 10), "RI: window max yaw rate below which the mounting yaw is held (LRI: min_speed_mps)"),
+      ROAMER_PARAM(P, min_speed_mps, "min_speed_mps", "m/s", Range::Closed(0, 100), "window min speed below which the mounting roll and pitch are held, and in LRI its yaw"),
   };
   return t;
 }

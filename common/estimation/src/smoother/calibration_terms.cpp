@@ -5,8 +5,15 @@
 //   acceleration  max |v_b − v_a| / Δt         frees δt_radar (the radar factor moves by δt·v̇)
 //                                              and δt_lidar (a relative pose shifted in time
 //                                              changes only where velocity or rate changes)
-//   yaw rate      max |Log(R_aᵀ R_b)_z| / Δt   frees δφ_z (turns: the centripetal acceleration
-//                                                           ties the velocity's body direction)
+//   yaw rate      max |Log(R_aᵀ R_b)_z| / Δt   frees δφ_z in RI (turns: the centripetal
+//                                              acceleration ties the velocity's body direction)
+//   speed (LRI)   min |v|                      frees δφ_z in LRI: the LiDAR's relative poses give
+//                                              the velocity's body direction on a straight road
+//                                              too, so the radar's heading against it is observed
+//                                              whenever the vehicle moves (measured on the
+//                                              miscalibrated drive: with the yaw-rate gate the yaw
+//                                              waited 5.4 s for the first turn, and the 2° error
+//                                              read 0.19 m/s lateral RMSE over 3–6 s)
 //   speed         min |v|                      frees δφ_x, δφ_y (only with radar_rotation_roll_pitch)
 // A held state stays in the problem as a constant (or a SubsetManifold holds some axes), so the
 // factors and the marginalisation keep their layout; only the solver does not move it.
@@ -95,7 +102,9 @@ void CalibrationTerms::AddToProblem(ceres::Problem* problem, const Window& w) {
   }
   const bool moving = w.size() >= 2;
   td_held_ = !(p.radar_time_offset && moving && max_accel >= p.min_accel_mps2);
-  yaw_held_ = !(p.radar_rotation && moving && max_yaw_rate >= p.min_yaw_rate_radps);
+  const bool yaw_excited = params_.mode == FusionMode::kLRI ? min_speed >= p.min_speed_mps
+                                                            : max_yaw_rate >= p.min_yaw_rate_radps;
+  yaw_held_ = !(p.radar_rotation && moving && yaw_excited);
   roll_pitch_held_ = !(p.radar_rotation && p.radar_rotation_roll_pitch && moving && min_speed >= p.min_speed_mps);
   lidar_td_held_ = !(p.lidar_time_offset && moving && max_accel >= p.min_accel_mps2);
   CalibrationBlocks& c = const_cast<Window&>(w).calib;

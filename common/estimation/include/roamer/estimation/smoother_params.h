@@ -99,8 +99,8 @@ struct CalibrationParams {
   double radar_rotation_random_walk_rad_per_sqrt_s = 0.0;   ///< q per estimated axis of δφ [rad/√s]
   double lidar_time_offset_random_walk_s_per_sqrt_s = 0.0;  ///< q of δt_lidar [s/√s]
   double min_accel_mps2 = 0.5;                  ///< window max |Δv/Δt| between nodes to free δt [m/s²]
-  double min_yaw_rate_radps = 0.1;              ///< window max |yaw rate| to free the yaw of δφ [rad/s]
-  double min_speed_mps = 1.0;                   ///< window min speed to free roll/pitch of δφ [m/s]
+  double min_yaw_rate_radps = 0.1;              ///< RI: window max |yaw rate| to free the yaw of δφ [rad/s]
+  double min_speed_mps = 1.0;                   ///< window min speed to free roll/pitch of δφ, and its yaw in LRI [m/s]
   bool Any() const { return radar_time_offset || radar_rotation || lidar_time_offset; }
 };
 
