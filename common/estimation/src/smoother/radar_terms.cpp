@@ -58,15 +58,17 @@ namespace {
 // several 0.01 rad/s (smoother_params.h), periods comparable to δt: in an instantaneous sample they
 // are noise in the regressor δt·v̇ (ω × v_I at 10 m/s turns 0.05 rad/s into 0.5 m/s²), and regressor
 // noise shrinks the estimated offset towards 0 (errors in variables: the estimate is scaled by
-// var(v̇)/(var(v̇) + var(noise))). Measured on the miscalibrated drive (true 25 ms, LRI, seed 1):
-// instantaneous accelerometer and gyro 12–14 ms, mean accelerometer only 14.9 ms at the end, both
-// means 25.1 ms.
+// var(v̇)/(var(v̇) + var(noise))).
 constexpr double kMeanImuS = 0.05;
 // The lever arm's ω × p is the rate at the instant the beam was taken, t − δt: the gyro there, at
 // the current estimate δt̂ (not ω(t): its change over δt, δt·ω̇ × p, is first order in δt like
 // δt·v̇, and at turn entries and in the mount's vibration ω̇ × p is of the order of v̇). The factor
 // is rebuilt when δt̂ moves by more than kLeverRebuildS; its δt Jacobian leaves this dependence
 // out, so a solve sees ω fixed and the rebuilds iterate it to the consistent point.
+// Measured on the miscalibrated drive (true 25 ms, LRI, seed 1), δt at the end: instantaneous
+// samples everywhere 12–14 ms; mean accelerometer 14.9 ms; both means, ω(t) in the lever arm
+// 32.1 ms; both means in the lever arm too 25.1 ms but −6.8 ms on the calibrated drive (the mean
+// lags the beam's instant); both means and ω(t − δt̂) 23.2 ms, and 1.3 ms on the calibrated drive.
 constexpr double kLeverRebuildS = 0.001;
 struct MeanImu {
   Vec3 accel_mps2 = Vec3::Zero();
