@@ -274,13 +274,23 @@ struct FixedLagSmoother::Impl {
       for (double* b : term.blocks) touches |= drop.count(b) > 0;
       if (touches) info->AddTerm(term.cost, term.huber_scale, term.blocks, drop);
     }
+    // The calibration priors join the marginalisation prior, so that their information also
+    // takes part in the random walk of the calibration blocks over the window's step: from the
+    // first leaving node to the first node that stays.
+    for (const Term& term : calibration_terms.PendingPriors(window)) {
+      info->AddTerm(term.cost, term.huber_scale, term.blocks, drop);
+    }
+    const auto first_kept = std::next(nodes.begin(), static_cast<std::ptrdiff_t>(leaving.size()));
+    calibration_terms.AddRandomWalks(window, NsToSeconds(first_kept->first - leaving.front()), info.get());
     if (info->Marginalise()) {
       marg = std::move(info);
+      calibration_terms.SetPriorsInMarginal(true);
     } else {
       // The factor library refused (e.g. non-finite terms). The previous prior refers to the
       // old nodes' blocks, which are freed below, so it cannot be kept: the window goes on
       // without a prior (its information is lost; the anchor still holds the gauge); counted.
       marg.reset();
+      calibration_terms.SetPriorsInMarginal(false);
       ++counters.marginalisation_failures;
     }
     for (int64_t t : leaving) {

@@ -5,8 +5,15 @@
 //   acceleration  max |v_b − v_a| / Δt         frees δt_radar (the radar factor moves by δt·v̇)
 //                                              and δt_lidar (a relative pose shifted in time
 //                                              changes only where velocity or rate changes)
-//   yaw rate      max |Log(R_aᵀ R_b)_z| / Δt   frees δφ_z (turns: the centripetal acceleration
-//                                                           ties the velocity's body direction)
+//   yaw rate      max |Log(R_aᵀ R_b)_z| / Δt   frees δφ_z in RI (turns: the centripetal
+//                                              acceleration ties the velocity's body direction)
+//   speed (LRI)   min |v|                      frees δφ_z in LRI: the LiDAR's relative poses give
+//                                              the velocity's body direction on a straight road
+//                                              too, so the radar's heading against it is observed
+//                                              whenever the vehicle moves (measured on the
+//                                              miscalibrated drive: with the yaw-rate gate the yaw
+//                                              waited 5.4 s for the first turn, and the 2° error
+//                                              read 0.19 m/s lateral RMSE over 3–6 s)
 //   speed         min |v|                      frees δφ_x, δφ_y (only with radar_rotation_roll_pitch)
 // A held state stays in the problem as a constant (or a SubsetManifold holds some axes), so the
 // factors and the marginalisation keep their layout; only the solver does not move it.
@@ -16,6 +23,7 @@
 #include "roamer/core/time.h"
 #include "roamer/estimation/calibration_prior_factor.h"
 #include "roamer/estimation/pose_manifold.h"
+#include "roamer/estimation/smoother_factor_glue.h"
 #include "terms.h"
 
 namespace roamer::estimation {
@@ -32,12 +40,40 @@ CalibrationTerms::CalibrationTerms(const SmootherParams& params) : params_(param
 }
 
 void CalibrationTerms::Collect(const Window& w, std::vector<Term>* out) const {
-  if (!params_.calibration.Any()) return;
+  if (priors_in_marginal_) return;
+  for (Term& t : PendingPriors(w)) out->push_back(std::move(t));
+}
+
+std::vector<Term> CalibrationTerms::PendingPriors(const Window& w) const {
+  if (!params_.calibration.Any() || priors_in_marginal_) return {};
   CalibrationBlocks& c = const_cast<Window&>(w).calib;
-  out->push_back({prior_td_.get(), nullptr, 0.0, {c.radar_td}, kNoNode});
-  out->push_back({prior_dphi_.get(), nullptr, 0.0, {c.radar_dphi}, kNoNode});
+  std::vector<Term> out;
+  out.push_back({prior_td_.get(), nullptr, 0.0, {c.radar_td}, kNoNode});
+  out.push_back({prior_dphi_.get(), nullptr, 0.0, {c.radar_dphi}, kNoNode});
   if (params_.calibration.lidar_time_offset)
-    out->push_back({prior_lidar_td_.get(), nullptr, 0.0, {c.lidar_td}, kNoNode});
+    out.push_back({prior_lidar_td_.get(), nullptr, 0.0, {c.lidar_td}, kNoNode});
+  return out;
+}
+
+void CalibrationTerms::AddRandomWalks(const Window& w, double dt_s, MarginalizationPrior* prior) const {
+  const CalibrationParams& p = params_.calibration;
+  if (!p.Any() || !(dt_s > 0.0)) return;
+  // A walk of q [unit/√s] over dt adds q²·dt to the variance (only of what is estimated: a block
+  // that is never freed keeps its prior).
+  auto variance = [dt_s](double q) { return q * q * dt_s; };
+  if (p.radar_time_offset && p.radar_time_offset_random_walk_s_per_sqrt_s > 0.0) {
+    prior->AddRandomWalk(w.calib.radar_td,
+                         Eigen::VectorXd::Constant(1, variance(p.radar_time_offset_random_walk_s_per_sqrt_s)));
+  }
+  if (p.radar_rotation && p.radar_rotation_random_walk_rad_per_sqrt_s > 0.0) {
+    const double v = variance(p.radar_rotation_random_walk_rad_per_sqrt_s);
+    const double v_rp = p.radar_rotation_roll_pitch ? v : 0.0;
+    prior->AddRandomWalk(w.calib.radar_dphi, Eigen::Vector3d(v_rp, v_rp, v));
+  }
+  if (p.lidar_time_offset && p.lidar_time_offset_random_walk_s_per_sqrt_s > 0.0) {
+    prior->AddRandomWalk(w.calib.lidar_td,
+                         Eigen::VectorXd::Constant(1, variance(p.lidar_time_offset_random_walk_s_per_sqrt_s)));
+  }
 }
 
 std::vector<std::pair<double*, int>> CalibrationTerms::Blocks(const Window& w) const {
@@ -66,7 +102,9 @@ void CalibrationTerms::AddToProblem(ceres::Problem* problem, const Window& w) {
   }
   const bool moving = w.size() >= 2;
   td_held_ = !(p.radar_time_offset && moving && max_accel >= p.min_accel_mps2);
-  yaw_held_ = !(p.radar_rotation && moving && max_yaw_rate >= p.min_yaw_rate_radps);
+  const bool yaw_excited = params_.mode == FusionMode::kLRI ? min_speed >= p.min_speed_mps
+                                                            : max_yaw_rate >= p.min_yaw_rate_radps;
+  yaw_held_ = !(p.radar_rotation && moving && yaw_excited);
   roll_pitch_held_ = !(p.radar_rotation && p.radar_rotation_roll_pitch && moving && min_speed >= p.min_speed_mps);
   lidar_td_held_ = !(p.lidar_time_offset && moving && max_accel >= p.min_accel_mps2);
   CalibrationBlocks& c = const_cast<Window&>(w).calib;

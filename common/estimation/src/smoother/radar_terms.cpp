@@ -6,6 +6,7 @@
 // With online calibration (smoother.calibration.*) the factor also takes the window's radar time
 // offset and mounting correction blocks (radar_calibrated_velocity_factor.h).
 #include <algorithm>
+#include <cmath>
 
 #include "roamer/core/time.h"
 #include "roamer/estimation/imu_partial_preintegrator.h"
@@ -53,20 +54,39 @@ void RadarTerms::Evaluate(const Window& w, SmootherStatusTracker* status) {
 }
 
 namespace {
-// The time-offset term needs v(t) − v(t − δt) ≈ δt·v̇: the accelerometer's mean over the last
-// kMeanAccelS before the stamp, not its instantaneous sample. Engine vibration and terrain shocks
-// ring at 18–60 Hz with several m/s² (smoother_params.h), periods comparable to δt: in an
-// instantaneous sample they are regressor noise, which shrinks the estimated offset towards 0
-// (measured on the miscalibrated drive with the raw sample: 12–14 ms for a true 25 ms).
-constexpr double kMeanAccelS = 0.05;
-Vec3 MeanAccel(const SmootherImuBuffer& imu, int64_t stamp_ns) {
-  Vec3 sum = Vec3::Zero();
-  const double T = imu.Segments(stamp_ns - SecondsToNs(kMeanAccelS), stamp_ns,
-                                [&sum](const Vec3& a, const Vec3&, double dt) { sum += a * dt; });
-  if (T > 0.0) return sum / T;
-  Vec3 acc = Vec3::Zero(), gyro = Vec3::Zero();
-  imu.Interpolate(stamp_ns, &acc, &gyro);
-  return acc;
+// The time-offset term needs v(t) − v(t − δt) ≈ δt·v̇, v̇_I = a + g_I − ω × v_I: the IMU's mean
+// over the last kMeanImuS before the stamp, accelerometer AND gyro, not the instantaneous samples.
+// Engine vibration and terrain shocks ring at 18–60 Hz with several m/s² and, through the mount,
+// several 0.01 rad/s (smoother_params.h), periods comparable to δt: in an instantaneous sample they
+// are noise in the regressor δt·v̇ (ω × v_I at 10 m/s turns 0.05 rad/s into 0.5 m/s²), and regressor
+// noise shrinks the estimated offset towards 0 (errors in variables: the estimate is scaled by
+// var(v̇)/(var(v̇) + var(noise))).
+constexpr double kMeanImuS = 0.05;
+// The lever arm's ω × p is the rate at the instant the beam was taken, t − δt: the gyro there, at
+// the current estimate δt̂ (not ω(t): its change over δt, δt·ω̇ × p, is first order in δt like
+// δt·v̇, and at turn entries and in the mount's vibration ω̇ × p is of the order of v̇). The factor
+// is rebuilt when δt̂ moves by more than kLeverRebuildS; its δt Jacobian leaves this dependence
+// out, so a solve sees ω fixed and the rebuilds iterate it to the consistent point.
+// Measured on the miscalibrated drive (true 25 ms, LRI, seed 1), δt at the end: instantaneous
+// samples everywhere 12–14 ms; mean accelerometer 14.9 ms; both means, ω(t) in the lever arm
+// 32.1 ms; both means in the lever arm too 25.1 ms but −6.8 ms on the calibrated drive (the mean
+// lags the beam's instant); both means and ω(t − δt̂) 23.2 ms, and 1.3 ms on the calibrated drive.
+constexpr double kLeverRebuildS = 0.001;
+struct MeanImu {
+  Vec3 accel_mps2 = Vec3::Zero();
+  Vec3 gyro_radps = Vec3::Zero();
+};
+MeanImu MeanImuBefore(const SmootherImuBuffer& imu, int64_t stamp_ns) {
+  MeanImu sum;
+  const double T = imu.Segments(stamp_ns - SecondsToNs(kMeanImuS), stamp_ns,
+                                [&sum](const Vec3& a, const Vec3& w, double dt) {
+                                  sum.accel_mps2 += a * dt;
+                                  sum.gyro_radps += w * dt;
+                                });
+  if (T > 0.0) return {sum.accel_mps2 / T, sum.gyro_radps / T};
+  MeanImu now;
+  imu.Interpolate(stamp_ns, &now.accel_mps2, &now.gyro_radps);
+  return now;
 }
 }  // namespace
 
@@ -83,8 +103,12 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     }
     const bool bias_moved = (n->ba() - r->bias_lin_a).norm() > params_.repropagate_accel_bias_mps2 ||
                             (n->bg() - r->bias_lin_g).norm() > params_.repropagate_gyro_bias_radps;
-    if (r->factor && r->node_t_ns == n->t_ns && !bias_moved) continue;
+    const bool calibrating = params_.calibration.Any();
+    const double td_s = calibrating ? w.calib.radar_td[0] : 0.0;
+    const bool td_moved = std::abs(td_s - r->td_lin_s) > kLeverRebuildS;
+    if (r->factor && r->node_t_ns == n->t_ns && !bias_moved && !td_moved) continue;
     r->node_t_ns = n->t_ns;
+    r->td_lin_s = td_s;
     r->bias_lin_a = n->ba();
     r->bias_lin_g = n->bg();
     stale_.push_back(r.get());
@@ -93,6 +117,7 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     return a->node_t_ns != b->node_t_ns ? a->node_t_ns < b->node_t_ns
                                         : a->m.stamp_ns < b->m.stamp_ns;
   });
+  const bool calibrating = params_.calibration.Any();
   for (size_t i = 0; i < stale_.size();) {
     const int64_t node_t_ns = stale_[i]->node_t_ns;
     ImuPartialPreintegrator partials(imu, node_t_ns, stale_[i]->bias_lin_a, stale_[i]->bias_lin_g,
@@ -102,12 +127,17 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
       const ImuPartialDelta partial = partials.To(r->m.stamp_ns);
       Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
       imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
-      r->factor = params_.calibration.Any()
-                      ? MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_t,
-                                                  MeanAccel(imu, r->m.stamp_ns), T_imu_radar, r->m,
-                                                  params_.radar_sigma_mps, gravity_mps2)
-                      : MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
-                                        params_.radar_sigma_mps, gravity_mps2);
+      if (!calibrating) {
+        r->factor = MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
+                                    params_.radar_sigma_mps, gravity_mps2);
+        continue;
+      }
+      const MeanImu mean = MeanImuBefore(imu, r->m.stamp_ns);
+      Vec3 acc_taken = Vec3::Zero(), gyro_taken = gyro_t;
+      imu.Interpolate(r->m.stamp_ns - SecondsToNs(r->td_lin_s), &acc_taken, &gyro_taken);
+      r->factor = MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_taken, mean.accel_mps2,
+                                            mean.gyro_radps, T_imu_radar, r->m, params_.radar_sigma_mps,
+                                            gravity_mps2);
     }
   }
 }

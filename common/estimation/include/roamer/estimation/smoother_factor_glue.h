@@ -6,6 +6,8 @@
 #include <ceres/loss_function.h>
 #include <ceres/manifold.h>
 
+#include <Eigen/Core>
+
 #include <memory>
 #include <set>
 #include <string>
@@ -33,10 +35,12 @@ std::unique_ptr<ceres::CostFunction> MakeRadarFactor(RadarFactorType type,
                                                      const RadarVelocityMeasurement& m,
                                                      double sigma_mps, double gravity_mps2);
 /// Radar factor with the calibration blocks (radar_calibrated_velocity_factor.h) on
-/// (pose_i, vel_i, bias_i, δt_radar, δφ_radar); accel_mps2 the accelerometer at the stamp.
+/// (pose_i, vel_i, bias_i, δt_radar, δφ_radar); gyro_radps the gyro at the stamp (lever arm),
+/// accel_mps2 and gyro_mean_radps those of the time-offset term (the factor's constructor).
 std::unique_ptr<ceres::CostFunction> MakeRadarCalibratedFactor(RadarFactorType type,
                                                                const ImuPartialDelta& partial,
                                                                const Vec3& gyro_radps, const Vec3& accel_mps2,
+                                                               const Vec3& gyro_mean_radps,
                                                                const Pose3& T_imu_radar,
                                                                const RadarVelocityMeasurement& m,
                                                                double sigma_mps, double gravity_mps2);
@@ -67,8 +71,12 @@ class MarginalizationPrior {
   /// `drop` are marginalised.
   void AddTerm(const ceres::CostFunction* cost, double huber_scale,
                const std::vector<double*>& blocks, const std::set<const double*>& drop);
-  /// Linearises all terms at the current block values and forms the prior; false (with the
-  /// reason in last_error()) if the factor library refuses.
+  /// A random walk of a Euclidean block over the time the window moves on (variance per axis
+  /// [units²]), applied to the prior by Marginalise() (MarginalizationInfo::AddRandomWalk); a
+  /// block the prior does not reach has no information to diffuse and is skipped.
+  void AddRandomWalk(const double* block, Eigen::VectorXd variance);
+  /// Linearises all terms at the current block values and forms the prior (then the random
+  /// walks); false (with the reason in last_error()) if the factor library refuses.
   bool Marginalise();
   /// Whether the prior constrains this block.
   bool Involves(const double* block) const;
@@ -78,6 +86,7 @@ class MarginalizationPrior {
 
  private:
   std::unique_ptr<MarginalizationInfo> info_;
+  std::vector<std::pair<const double*, Eigen::VectorXd>> random_walks_;
   std::unique_ptr<ceres::CostFunction> factor_;
   std::vector<double*> blocks_;
   std::string error_;
