@@ -1,10 +1,11 @@
 // Radar velocity factors (radar_velocity_factors.h): radar beams (~63 Hz) get no node of their
 // own; each is tied to its exact time through the partial preintegration from the preceding node
 // (ImuPartialDelta, shared by the beams of one node interval), with ω the gyro interpolated at the
-// beam time. The factor is rebuilt when
-// the preceding node changed (a node inserted between) or its bias moved past the thresholds.
-// With online calibration (smoother.calibration.*) the factor also takes the window's radar time
-// offset and mounting correction blocks (radar_calibrated_velocity_factor.h).
+// beam time. The factor is rebuilt when the preceding node changed (a node inserted between) or
+// its bias moved past the thresholds. With online calibration (smoother.calibration.*) the factor
+// also takes the window's radar time offset and mounting correction blocks
+// (radar_calibrated_velocity_factor.h), ω is the gyro at the instant the beam was taken (stamp −
+// δt̂), and the factor is also rebuilt when δt̂ moves by more than kLeverRebuildS.
 #include <algorithm>
 #include <cmath>
 
