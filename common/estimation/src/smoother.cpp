@@ -245,20 +245,30 @@ struct FixedLagSmoother::Impl {
   }
 
   // ------------------------------------------------------------------ marginalisation
-  /// Marginalises every node that left the lag in one elimination: the leaving nodes' blocks are
-  /// dropped together, so the terms are refreshed and collected once per window move, and the
-  /// previous prior's rows pass through one QR instead of one per node. (The Schur complement of
-  /// several blocks equals that of one after another at the same linearisation point, and no
-  /// solve runs between them.)
+  /// Marginalises the nodes that left the lag, up to kMaxNodesPerElimination in one elimination:
+  /// the leaving nodes' blocks are dropped together, so the terms are refreshed and collected once
+  /// per window move, and the previous prior's rows pass through one QR instead of one per node.
+  /// (The Schur complement of several blocks equals that of one after another at the same
+  /// linearisation point, and no solve runs between them.) The bound: the elimination is a dense
+  /// QR whose cost grows with the cube of the columns dropped, so a smoother seconds behind (a
+  /// node per IMU sample under overload: hundreds of nodes leave at once) marginalises them in
+  /// chunks, at a cost linear in their number, instead of one QR of thousands of columns.
+  static constexpr size_t kMaxNodesPerElimination = 8;
   void MarginaliseOld() {
+    while (MarginaliseOldest(kMaxNodesPerElimination)) {
+    }
+    imu.TrimBefore(window.OldestNs());
+  }
+  /// The oldest nodes beyond the lag, at most max_nodes of them; false: none left the lag.
+  bool MarginaliseOldest(size_t max_nodes) {
     const int64_t lag_ns = SecondsToNs(params.lag_s);
     leaving.clear();
     const auto& nodes = window.nodes();
-    for (auto it = nodes.begin(); it != nodes.end(); ++it) {
+    for (auto it = nodes.begin(); it != nodes.end() && leaving.size() < max_nodes; ++it) {
       if (window.size() - leaving.size() <= 2 || window.NewestNs() - it->first <= lag_ns) break;
       leaving.push_back(it->first);
     }
-    if (leaving.empty()) return;
+    if (leaving.empty()) return false;
     RefreshTerms();
     drop.clear();
     for (int64_t t : leaving) {
@@ -300,7 +310,7 @@ struct FixedLagSmoother::Impl {
       RemoveNode(t);
       ++counters.nodes_marginalised;
     }
-    imu.TrimBefore(window.OldestNs());
+    return true;
   }
 
   // ------------------------------------------------------------------ solve
