@@ -80,40 +80,26 @@ def main():
     }
     rows = list(csv.DictReader(open(os.path.join(a.out, "Miscal-Online", "calibration.csv"))))
     t0 = float(rows[0]["t_s"])
-    t_first = None
-    yaw_err_max_after_60 = 0.0
-    lidar_err_max_after_60 = 0.0
-    lidar_err_max_10_60 = 0.0
-    lidar_first = None
-    radar_err_max_after_60 = 0.0
-    radar_first = None
-    for r in rows:
-        t = float(r["t_s"]) - t0
-        radar_err = abs(float(r["radar_time_offset_s"]) - 0.025)
-        if radar_err <= 0.002 and radar_first is None:
-            radar_first = t
-        if radar_err > 0.002:
-            radar_first = None
-        if t >= 60.0:
-            radar_err_max_after_60 = max(radar_err_max_after_60, radar_err)
-        lidar_err = abs(float(r["lidar_time_offset_s"]) - 0.040)
-        if lidar_err <= 0.002 and lidar_first is None:
-            lidar_first = t
-        if lidar_err > 0.002:
-            lidar_first = None
-        if t >= 60.0:
-            lidar_err_max_after_60 = max(lidar_err_max_after_60, lidar_err)
-        elif t >= 10.0:
-            lidar_err_max_10_60 = max(lidar_err_max_10_60, lidar_err)
-    for r in rows:
-        t = float(r["t_s"]) - t0
-        yaw_err = abs(float(r["radar_rot_z_rad"]) / DEG - 2.0)
-        if yaw_err <= 0.2 and t_first is None:
-            t_first = t
-        if yaw_err > 0.2:
-            t_first = None
-        if t >= 60.0:
-            yaw_err_max_after_60 = max(yaw_err_max_after_60, yaw_err)
+
+    def track(column, truth, tol, scale=1.0):
+        """(from when |est − truth| <= tol for good, the largest error from 60 s, the largest in [10, 60) s)."""
+        first, max_after_60, max_10_60 = None, 0.0, 0.0
+        for r in rows:
+            t = float(r["t_s"]) - t0
+            err = abs(float(r[column]) * scale - truth)
+            if err > tol:
+                first = None
+            elif first is None:
+                first = t
+            if t >= 60.0:
+                max_after_60 = max(max_after_60, err)
+            elif t >= 10.0:
+                max_10_60 = max(max_10_60, err)
+        return first, max_after_60, max_10_60
+
+    radar_first, radar_err_max_after_60, _ = track("radar_time_offset_s", 0.025, 0.002)
+    lidar_first, lidar_err_max_after_60, lidar_err_max_10_60 = track("lidar_time_offset_s", 0.040, 0.002)
+    t_first, yaw_err_max_after_60, _ = track("radar_rot_z_rad", 2.0, 0.2, scale=1.0 / DEG)
     td_end = float(rows[-1]["radar_time_offset_s"])
     td_60 = next(float(r["radar_time_offset_s"]) for r in rows if float(r["t_s"]) - t0 >= 60.0)
     lidar_60 = next(float(r["lidar_time_offset_s"]) for r in rows if float(r["t_s"]) - t0 >= 60.0)

@@ -105,6 +105,12 @@ struct LinearProblem {
       if (s.blocks[k] < 2) out.push_back(static_cast<int>(k));
     return out;
   }
+  /// Every factor touching a or b, with a and b to drop (the marginalisation of both at once).
+  void AddDroppedTerms(MarginalizationInfo* info) {
+    for (const Spec& s : specs) {
+      if (TouchesDropped(s)) info->AddResidualBlock(Make(s), nullptr, Blocks(s), DropIndices(s));
+    }
+  }
 };
 
 ceres::Solver::Options TightOptions() {
@@ -141,10 +147,7 @@ TEST(Marginalization, PriorEqualsDenseSchurComplement) {
   const VectorXd g_schur = g.head(6) - H.topRightCorner(6, 6) * Hmm_inv * g.tail(6);
 
   MarginalizationInfo info;
-  for (const auto& s : lp.specs) {
-    if (lp.TouchesDropped(s))
-      info.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
-  }
+  lp.AddDroppedTerms(&info);
   ASSERT_TRUE(info.Marginalize());
   ASSERT_EQ(info.KeptBlocks().size(), 1u);  // only c is connected to a, b; d is not in the prior
   EXPECT_EQ(info.KeptBlocks()[0], lp.c.data());
@@ -171,10 +174,7 @@ TEST(Marginalization, PriorEqualsDenseSchurComplement) {
 TEST(Marginalization, TwoBlocksAtOnceEqualOneAfterAnother) {
   LinearProblem lp(13);
   MarginalizationInfo joint;
-  for (const auto& s : lp.specs) {
-    if (lp.TouchesDropped(s))
-      joint.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
-  }
+  lp.AddDroppedTerms(&joint);
   ASSERT_TRUE(joint.Marginalize());
 
   auto indices_of = [](const std::vector<double*>& blocks, const double* drop) {
@@ -213,10 +213,7 @@ TEST(Marginalization, RandomWalkIsTheKalmanTimeUpdateOfTheBlock) {
   // covariance is Σ + diag(q) and its mean is unchanged; bad requests leave the prior unchanged.
   LinearProblem lp(7);
   MarginalizationInfo info;
-  for (const auto& s : lp.specs) {
-    if (lp.TouchesDropped(s))
-      info.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
-  }
+  lp.AddDroppedTerms(&info);
   EXPECT_FALSE(info.AddRandomWalk(lp.c.data(), Vec3(1.0, 1.0, 1.0)));  // before Marginalize()
   ASSERT_TRUE(info.Marginalize());
   const MatrixXd H0 = info.information();
@@ -294,10 +291,7 @@ TEST(Marginalization, LinearPriorGivesFullProblemEstimateAndCovariance) {
 
   LinearProblem red(11);  // same factors and starting values
   MarginalizationInfo info;
-  for (const auto& s : red.specs) {
-    if (red.TouchesDropped(s))
-      info.AddResidualBlock(red.Make(s), nullptr, red.Blocks(s), red.DropIndices(s));
-  }
+  red.AddDroppedTerms(&info);
   ASSERT_TRUE(info.Marginalize());
   ceres::Problem pr;
   pr.AddResidualBlock(new MarginalizationFactor(info), nullptr, info.KeptBlocks());
@@ -348,10 +342,7 @@ TEST(Marginalization, RobustLossIsAppliedAsCeresDoes) {
   EXPECT_LT((info.information() - Hs).norm(), 1e-9 * Hs.norm());
   // ... and differs from the unrobustified prior (the loss did something).
   MarginalizationInfo plain;
-  for (const auto& s : lp.specs) {
-    if (lp.TouchesDropped(s))
-      plain.AddResidualBlock(lp.Make(s), nullptr, lp.Blocks(s), lp.DropIndices(s));
-  }
+  lp.AddDroppedTerms(&plain);
   ASSERT_TRUE(plain.Marginalize());
   EXPECT_GT((plain.information() - Hs).norm(), 1e-3 * Hs.norm());
 }

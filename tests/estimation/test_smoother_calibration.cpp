@@ -4,6 +4,7 @@
 // and the estimate says so. Bounds are measured on these fixed seeds (margins stated).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "harness.h"
@@ -18,8 +19,6 @@ using estimation::FusionMode;
 using estimation::SmootherParams;
 
 SmootherParams Params(FusionMode mode) { return SyntheticDriveParams(mode); }
-
-
 
 struct CalRun {
   estimation::CalibrationEstimate cal;
@@ -77,6 +76,9 @@ TEST(SmootherCalibration, TimeOffsetsAreEstimatedOnAnAcceleratingDrive) {
   // without calibration, 0.022 with it. Bounds: the 2 ms for the radar, 2σ for the LiDAR.
   EXPECT_NEAR(on.cal.radar_time_offset_s, 0.025, 0.002);
   EXPECT_NEAR(on.cal.lidar_time_offset_s, 0.040, 0.006);
+  // ... and that 2σ is the smoother's own: the estimate agrees with its reported σ (3.0 ms here).
+  EXPECT_LE(std::abs(on.cal.lidar_time_offset_s - 0.040), 2.0 * on.cal.lidar_time_offset_sigma_s);
+  EXPECT_LT(on.cal.lidar_time_offset_sigma_s, 0.004);
   EXPECT_LT(on.err.v_body_rmse, 0.5 * off.err.v_body_rmse);
 }
 
@@ -86,13 +88,15 @@ TEST(SmootherCalibration, CalibratedDataGivesOffsetsNearZero) {
   p.calibration.lidar_time_offset = true;
   p.calibration.radar_rotation = true;
   const CalRun r = Drive(p, 0.0, 0.0, 6);
-  std::printf("radar offset %.4f s, LiDAR offset %.4f s, yaw %.4f deg\n", r.cal.radar_time_offset_s,
-              r.cal.lidar_time_offset_s, r.cal.radar_rotation_rad.z() * 180.0 / M_PI);
+  std::printf("radar offset %.4f s, LiDAR offset %.4f ± %.4f s, yaw %.4f deg\n", r.cal.radar_time_offset_s,
+              r.cal.lidar_time_offset_s, r.cal.lidar_time_offset_sigma_s, r.cal.radar_rotation_rad.z() * 180.0 / M_PI);
   // Measured (seed 6): gcc −0.3 ms, 0.8 ms, 0.015°; clang −0.1 ms, −3.3 ms, 0.018° (another noise
   // realisation: the drive's noise vectors draw in the compiler's argument order). The LiDAR
   // offset's σ on this drive is ~3 ms (the accelerating case above): bound 2σ, as there.
   EXPECT_NEAR(r.cal.radar_time_offset_s, 0.0, 0.002);
   EXPECT_NEAR(r.cal.lidar_time_offset_s, 0.0, 0.006);
+  EXPECT_LE(std::abs(r.cal.lidar_time_offset_s), 2.0 * r.cal.lidar_time_offset_sigma_s);  // σ 3.0 ms
+  EXPECT_LT(r.cal.lidar_time_offset_sigma_s, 0.004);
   EXPECT_NEAR(r.cal.radar_rotation_rad.z(), 0.0, 0.2 * M_PI / 180.0);
   EXPECT_EQ(r.cal.radar_rotation_rad.x(), 0.0);  // roll/pitch held unless radar_rotation_roll_pitch
   EXPECT_EQ(r.cal.radar_rotation_rad.y(), 0.0);

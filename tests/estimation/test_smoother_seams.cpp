@@ -230,7 +230,7 @@ TEST(Linearize, TangentJacobianLossAndRefusal) {
   ASSERT_TRUE(Linearize(*f, &huber, blocks, &robust));
   Eigen::VectorXd r2 = plain.r;
   Eigen::MatrixXd J2 = plain.J;
-  ApplyLossCorrection(huber, &r2, &J2);
+  ApplyLossCorrection(huber, r2, J2);
   EXPECT_EQ(robust.r, r2);
   EXPECT_EQ(robust.J, J2);
   EXPECT_LT(robust.r.norm(), plain.r.norm());  // |r| ≫ 0.5: the Huber tail down-weights it

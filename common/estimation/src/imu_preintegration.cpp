@@ -56,30 +56,23 @@ void ImuPreintegration::Reset() {
   }
 }
 
-void ImuPreintegration::Integrate(const Vec3& accel_mps2, const Vec3& gyro_radps, double dt_s) {
+bool ImuPreintegration::StepAndKeep(const Vec3& accel_mps2, const Vec3& gyro_radps, double dt_s) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s) || !Finite(accel_mps2) || !Finite(gyro_radps)) {
     ++rejected_;
-    return;
+    return false;
   }
   Step(accel_mps2, gyro_radps, dt_s);
-  if (keep_ == Keep::kAll) {
-    samples_.push_back({accel_mps2, gyro_radps, dt_s});
-    UpdateSqrtInformation();
-  }
+  if (keep_ == Keep::kAll) samples_.push_back({accel_mps2, gyro_radps, dt_s});
+  return true;
+}
+
+void ImuPreintegration::Integrate(const Vec3& accel_mps2, const Vec3& gyro_radps, double dt_s) {
+  if (StepAndKeep(accel_mps2, gyro_radps, dt_s) && keep_ == Keep::kAll) UpdateSqrtInformation();
 }
 
 void ImuPreintegration::Integrate(const std::vector<ImuIntegrationSample>& samples) {
   bool stepped = false;
-  for (const ImuIntegrationSample& s : samples) {
-    if (!(s.dt_s > 0.0) || !std::isfinite(s.dt_s) || !Finite(s.accel_mps2) ||
-        !Finite(s.gyro_radps)) {
-      ++rejected_;
-      continue;
-    }
-    Step(s.accel_mps2, s.gyro_radps, s.dt_s);
-    if (keep_ == Keep::kAll) samples_.push_back(s);
-    stepped = true;
-  }
+  for (const ImuIntegrationSample& s : samples) stepped |= StepAndKeep(s.accel_mps2, s.gyro_radps, s.dt_s);
   if (stepped && keep_ == Keep::kAll) UpdateSqrtInformation();
 }
 

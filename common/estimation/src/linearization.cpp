@@ -72,7 +72,7 @@ Status Linearize(const ceres::CostFunction& cost, const ceres::LossFunction* los
   if (!out->r.allFinite() || !out->J.allFinite()) {
     return Status::Error("non-finite residual or Jacobian");
   }
-  if (loss != nullptr) ApplyLossCorrection(*loss, &out->r, &out->J);
+  if (loss != nullptr) ApplyLossCorrection(*loss, out->r, out->J);
   return Status::Ok();
 }
 

@@ -56,9 +56,9 @@ void MarginalizationPrior::AddRandomWalk(const double* block, Eigen::VectorXd va
 
 bool MarginalizationPrior::Marginalise() {
   Status s = info_->Marginalize();
+  const std::vector<double*> kept = s ? info_->KeptBlocks() : std::vector<double*>{};
   for (const auto& [block, variance] : random_walks_) {
     if (!s) break;
-    const std::vector<double*> kept = info_->KeptBlocks();
     if (std::find(kept.begin(), kept.end(), block) == kept.end()) continue;
     s = info_->AddRandomWalk(block, variance);
   }

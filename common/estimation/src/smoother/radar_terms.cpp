@@ -126,16 +126,15 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     for (; i < stale_.size() && stale_[i]->node_t_ns == node_t_ns; ++i) {
       Entry* r = stale_[i];
       const ImuPartialDelta partial = partials.To(r->m.stamp_ns);
-      Vec3 acc_t = Vec3::Zero(), gyro_t = Vec3::Zero();
-      imu.Interpolate(r->m.stamp_ns, &acc_t, &gyro_t);
+      // The gyro at the instant the beam was taken (td_lin_s is 0 unless calibrating).
+      Vec3 acc_taken = Vec3::Zero(), gyro_taken = Vec3::Zero();
+      imu.Interpolate(r->m.stamp_ns - SecondsToNs(r->td_lin_s), &acc_taken, &gyro_taken);
       if (!calibrating) {
-        r->factor = MakeRadarFactor(params_.radar_factor, partial, gyro_t, T_imu_radar, r->m,
+        r->factor = MakeRadarFactor(params_.radar_factor, partial, gyro_taken, T_imu_radar, r->m,
                                     params_.radar_sigma_mps, gravity_mps2);
         continue;
       }
       const MeanImu mean = MeanImuBefore(imu, r->m.stamp_ns);
-      Vec3 acc_taken = Vec3::Zero(), gyro_taken = gyro_t;
-      imu.Interpolate(r->m.stamp_ns - SecondsToNs(r->td_lin_s), &acc_taken, &gyro_taken);
       r->factor = MakeRadarCalibratedFactor(params_.radar_factor, partial, gyro_taken, mean.accel_mps2,
                                             mean.gyro_radps, T_imu_radar, r->m, params_.radar_sigma_mps,
                                             gravity_mps2);

@@ -117,6 +117,8 @@ class ImuPreintegration {
  private:
   void Reset();
   void Step(const Vec3& accel_mps2, const Vec3& gyro_radps, double dt_s);
+  /// Step() of a valid sample, kept (kAll) for Repropagate; false (counted) for a rejected one.
+  bool StepAndKeep(const Vec3& accel_mps2, const Vec3& gyro_radps, double dt_s);
   void UpdateSqrtInformation();
 
   Vec3 ba_lin_, bg_lin_;

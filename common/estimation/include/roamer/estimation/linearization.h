@@ -20,10 +20,6 @@ namespace roamer::estimation {
 /// order (Triggs et al. 2000, Sec. 4.3).
 void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::Ref<Eigen::VectorXd> r,
                          Eigen::Ref<Eigen::MatrixXd> J);
-inline void ApplyLossCorrection(const ceres::LossFunction& loss, Eigen::VectorXd* r,
-                                Eigen::MatrixXd* J) {
-  ApplyLossCorrection(loss, Eigen::Ref<Eigen::VectorXd>(*r), Eigen::Ref<Eigen::MatrixXd>(*J));
-}
 
 /// Tangent size of a parameter block of this library (7 → pose, 6; else Euclidean).
 int TangentSizeOf(int ambient_size);

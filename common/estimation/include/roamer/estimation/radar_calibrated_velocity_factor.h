@@ -10,8 +10,9 @@
 // samples give its derivative, v̇_I = a_c + R(t)ᵀ g_w − ω̄_c × v_I):
 //   v_I(s) ≈ y − δt (a_c + g_I − ω̄_c × y),  y = v_I(t) (radar_velocity_factors.h),
 //   a_c = a − b_a, ω̄_c = ω̄ − b_g (the IMU's means before t, see the constructor), g_I = R(t)ᵀ g_w.
-// The lever-arm term keeps the instantaneous ω_c = ω − b_g at t (the angular acceleration over δt
-// is second order).
+// The lever-arm term takes ω_c = ω − b_g with ω the gyro the caller passes in the context: the
+// smoother passes the rate at the instant the beam was taken, t − δt̂ (radar_terms.cpp: its change
+// over δt, δt·ω̇ × p, is first order in δt like δt·v̇); the factor's δt Jacobian holds it fixed.
 // Mounting: R_imu_radar = R_nom Exp(δφ), so R_radar_imu = Exp(δφ)ᵀ R_ri,nom = Q.
 //   v_R = Q (v_I(s) + ω_c × p_ir),   e = cᵀ v_R − z,  residual = e / σ.
 // Jacobians (b = cᵀ Q, M = ∂v_I(s)/∂y = I + δt ω̄_c^; ∂y/∂· as radar_velocity_factors.h):
@@ -37,7 +38,7 @@ class RadarCalibratedVelocityFactor final : public ceres::SizedCostFunction<1, 7
   /// accel_mps2 [m/s²] and gyro_mean_radps [rad/s] (IMU frame) the accelerometer and the gyro of
   /// the time-offset term v̇_I: the smoother passes their means over the 50 ms before the stamp
   /// (radar_terms.cpp: vibration in instantaneous samples is regressor noise that shrinks δt);
-  /// ctx.gyro_radps, the gyro at the stamp, is the lever arm's.
+  /// ctx.gyro_radps, the gyro at the instant the beam was taken, is the lever arm's.
   RadarCalibratedVelocityFactor(const Vec3& c_radar, double z_mps, const RadarFactorContext& ctx,
                                 const Vec3& accel_mps2, const Vec3& gyro_mean_radps);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;

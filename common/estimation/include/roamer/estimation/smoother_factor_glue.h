@@ -35,7 +35,7 @@ std::unique_ptr<ceres::CostFunction> MakeRadarFactor(RadarFactorType type,
                                                      const RadarVelocityMeasurement& m,
                                                      double sigma_mps, double gravity_mps2);
 /// Radar factor with the calibration blocks (radar_calibrated_velocity_factor.h) on
-/// (pose_i, vel_i, bias_i, δt_radar, δφ_radar); gyro_radps the gyro at the stamp (lever arm),
+/// (pose_i, vel_i, bias_i, δt_radar, δφ_radar); gyro_radps the gyro when the beam was taken (lever arm),
 /// accel_mps2 and gyro_mean_radps those of the time-offset term (the factor's constructor).
 std::unique_ptr<ceres::CostFunction> MakeRadarCalibratedFactor(RadarFactorType type,
                                                                const ImuPartialDelta& partial,
