@@ -167,6 +167,8 @@ TEST(RadarCalibratedVelocityFactor, EffectOfTimeOffsetAndMounting) {
 struct LidarScene {
   AnalyticTrajectory traj;
   double t_a = 0.4, t_b = 0.5;
+  Vec3 ba{0.03, -0.02, 0.05};
+  Vec3 bg{0.004, -0.003, 0.002};
   Pose3 T(double t) const { return {traj.R(t), traj.p(t)}; }
   std::vector<std::vector<double>> Blocks(double td) const {
     const Vec3 va = traj.v(t_a), vb = traj.v(t_b);
@@ -174,39 +176,80 @@ struct LidarScene {
   }
   // The increment the odometry reports when its stamps are late by td.
   Pose3 Measured(double td) const { return T(t_a - td).Inverse() * T(t_b - td); }
+  // The IMU's carry of the node at t back to t − s (samples with the biases, integrated at them).
+  LidarEndCarry Carry(double t, double s) const {
+    const ImuPreintegration pre = s > 0.0 ? Preintegrate(traj, t - s, s, 400.0, ba, bg, ba, bg)
+                                          : Preintegrate(traj, t, -s, 400.0, ba, bg, ba, bg);
+    return LidarEndCarry::FromImu(s, pre.dR(), pre.dv(), pre.dp(), traj.omega_radps, kGravity);
+  }
 };
 
 Mat6 Cov() { return Mat6::Identity() * 1e-4; }
 
+// Whitened residual back in [rad, m] (Cov() = 1e-4 I).
+double ResidualNorm(const LidarTimeOffsetFactor& f, const std::vector<std::vector<double>>& x) {
+  Vec6 r;
+  const double* p[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
+  EXPECT_TRUE(f.Evaluate(p, r.data(), nullptr));
+  return (r * 1e-2).norm();
+}
+
+TEST(LidarTimeOffsetFactor, CarryIsTheStateAtTheEarlierInstant) {
+  // R_τ = R A, v_τ = v + c_v + R b_v, p_τ = p − s v + c_p + R b_p against the trajectory at t − s,
+  // for a late (s > 0) and an early (s < 0) stamp; 400 Hz Euler over 30 ms.
+  const LidarScene s;
+  for (const double td : {0.03, -0.03}) {
+    const LidarEndCarry c = s.Carry(s.t_b, td);
+    const Mat3 R = s.traj.R(s.t_b);
+    const Vec3 v = s.traj.v(s.t_b), p = s.traj.p(s.t_b);
+    const double rot_err = LogSO3((R * c.R_shift).transpose() * s.traj.R(s.t_b - td)).norm();
+    const double vel_err = (v + c.v_world_mps + R * c.v_body_mps - s.traj.v(s.t_b - td)).norm();
+    const double pos_err = (p - td * v + c.p_world_m + R * c.p_body_m - s.traj.p(s.t_b - td)).norm();
+    std::printf("carry over %+.3f s: rotation %.1e rad, velocity %.1e m/s, position %.1e m\n", td, rot_err, vel_err,
+                pos_err);
+    EXPECT_LT(rot_err, 1e-9);  // constant ω: exact
+    EXPECT_LT(vel_err, 5e-4);  // Euler: ~½ |ȧ| Δt T (measured 1.2e-4, 1.4e-4)
+    EXPECT_LT(pos_err, 1e-5);  // measured 1.9e-6
+    // Without the IMU (node velocity, no acceleration) the position is off by ½ a s² ≈ 1 mm.
+    EXPECT_GT((p - td * v - s.traj.p(s.t_b - td)).norm(), 20.0 * pos_err);
+  }
+}
+
 TEST(LidarTimeOffsetFactor, ZeroResidualAtTheTrueOffset) {
   const LidarScene s;
   const double td = 0.04;
-  auto f = LidarTimeOffsetFactor::Create(s.Measured(td), Cov(), s.t_b - s.t_a);
-  ASSERT_TRUE(f) << f.reason;
-  Vec6 r;
-  auto eval = [&](double td_est) {
-    const auto x = s.Blocks(td_est);
-    const double* p[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
-    EXPECT_TRUE((*f)->Evaluate(p, r.data(), nullptr));
-    return (r * 1e-2).norm();  // back to [rad, m]
-  };
-  // The rotation shift is exact here (constant ω); the position shift is first order:
-  // ½ td² |a| ≲ 2 mm per end.
-  const double at_truth = eval(td), at_zero = eval(0.0);
-  std::printf("LiDAR increment error: %.2e at the true offset, %.2e at zero\n", at_truth, at_zero);
-  EXPECT_LT(at_truth, 3e-3);
+  auto f = LidarTimeOffsetFactor::Create(s.Measured(td), Cov(), s.Carry(s.t_a, td), s.Carry(s.t_b, td));
+  auto first_order = LidarTimeOffsetFactor::CreateFirstOrder(s.Measured(td), Cov(), s.t_b - s.t_a);
+  ASSERT_TRUE(f && first_order) << f.reason;
+  // The IMU carries each end exactly up to the 400 Hz Euler error; the first-order carry (node
+  // velocity, one rate) leaves ½ td² |a| ≲ 2 mm per end.
+  const double at_truth = ResidualNorm(**f, s.Blocks(td)), at_zero = ResidualNorm(**f, s.Blocks(0.0));
+  const double first_order_at_truth = ResidualNorm(**first_order, s.Blocks(td));
+  std::printf("LiDAR increment error: %.2e at the true offset (first-order carry %.2e), %.2e at zero\n", at_truth,
+              first_order_at_truth, at_zero);
+  EXPECT_LT(at_truth, 1e-5);  // measured 2.1e-6 (first-order 2.1e-4)
+  EXPECT_GT(first_order_at_truth, 10.0 * at_truth);
   // Over a 0.1 s increment the offset shows only through the change of velocity and rate
-  // (|a| ≈ 2 m/s², ω × v): 40 ms leave ~1.6 cm, against ~1e-4 when modelled.
+  // (|a| ≈ 2 m/s², ω × v): 40 ms leave ~1.6 cm.
   EXPECT_GT(at_zero, 0.01);
-  EXPECT_LT(at_truth, 0.05 * at_zero);
+  // Linear in ε = δt − δt̂ around the carry's offset: built at 35 ms, the residual at 40 ms is
+  // still within ½ ε² |a| of zero.
+  auto f35 = LidarTimeOffsetFactor::Create(s.Measured(td), Cov(), s.Carry(s.t_a, 0.035), s.Carry(s.t_b, 0.035));
+  ASSERT_TRUE(f35);
+  EXPECT_LT(ResidualNorm(**f35, s.Blocks(td)), 1e-4);
 }
 
 TEST(LidarTimeOffsetFactor, ReducesToTheRelativePoseFactorAtZeroOffset) {
   const LidarScene s;
   const Pose3 Tm = s.Measured(0.03) * Pose3{ExpSO3(Vec3(0.01, -0.02, 0.015)), Vec3(0.05, -0.02, 0.03)};
-  auto f = LidarTimeOffsetFactor::Create(Tm, Cov(), s.t_b - s.t_a);
   auto g = LidarRelativePoseFactor::Create(Tm, Cov());
-  ASSERT_TRUE(f && g);
+  ASSERT_TRUE(g);
+  // Carries at s = 0: the first-order one, and the IMU's over an empty interval.
+  auto f1 = LidarTimeOffsetFactor::CreateFirstOrder(Tm, Cov(), s.t_b - s.t_a);
+  auto f2 = LidarTimeOffsetFactor::Create(Tm, Cov(), LidarEndCarry::FromImu(0.0, Mat3::Identity(), Vec3::Zero(),
+                                                                              Vec3::Zero(), Vec3(0.3, 0.1, -0.2), kGravity),
+                                          LidarEndCarry::FirstOrder(Vec3(-0.1, 0.4, 0.2)));
+  ASSERT_TRUE(f1 && f2);
   const auto x = s.Blocks(0.0);
   const double* p5[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};
   const double* p2[2] = {x[0].data(), x[2].data()};
@@ -217,10 +260,12 @@ TEST(LidarTimeOffsetFactor, ReducesToTheRelativePoseFactorAtZeroOffset) {
   double* ja[2] = {A0.data(), A1.data()};
   double* jb[5] = {B0.data(), B1.data(), B2.data(), B3.data(), B4.data()};
   ASSERT_TRUE((*g)->Evaluate(p2, r1.data(), ja));
-  ASSERT_TRUE((*f)->Evaluate(p5, r2.data(), jb));
-  EXPECT_LT((r1 - r2).norm(), 1e-12);
-  EXPECT_LT((A0 - B0).norm() + (A1 - B2).norm(), 1e-9);
-  EXPECT_LT(B1.norm() + B3.norm(), 1e-15);  // velocities enter only through δt
+  for (const auto* f : {f1->get(), f2->get()}) {
+    ASSERT_TRUE(f->Evaluate(p5, r2.data(), jb));
+    EXPECT_LT((r1 - r2).norm(), 1e-12);
+    EXPECT_LT((A0 - B0).norm() + (A1 - B2).norm(), 1e-9);
+    EXPECT_LT(B1.norm() + B3.norm(), 1e-15);  // velocities enter only through δt
+  }
 }
 
 TEST(LidarTimeOffsetFactor, JacobiansMatchNumericThroughManifold) {
@@ -228,19 +273,34 @@ TEST(LidarTimeOffsetFactor, JacobiansMatchNumericThroughManifold) {
   PoseManifold pm;
   const std::vector<const ceres::Manifold*> m = {&pm, nullptr, &pm, nullptr, nullptr};
   const Pose3 Tm = s.Measured(0.04) * Pose3{ExpSO3(Vec3(0.01, -0.02, 0.015)), Vec3(0.05, -0.02, 0.03)};
-  auto f = LidarTimeOffsetFactor::Create(Tm, Cov(), s.t_b - s.t_a);
-  ASSERT_TRUE(f);
-  for (const double td : {0.0, 0.037}) {
-    auto x = s.Blocks(td);
-    x[1][0] += 0.3;  // velocities off the truth
-    x[3][2] -= 0.2;
-    std::string log;
-    double err = 0;
-    EXPECT_TRUE(CheckJacobians(**f, m, x, 1e-6, &log, &err)) << "td " << td << log;
-    std::printf("LidarTimeOffsetFactor (td=%.3f) max relative Jacobian error %.2e\n", td, err);
-    EXPECT_FALSE(CheckJacobians(CorruptedJacobian(f->get(), 4, 2, 0, 0.5), m, x, 1e-6));
-    EXPECT_FALSE(CheckJacobians(CorruptedJacobian(f->get(), 1, 4, 1, 0.5), m, x, 1e-6));
+  // Carries at 0 (the first-order form), at a late and at an early linearisation offset.
+  for (const double s_lin : {0.0, 0.035, -0.02}) {
+    auto f = s_lin == 0.0 ? LidarTimeOffsetFactor::CreateFirstOrder(Tm, Cov(), s.t_b - s.t_a)
+                          : LidarTimeOffsetFactor::Create(Tm, Cov(), s.Carry(s.t_a, s_lin), s.Carry(s.t_b, s_lin));
+    ASSERT_TRUE(f);
+    for (const double td : {0.0, 0.037}) {
+      auto x = s.Blocks(td);
+      x[1][0] += 0.3;  // velocities and poses off the truth
+      x[3][2] -= 0.2;
+      x[0][3] += 0.05;
+      std::string log;
+      double err = 0;
+      EXPECT_TRUE(CheckJacobians(**f, m, x, 1e-6, &log, &err)) << "s " << s_lin << " td " << td << log;
+      std::printf("LidarTimeOffsetFactor (s=%.3f, td=%.3f) max relative Jacobian error %.2e\n", s_lin, td, err);
+      EXPECT_FALSE(CheckJacobians(CorruptedJacobian(f->get(), 4, 2, 0, 0.5), m, x, 1e-6));
+      EXPECT_FALSE(CheckJacobians(CorruptedJacobian(f->get(), 1, 4, 1, 0.5), m, x, 1e-6));
+      // the translation rows' dependence on the rotation (R [b_p − ε b_v]× in the carry)
+      EXPECT_FALSE(CheckJacobians(CorruptedJacobian(f->get(), 0, 4, 1, 0.05), m, x, 1e-6));
+    }
   }
+}
+
+TEST(LidarTimeOffsetFactor, RejectsNonFiniteCarries) {
+  const LidarScene s;
+  LidarEndCarry bad = LidarEndCarry::FirstOrder(Vec3::Zero());
+  bad.p_body_m.x() = std::nan("");
+  EXPECT_FALSE(LidarTimeOffsetFactor::Create(s.Measured(0.0), Cov(), bad, LidarEndCarry::FirstOrder(Vec3::Zero())));
+  EXPECT_FALSE(LidarTimeOffsetFactor::CreateFirstOrder(s.Measured(0.0), Cov(), 0.0));
 }
 
 }  // namespace

@@ -222,6 +222,7 @@ struct FixedLagSmoother::Impl {
     imu_terms.Refresh(window, imu, noise, params, gravity, &counters);
     standstill_terms.Refresh(window, params.standstill);
     radar_terms.Refresh(window, imu, noise, vehicle.T_imu_radar, gravity);
+    lidar_terms.Refresh(window, imu, noise, gravity);
   }
 
   /// Test ratio of each radar beam and LiDAR scan entering its first solve, at the nodes' values

@@ -68,6 +68,10 @@ class LidarTerms {
   /// after it), or recovered at stamp.
   void SetDegraded(bool degraded, int64_t stamp_ns, SmootherCounters* counters);
   bool degraded() const { return degraded_; }
+  /// With the LiDAR time offset: (re)builds each factor's carries (lidar_time_offset_factor.h)
+  /// over [t_k − δt̂, t_k] when δt̂ moved by more than 1 ms or an end node's bias past the
+  /// re-propagation thresholds since they were built.
+  void Refresh(const Window& w, const SmootherImuBuffer& imu, const ImuNoiseParams& noise, double gravity_mps2);
   void Collect(const Window& w, std::vector<Term>* out) const;
   /// Drops the factors tied to the marginalised node t (and their node references).
   void OnNodeMarginalised(int64_t t_ns, const Window& w);
@@ -83,6 +87,9 @@ class LidarTerms {
     LidarOdometryMeasurement m;
     int64_t t0_ns = 0, t1_ns = 0;  ///< node times (= scan times, or snapped for kPerImu)
     bool withheld = false;
+    bool carried = false;            ///< the factor's carries are the IMU's (Refresh), at:
+    double td_lin_s = 0.0;           ///< the LiDAR time offset δt̂ [s]
+    Vec3 bias_lin_a[2] = {Vec3::Zero(), Vec3::Zero()}, bias_lin_g[2] = {Vec3::Zero(), Vec3::Zero()};  ///< end nodes' biases [m/s², rad/s]
     std::unique_ptr<ceres::CostFunction> factor;
     bool status_evaluated = false;  ///< test ratio taken (smoother_status.h)
   };
