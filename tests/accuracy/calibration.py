@@ -9,21 +9,26 @@ lidar_time_offset on).
 
 Asserted (measured figures in OUT/metrics.json; the issue's targets are printed next to them):
   yaw        |δφ_z − 2°| <= 0.2° at every solve from 60 s on (issue target: met; measured within
-             0.2° for good from 5.1 s, 2.01° at the end). In LRI the yaw is freed by speed, not by
+             0.2° for good from 3.3 s, 2.00° at the end). In LRI the yaw is freed by speed, not by
              yaw rate (calibration_terms.cpp)
-  LiDAR time |δt_L − 40 ms| <= 3.5 ms at every solve in [10 s, 60 s] and within 2 ms at 60 s
-             (measured: at most 3.0 ms off in [10 s, 60 s]; 40.9 ms at 60 s), and <= 4 ms from 60 s
-             to the end (measured 3.0 ms; 37.1 ms at the end). The issue's 2 ms is met at 60 s but
-             not held everywhere
+  LiDAR time |δt_L − 40 ms| <= 2 ms at every solve from 10 s (measured: at most 1.2 ms off in
+             [10 s, 60 s], 1.1 ms from 60 s; 39.0 ms at 60 s and at the end, σ 0.13 ms; within 2 ms
+             for good from 2.5 s). The ~1 ms is the IMU's stamps, not the factor: the simulated
+             MTi sends each sample 1 ms after taking it and imu_can_reader.yaml's clock.latency_s
+             is 0, so on the IMU clock (the reference) the LiDAR is 39 ms late; with latency_s =
+             0.001 the calibrated drive's LiDAR offset is −0.0 ms instead of −1.0 ms. The issue's
+             2 ms is met at every solve from 10 s
   radar time |δt_R − 25 ms| <= 2.5 ms at 60 s and at the end, <= 4 ms at every solve from 60 s
-             (measured: 23.3 ms at 60 s, 23.2 ms (σ 2.7 ms) at the end, 21.5–24.4 ms from 20 s on;
-             at most 3.5 ms off from 60 s, 563 of 1036 solves more than 2 ms off, all in 61–97 s,
-             σ 3.0–3.9 ms there). The issue's 2 ms is met at 60 s and at the end, not at every
-             solve. The offset term's regressor takes the IMU's 50 ms means and the lever arm the
-             gyro at t − δt̂ (radar_terms.cpp); with ω(t) in both it ended at 14.9 ms
-  velocity   Miscal-Online lateral RMSE <= 0.15 x Miscal's (measured 0.105 x), and forward /
-             lateral / vertical RMSE <= 1.25 / 1.3 / 1.45 x Calibrated's (measured 1.09 / 1.17 /
-             1.27 x). The issue's 1.2 x is met forward and lateral, NOT vertical.
+             (measured: 23.1 ms at 60 s, 24.2 ms (σ 2.7 ms) at the end; at most 3.1 ms off from
+             60 s, 163 of 1036 solves more than 2 ms off, within 2 ms for good from 88.9 s). The
+             issue's 2 ms is met at 60 s and at the end, not at every solve. The offset term's
+             regressor takes the IMU's 50 ms means and the lever arm the gyro at t − δt̂
+             (radar_terms.cpp); with ω(t) in both it ended at 14.9 ms
+  velocity   Miscal-Online lateral RMSE <= 0.13 x Miscal's (measured 0.098 x), and forward /
+             lateral / vertical RMSE <= 1.15 / 1.2 / 1.1 x Calibrated's (measured 1.06 / 1.10 /
+             1.01 x): the issue's 1.2 x is met on all three. The LiDAR factor carries each end of
+             its increment back by δt with the IMU (lidar_time_offset_factor.h); with one rate for
+             both ends and the node velocities (first order) the vertical ratio was 1.27 x.
 These bounds are the measured figures with a margin, not the issue's targets: they guard what was
 reached, and the printed lines say which targets are not met.
 """
@@ -127,16 +132,16 @@ def main():
         abs(td_end - 0.025) * 1e3, "met" if abs(td_end - 0.025) <= 0.002 else "NOT met"))
     checks = [
         ("yaw within 0.2 deg of truth at every solve from 60 s", yaw_err_max_after_60 <= 0.2),
-        ("LiDAR time offset within 3.5 ms of truth at every solve in [10 s, 60 s]", lidar_err_max_10_60 <= 0.0035),
+        ("LiDAR time offset within 2 ms of truth at every solve in [10 s, 60 s]", lidar_err_max_10_60 <= 0.002),
         ("LiDAR time offset within 2 ms of truth at 60 s", abs(lidar_60 - 0.040) <= 0.002),
-        ("LiDAR time offset within 4 ms of truth at every solve from 60 s", lidar_err_max_after_60 <= 0.004),
+        ("LiDAR time offset within 2 ms of truth at every solve from 60 s", lidar_err_max_after_60 <= 0.002),
         ("radar time offset within 2.5 ms of truth at 60 s", abs(td_60 - 0.025) <= 0.0025),
         ("radar time offset within 2.5 ms of truth at the end", abs(td_end - 0.025) <= 0.0025),
         ("radar time offset within 4 ms of truth at every solve from 60 s", radar_err_max_after_60 <= 0.004),
-        ("lateral RMSE <= 0.15 x uncalibrated", o["vel_lat_rmse_mps"] <= 0.15 * x["vel_lat_rmse_mps"]),
-        ("fwd RMSE <= 1.25 x calibrated run", ratio["vel_fwd_rmse_mps"] <= 1.25),
-        ("lat RMSE <= 1.3 x calibrated run", ratio["vel_lat_rmse_mps"] <= 1.3),
-        ("vert RMSE <= 1.45 x calibrated run", ratio["vel_vert_rmse_mps"] <= 1.45),
+        ("lateral RMSE <= 0.13 x uncalibrated", o["vel_lat_rmse_mps"] <= 0.13 * x["vel_lat_rmse_mps"]),
+        ("fwd RMSE <= 1.15 x calibrated run", ratio["vel_fwd_rmse_mps"] <= 1.15),
+        ("lat RMSE <= 1.2 x calibrated run", ratio["vel_lat_rmse_mps"] <= 1.2),
+        ("vert RMSE <= 1.1 x calibrated run", ratio["vel_vert_rmse_mps"] <= 1.1),
     ]
     for name, ok in checks:
         print("%s %s" % ("ok  " if ok else "FAIL", name))

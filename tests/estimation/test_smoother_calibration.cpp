@@ -72,11 +72,11 @@ TEST(SmootherCalibration, TimeOffsetsAreEstimatedOnAnAcceleratingDrive) {
   EXPECT_TRUE(on.cal.radar_time_offset_enabled && on.cal.lidar_time_offset_enabled);
   EXPECT_GT(on.cal.radar_time_offset_sigma_s, 0.0);
   EXPECT_LT(on.cal.radar_time_offset_sigma_s, 0.05);  // below the prior: the data said something
-  // Measured (seed 5): radar 25.2 ± 0.9 ms, LiDAR 44.4 ± 3.0 ms; body-velocity RMSE 0.077 m/s
-  // without calibration, 0.022 with it. Bounds: the 2 ms for the radar, 2σ for the LiDAR.
+  // Measured (seed 5): radar 25.2 ± 0.9 ms, LiDAR 43.4 ± 2.3 ms; body-velocity RMSE 0.077 m/s
+  // without calibration, 0.021 with it. Bounds: the 2 ms for the radar, 2σ for the LiDAR.
   EXPECT_NEAR(on.cal.radar_time_offset_s, 0.025, 0.002);
   EXPECT_NEAR(on.cal.lidar_time_offset_s, 0.040, 0.006);
-  // ... and that 2σ is the smoother's own: the estimate agrees with its reported σ (3.0 ms here).
+  // ... and that 2σ is the smoother's own: the estimate agrees with its reported σ (2.3 ms here).
   EXPECT_LE(std::abs(on.cal.lidar_time_offset_s - 0.040), 2.0 * on.cal.lidar_time_offset_sigma_s);
   EXPECT_LT(on.cal.lidar_time_offset_sigma_s, 0.004);
   EXPECT_LT(on.err.v_body_rmse, 0.5 * off.err.v_body_rmse);
@@ -90,12 +90,12 @@ TEST(SmootherCalibration, CalibratedDataGivesOffsetsNearZero) {
   const CalRun r = Drive(p, 0.0, 0.0, 6);
   std::printf("radar offset %.4f s, LiDAR offset %.4f ± %.4f s, yaw %.4f deg\n", r.cal.radar_time_offset_s,
               r.cal.lidar_time_offset_s, r.cal.lidar_time_offset_sigma_s, r.cal.radar_rotation_rad.z() * 180.0 / M_PI);
-  // Measured (seed 6): gcc −0.3 ms, 0.8 ms, 0.015°; clang −0.1 ms, −3.3 ms, 0.018° (another noise
-  // realisation: the drive's noise vectors draw in the compiler's argument order). The LiDAR
-  // offset's σ on this drive is ~3 ms (the accelerating case above): bound 2σ, as there.
+  // Measured (seed 6, gcc): −0.4 ms, 0.3 ± 2.3 ms, 0.016°. A clang build draws another noise
+  // realisation (the drive's noise vectors draw in the compiler's argument order). The LiDAR
+  // offset's σ on this drive is ~2.3 ms (the accelerating case above): bound 2σ, as there.
   EXPECT_NEAR(r.cal.radar_time_offset_s, 0.0, 0.002);
   EXPECT_NEAR(r.cal.lidar_time_offset_s, 0.0, 0.006);
-  EXPECT_LE(std::abs(r.cal.lidar_time_offset_s), 2.0 * r.cal.lidar_time_offset_sigma_s);  // σ 3.0 ms
+  EXPECT_LE(std::abs(r.cal.lidar_time_offset_s), 2.0 * r.cal.lidar_time_offset_sigma_s);  // σ 2.3 ms
   EXPECT_LT(r.cal.lidar_time_offset_sigma_s, 0.004);
   EXPECT_NEAR(r.cal.radar_rotation_rad.z(), 0.0, 0.2 * M_PI / 180.0);
   EXPECT_EQ(r.cal.radar_rotation_rad.x(), 0.0);  // roll/pitch held unless radar_rotation_roll_pitch
@@ -122,8 +122,8 @@ TEST(SmootherCalibration, RandomWalkFollowsADriftingOffset) {
               drift * t_braking, constant.cal.radar_time_offset_s, constant.cal.lidar_time_offset_s,
               walk.cal.radar_time_offset_s, walk.cal.radar_time_offset_sigma_s, walk.cal.lidar_time_offset_s,
               walk.cal.lidar_time_offset_sigma_s);
-  // Measured (seed 5): constant radar 12.2 ms, LiDAR 15.5 ms; walk radar 22.3 ± 2.3 ms, LiDAR
-  // 16.8 ± 3.7 ms. The LiDAR offset has too little information on this drive (σ 3.7 ms) to show the
+  // Measured (seed 5): constant radar 12.2 ms, LiDAR 15.8 ms; walk radar 22.3 ± 2.3 ms, LiDAR
+  // 17.8 ± 3.5 ms. The LiDAR offset has too little information on this drive (σ 3.5 ms) to show the
   // difference, so only the radar's is asserted: the constant lags by more than 8 ms, the walk is
   // within 1.5σ (3.5 ms) of the offset in the braking.
   EXPECT_LT(constant.cal.radar_time_offset_s, drift * t_braking - 0.008);
