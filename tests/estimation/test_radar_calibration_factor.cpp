@@ -246,9 +246,9 @@ TEST(LidarTimeOffsetFactor, ReducesToTheRelativePoseFactorAtZeroOffset) {
   ASSERT_TRUE(g);
   // Carries at s = 0: the first-order one, and the IMU's over an empty interval.
   auto f1 = LidarTimeOffsetFactor::CreateFirstOrder(Tm, Cov(), s.t_b - s.t_a);
-  auto f2 = LidarTimeOffsetFactor::Create(Tm, Cov(), LidarEndCarry::FromImu(0.0, Mat3::Identity(), Vec3::Zero(),
-                                                                              Vec3::Zero(), Vec3(0.3, 0.1, -0.2), kGravity),
-                                          LidarEndCarry::FirstOrder(Vec3(-0.1, 0.4, 0.2)));
+  const LidarEndCarry empty =
+      LidarEndCarry::FromImu(0.0, Mat3::Identity(), Vec3::Zero(), Vec3::Zero(), Vec3(0.3, 0.1, -0.2), kGravity);
+  auto f2 = LidarTimeOffsetFactor::Create(Tm, Cov(), empty, LidarEndCarry::FirstOrder(Vec3(-0.1, 0.4, 0.2)));
   ASSERT_TRUE(f1 && f2);
   const auto x = s.Blocks(0.0);
   const double* p5[5] = {x[0].data(), x[1].data(), x[2].data(), x[3].data(), x[4].data()};

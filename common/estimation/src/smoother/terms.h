@@ -89,7 +89,8 @@ class LidarTerms {
     bool withheld = false;
     bool carried = false;            ///< the factor's carries are the IMU's (Refresh), at:
     double td_lin_s = 0.0;           ///< the LiDAR time offset δt̂ [s]
-    Vec3 bias_lin_a[2] = {Vec3::Zero(), Vec3::Zero()}, bias_lin_g[2] = {Vec3::Zero(), Vec3::Zero()};  ///< end nodes' biases [m/s², rad/s]
+    /// the end nodes' biases [m/s², rad/s]
+    Vec3 bias_lin_a[2] = {Vec3::Zero(), Vec3::Zero()}, bias_lin_g[2] = {Vec3::Zero(), Vec3::Zero()};
     std::unique_ptr<ceres::CostFunction> factor;
     bool status_evaluated = false;  ///< test ratio taken (smoother_status.h)
   };
