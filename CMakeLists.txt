@@ -18,6 +18,7 @@ option(ROAMER_BUILD_TESTS "Build unit and integration tests" ON)
 option(ROAMER_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
 option(ROAMER_BUILD_FUZZERS "Build libFuzzer targets (needs clang; instruments the whole build dir)" OFF)
 option(ROAMER_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(ROAMER_PCH "Precompiled headers (cmake/RoamerHelpers.cmake)" ON)
 
 # Sanitizer build dirs (tools/roamer test makes build-asan and build-fuzz). The flags go on every
 # target of the dir, so the libraries under test are instrumented, not only the test mains.
@@ -65,6 +66,8 @@ endif()
 if(ROAMER_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+
+roamer_pch_providers()
 
 # Installed layout: binaries in bin/, configs in etc/roamer, profiles in share/roamer/profiles.
 set(ROAMER_CONFIG_INSTALL_DIR "${CMAKE_INSTALL_SYSCONFDIR}/roamer")
