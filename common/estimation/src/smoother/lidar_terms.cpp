@@ -133,10 +133,7 @@ void LidarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
     const Node* ends[2] = {w.Find(l->t0_ns), w.Find(l->t1_ns)};
     if (ends[0] == nullptr || ends[1] == nullptr) continue;
     bool stale = !l->carried || std::abs(td_s - l->td_lin_s) > kCarryRebuildS;
-    for (int k = 0; k < 2 && !stale; ++k) {
-      stale = (ends[k]->ba() - l->bias_lin_a[k]).norm() > params_.repropagate_accel_bias_mps2 ||
-              (ends[k]->bg() - l->bias_lin_g[k]).norm() > params_.repropagate_gyro_bias_radps;
-    }
+    for (int k = 0; k < 2 && !stale; ++k) stale = BiasMovedSince(*ends[k], l->bias_lin_a[k], l->bias_lin_g[k], params_);
     if (!stale) continue;
     const std::optional<LidarEndCarry> ca = CarryFromImu(imu, noise, *ends[0], td_s, gravity_mps2);
     const std::optional<LidarEndCarry> cb = CarryFromImu(imu, noise, *ends[1], td_s, gravity_mps2);

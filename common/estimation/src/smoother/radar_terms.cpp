@@ -102,8 +102,7 @@ void RadarTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const Im
       r->factor.reset();
       continue;
     }
-    const bool bias_moved = (n->ba() - r->bias_lin_a).norm() > params_.repropagate_accel_bias_mps2 ||
-                            (n->bg() - r->bias_lin_g).norm() > params_.repropagate_gyro_bias_radps;
+    const bool bias_moved = BiasMovedSince(*n, r->bias_lin_a, r->bias_lin_g, params_);
     const bool calibrating = params_.calibration.Any();
     const double td_s = calibrating ? w.calib.radar_td[0] : 0.0;
     const bool td_moved = std::abs(td_s - r->td_lin_s) > kLeverRebuildS;

@@ -31,6 +31,13 @@
 
 namespace roamer::estimation {
 
+/// Whether node n's biases moved past the re-propagation thresholds since a term was linearised
+/// at (ba_lin, bg_lin): the radar and LiDAR terms rebuild what they integrated at the bias then.
+inline bool BiasMovedSince(const Node& n, const Vec3& ba_lin, const Vec3& bg_lin, const SmootherParams& p) {
+  return (n.ba() - ba_lin).norm() > p.repropagate_accel_bias_mps2 ||
+         (n.bg() - bg_lin).norm() > p.repropagate_gyro_bias_radps;
+}
+
 struct InitialState;
 
 /// IMU preintegration between consecutive nodes (imu_terms.cpp).
