@@ -29,6 +29,18 @@ Asserted (measured figures in OUT/metrics.json; the issue's targets are printed 
              1.01 x): the issue's 1.2 x is met on all three. The LiDAR factor carries each end of
              its increment back by δt with the IMU (lidar_time_offset_factor.h); with one rate for
              both ends and the node velocities (first order) the vertical ratio was 1.27 x.
+RI (radar-inertial, no LiDAR; runs RI-Calibrated, RI-Calibrated-Online, RI-Miscal, RI-Miscal-Online
+with the radar offset and yaw estimated): the issue's 1.2 x is NOT met and is not reachable with the
+information RI has (README "Calibration", "Online calibration in RI"). Asserted, as measured:
+  velocity   RI-Miscal-Online lateral / vertical RMSE <= 0.3 / 0.2 x RI-Miscal's (measured 0.22 /
+             0.15 x); against RI-Calibrated <= 1.5 / 3.0 / 1.8 x forward / lateral / vertical
+             (measured 1.33 / 2.56 / 1.59 x); RI-Calibrated-Online <= 1.3 / 1.8 / 1.5 x RI-Calibrated
+             (measured 1.16 / 1.56 / 1.33 x: online calibration costs accuracy on a calibrated drive)
+  yaw        within 2 sigma of the truth at every solve from 10 s on both drives (measured at most
+             0.72 sigma calibrated, 1.29 sigma miscalibrated), and within 0.2 deg at the end (measured
+             0.12 deg, 0.01 deg): the sigma is honest, the lateral error is that sigma times the speed
+  radar time within 1.5 sigma of the truth on the IMU clock (-1 ms, 24 ms: the IMU's 1 ms latency, see
+             above) at every solve (measured at most 0.33 / 0.69 sigma)
 These bounds are the measured figures with a margin, not the issue's targets: they guard what was
 reached, and the printed lines say which targets are not met.
 """
@@ -42,13 +54,14 @@ import sys
 DEG = 3.14159265358979 / 180.0
 CAL = ["--set", "smoother.calibration.radar_time_offset=true", "--set", "smoother.calibration.radar_rotation=true",
        "--set", "smoother.calibration.lidar_time_offset=true"]
+CAL_RI = ["--set", "smoother.calibration.radar_time_offset=true", "--set", "smoother.calibration.radar_rotation=true"]
 
 
-def run(build, src, dataset, out, extra):
+def run(build, src, dataset, out, extra, mode="LRI"):
     os.makedirs(out, exist_ok=True)
     cmd = [os.path.join(build, "tools/offline/roamer_offline"), "--dataset", dataset, "--out", out, "--radar-log",
            os.path.join(dataset, "radar_velocity.log"), "--config-dir", os.path.join(src, "config"), "--quiet",
-           "--mode", "LRI"] + extra
+           "--mode", mode] + extra
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode:
         print("FAILED: %s\n%s%s" % (" ".join(cmd), r.stdout, r.stderr))
@@ -82,6 +95,11 @@ def main():
         "Calibrated": run(a.build, src, a.calibrated, os.path.join(a.out, "Calibrated"), []),
         "Miscal": run(a.build, src, a.miscalibrated, os.path.join(a.out, "Miscal"), []),
         "Miscal-Online": run(a.build, src, a.miscalibrated, os.path.join(a.out, "Miscal-Online"), CAL),
+        "RI-Calibrated": run(a.build, src, a.calibrated, os.path.join(a.out, "RI-Calibrated"), [], "RI"),
+        "RI-Calibrated-Online": run(a.build, src, a.calibrated, os.path.join(a.out, "RI-Calibrated-Online"), CAL_RI,
+                                    "RI"),
+        "RI-Miscal": run(a.build, src, a.miscalibrated, os.path.join(a.out, "RI-Miscal"), [], "RI"),
+        "RI-Miscal-Online": run(a.build, src, a.miscalibrated, os.path.join(a.out, "RI-Miscal-Online"), CAL_RI, "RI"),
     }
     rows = list(csv.DictReader(open(os.path.join(a.out, "Miscal-Online", "calibration.csv"))))
     t0 = float(rows[0]["t_s"])
@@ -117,10 +135,28 @@ def main():
                         "lidar_err_max_10_60s_s": lidar_err_max_10_60, "lidar_time_offset_at_60s_s": lidar_60,
                         "lidar_time_offset_end_s": float(rows[-1]["lidar_time_offset_s"]),
                         "lidar_time_offset_sigma_end_s": float(rows[-1]["lidar_time_offset_sigma_s"])}
-    for k in ["Calibrated", "Miscal", "Miscal-Online"]:
+    ri = {}
+    for name, yaw_truth_deg, td_truth_s in [("RI-Calibrated-Online", 0.0, -0.001), ("RI-Miscal-Online", 2.0, 0.024)]:
+        r_rows = list(csv.DictReader(open(os.path.join(a.out, name, "calibration.csv"))))
+        r_t0 = float(r_rows[0]["t_s"])
+        yaw_z, td_z = 0.0, 0.0
+        for r in r_rows:
+            td_z = max(td_z, abs(float(r["radar_time_offset_s"]) - td_truth_s) / float(r["radar_time_offset_sigma_s"]))
+            if float(r["t_s"]) - r_t0 >= 10.0:
+                yaw_z = max(yaw_z, abs(float(r["radar_rot_z_rad"]) / DEG - yaw_truth_deg) /
+                            (float(r["radar_rot_z_sigma_rad"]) / DEG))
+        ri[name] = {"yaw_max_sigmas_from_10s": yaw_z, "radar_time_offset_max_sigmas": td_z,
+                    "yaw_end_err_deg": float(r_rows[-1]["radar_rot_z_rad"]) / DEG - yaw_truth_deg,
+                    "yaw_sigma_end_deg": float(r_rows[-1]["radar_rot_z_sigma_rad"]) / DEG,
+                    "radar_time_offset_end_s": float(r_rows[-1]["radar_time_offset_s"]),
+                    "radar_time_offset_sigma_end_s": float(r_rows[-1]["radar_time_offset_sigma_s"])}
+    m["calibration_ri"] = ri
+    for k in ["Calibrated", "Miscal", "Miscal-Online", "RI-Calibrated", "RI-Calibrated-Online", "RI-Miscal",
+              "RI-Miscal-Online"]:
         print("%-14s vel RMSE fwd %.4f lat %.4f vert %.4f m/s" % (
             k, m[k]["vel_fwd_rmse_mps"], m[k]["vel_lat_rmse_mps"], m[k]["vel_vert_rmse_mps"]))
     print("calibration: %s" % json.dumps(m["calibration"]))
+    print("calibration RI: %s" % json.dumps(ri))
     with open(os.path.join(a.out, "metrics.json"), "w") as f:
         json.dump(m, f, indent=2)
     c, o, x = m["Calibrated"], m["Miscal-Online"], m["Miscal"]
@@ -130,6 +166,13 @@ def main():
         "met" if max(ratio.values()) <= 1.2 else "NOT met"))
     print("time offset error at end %.1f ms (issue target 2 ms: %s)" % (
         abs(td_end - 0.025) * 1e3, "met" if abs(td_end - 0.025) <= 0.002 else "NOT met"))
+    keys = ["vel_fwd_rmse_mps", "vel_lat_rmse_mps", "vel_vert_rmse_mps"]
+    ri_c, ri_co, ri_x, ri_xo = m["RI-Calibrated"], m["RI-Calibrated-Online"], m["RI-Miscal"], m["RI-Miscal-Online"]
+    ri_ratio = [ri_xo[k] / ri_c[k] for k in keys]
+    ri_ratio_cal = [ri_co[k] / ri_c[k] for k in keys]
+    print("RI ratio to RI-Calibrated: fwd %.2f lat %.2f vert %.2f (issue target 1.2: %s)" % (
+        ri_ratio[0], ri_ratio[1], ri_ratio[2], "met" if max(ri_ratio) <= 1.2 else "NOT met"))
+    print("RI-Calibrated-Online to RI-Calibrated: fwd %.2f lat %.2f vert %.2f" % tuple(ri_ratio_cal))
     checks = [
         ("yaw within 0.2 deg of truth at every solve from 60 s", yaw_err_max_after_60 <= 0.2),
         ("LiDAR time offset within 2 ms of truth at every solve in [10 s, 60 s]", lidar_err_max_10_60 <= 0.002),
@@ -142,6 +185,18 @@ def main():
         ("fwd RMSE <= 1.15 x calibrated run", ratio["vel_fwd_rmse_mps"] <= 1.15),
         ("lat RMSE <= 1.2 x calibrated run", ratio["vel_lat_rmse_mps"] <= 1.2),
         ("vert RMSE <= 1.1 x calibrated run", ratio["vel_vert_rmse_mps"] <= 1.1),
+        ("RI: lateral RMSE <= 0.3 x uncalibrated", ri_xo["vel_lat_rmse_mps"] <= 0.3 * ri_x["vel_lat_rmse_mps"]),
+        ("RI: vertical RMSE <= 0.2 x uncalibrated", ri_xo["vel_vert_rmse_mps"] <= 0.2 * ri_x["vel_vert_rmse_mps"]),
+        ("RI: fwd / lat / vert RMSE <= 1.5 / 3.0 / 1.8 x RI-Calibrated",
+         ri_ratio[0] <= 1.5 and ri_ratio[1] <= 3.0 and ri_ratio[2] <= 1.8),
+        ("RI: online calibration on the calibrated drive <= 1.3 / 1.8 / 1.5 x RI-Calibrated",
+         ri_ratio_cal[0] <= 1.3 and ri_ratio_cal[1] <= 1.8 and ri_ratio_cal[2] <= 1.5),
+        ("RI: yaw within 2 sigma of truth at every solve from 10 s (both drives)",
+         all(ri[n]["yaw_max_sigmas_from_10s"] <= 2.0 for n in ri)),
+        ("RI: yaw within 0.2 deg of truth at the end (both drives)",
+         all(abs(ri[n]["yaw_end_err_deg"]) <= 0.2 for n in ri)),
+        ("RI: radar time offset within 1.5 sigma of the IMU-clock truth at every solve (both drives)",
+         all(ri[n]["radar_time_offset_max_sigmas"] <= 1.5 for n in ri)),
     ]
     for name, ok in checks:
         print("%s %s" % ("ok  " if ok else "FAIL", name))
