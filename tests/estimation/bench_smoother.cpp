@@ -4,7 +4,7 @@
 //   bench_smoother [--policy grid|per_imu] [--node-period S] [--solve-period S]
 //                  [--mode LI|RI|LRI] [--radar radial|forward]
 //                  [--solver dense_schur|sparse_normal_cholesky|dense_qr|block_elimination] [--iterations N]
-//                  [--no-covariance] [--duration S] [--seed N]
+//                  [--no-covariance] [--relinearize-threshold T] [--duration S] [--seed N]
 // The last line ("bench_smoother_run: ...") is one line per run, the one the README tables quote.
 #include <algorithm>
 #include <chrono>
@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
                                                       : LinearSolver::kDenseSchur;
     } else if (a == "--iterations") {
       p.max_iterations = std::stoi(next());
+    } else if (a == "--relinearize-threshold") {
+      p.relinearize_threshold = std::stod(next());
     } else if (a == "--no-covariance") {
       p.compute_covariance = false;
     } else if (a == "--duration") {
@@ -89,7 +91,17 @@ int main(int argc, char** argv) {
   FixedLagSmoother s(p, vehicle);
   std::vector<double> solve_ms, cov_ms;
   std::vector<int> nodes;
+  // Work per solve: LM iterations (as Ceres counts them), how many solves stopped at the cap
+  // without converging, and (block_elimination) passes over the terms and what each term did.
+  double sum_iterations = 0, sum_passes = 0, sum_evaluated = 0, sum_reused = 0, sum_linear = 0;
+  size_t at_cap = 0;
   s.SetSmoothedCallback([&](const SmoothedOutput& o) {
+    sum_iterations += o.iterations;
+    if (!o.converged && o.iterations >= p.max_iterations + 1) ++at_cap;
+    sum_passes += o.linearisations;
+    sum_evaluated += o.terms_evaluated;
+    sum_reused += o.terms_reused;
+    sum_linear += o.terms_linear_model;
     solve_ms.push_back(o.solve_time_s * 1e3);
     cov_ms.push_back(s.counters().last_covariance_time_s * 1e3);
     nodes.push_back(o.nodes);
@@ -134,11 +146,16 @@ int main(int argc, char** argv) {
   for (int n : nodes) mean_nodes += n;
   mean_nodes /= nodes.size();
   std::printf("bench_smoother: policy=%s node_period=%.3fs solve_period=%.3fs mode=%s radar=%s solver=%s "
-              "iterations=%d covariance=%d drive=%.0fs seed=%u\n",
+              "iterations=%d covariance=%d relinearize_threshold=%g drive=%.0fs seed=%u\n",
               ToString(p.node_policy), p.node_period_s, p.solve_period_s, ToString(p.mode),
               ToString(p.radar_factor), ToString(p.linear_solver), p.max_iterations,
-              p.compute_covariance ? 1 : 0, duration, seed);
+              p.compute_covariance ? 1 : 0, p.relinearize_threshold, duration, seed);
   std::printf("  solves %zu, mean window nodes %.1f\n", solve_ms.size(), mean_nodes);
+  const double n_solves = static_cast<double>(solve_ms.size());
+  std::printf("  per solve: iterations %.2f (at the cap unconverged: %zu of %zu), passes over the terms %.2f, "
+              "terms evaluated %.1f, reused bit for bit %.1f, by linear model %.1f\n",
+              sum_iterations / n_solves, at_cap, solve_ms.size(), sum_passes / n_solves, sum_evaluated / n_solves,
+              sum_reused / n_solves, sum_linear / n_solves);
   std::printf("  per-update time, thread CPU [ms]: p50 %.3f  mean %.3f  p99 %.3f  max %.3f\n",
               pct(update_cpu_ms, 0.5), mean(update_cpu_ms), pct(update_cpu_ms, 0.99), pct(update_cpu_ms, 1.0));
   std::printf("  per-update solve time, wall [ms]: p50 %.3f  p99 %.3f  max %.3f\n",
@@ -151,10 +168,10 @@ int main(int argc, char** argv) {
               e.v_body_rmse, e.v_fwd_rmse, e.v_lat_rmse, e.v_vert_rmse, e.pos_final, e.rot_max_deg);
   std::printf("bench_smoother_run: policy=%s node_period=%.3f solve_period=%.3f nodes=%.1f updates=%zu "
               "cpu_ms p50=%.3f mean=%.3f p99=%.3f max=%.3f cov_ms mean=%.3f realtime=%.1fx "
-              "v_rmse fwd=%.4f lat=%.4f vert=%.4f\n",
+              "v_rmse fwd=%.4f lat=%.4f vert=%.4f evals_per_solve=%.1f\n",
               ToString(p.node_policy), p.node_period_s, p.solve_period_s, mean_nodes, update_cpu_ms.size(),
               pct(update_cpu_ms, 0.5), mean(update_cpu_ms), pct(update_cpu_ms, 0.99), pct(update_cpu_ms, 1.0),
               mean(cov_ms), duration / cpu_s, e.v_fwd_rmse, e.v_lat_rmse,
-              e.v_vert_rmse);
+              e.v_vert_rmse, sum_evaluated / n_solves);
   return 0;
 }

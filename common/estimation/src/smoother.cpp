@@ -107,6 +107,7 @@ struct FixedLagSmoother::Impl {
   StandstillTerms standstill_terms;
   PriorTerms prior_terms;
   std::unique_ptr<MarginalizationPrior> marg;
+  uint64_t marg_serial = 0;  ///< marg's version for the block solver's cache (window.h OwnedCost)
   std::vector<int64_t> leaving;  ///< MarginaliseOld's scratch: the nodes leaving the lag
   std::set<const double*> drop;  ///< and their blocks
   BlockSolver block_solver;  ///< linear_solver: block_elimination (keeps its buffers across solves)
@@ -295,6 +296,7 @@ struct FixedLagSmoother::Impl {
     calibration_terms.AddRandomWalks(window, NsToSeconds(first_kept->first - leaving.front()), info.get());
     if (info->Marginalise()) {
       marg = std::move(info);
+      marg_serial = NextCostSerial();
       calibration_terms.SetPriorsInMarginal(true);
     } else {
       // The factor library refused (e.g. non-finite terms). The previous prior refers to the
@@ -326,6 +328,7 @@ struct FixedLagSmoother::Impl {
     bool covariance_done = false;
     std::optional<std::pair<Mat6, Mat3>> covariance;
     double covariance_time_s = 0.0;
+    int linearisations = 0, terms_evaluated = 0, terms_reused = 0, terms_linear_model = 0;
   };
 
   void Solve() {
@@ -341,7 +344,7 @@ struct FixedLagSmoother::Impl {
     prior_terms.UpdateAnchor(window);
     const Term anchor = prior_terms.AnchorTerm(window);
     std::vector<Term> terms = CollectTerms();
-    if (marg) terms.push_back({marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode});
+    if (marg) terms.push_back({marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode, marg_serial});
     terms.push_back(anchor);
     if (!block_solver.Handles(window, terms)) return false;
     EvaluateNewMeasurements();  // test ratios before the measurements are fused
@@ -349,6 +352,7 @@ struct FixedLagSmoother::Impl {
     o.max_iterations = degradation.Iterations(params.max_iterations);
     o.initial_trust_region_radius = params.initial_trust_region_radius;
     o.compute_covariance = params.compute_covariance;
+    o.relinearize_threshold = params.relinearize_threshold;
     const BlockSolveSummary bs = block_solver.Solve(terms, o);
     SolveOutcome out;
     out.usable = bs.usable;
@@ -359,6 +363,10 @@ struct FixedLagSmoother::Impl {
     out.covariance_done = true;
     out.covariance_time_s = bs.covariance_time_s;
     if (bs.has_covariance) out.covariance = std::make_pair(bs.pose_cov_tangent, bs.vel_cov);
+    out.linearisations = bs.linearisations;
+    out.terms_evaluated = bs.terms_evaluated;
+    out.terms_reused = bs.terms_reused;
+    out.terms_linear_model = bs.terms_linear_model;
     AfterSolve(out, &terms, anchor, static_cast<int>(terms.size()), t_start);
     return true;
   }
@@ -429,7 +437,7 @@ struct FixedLagSmoother::Impl {
     if (params.compute_covariance && summary.covariance_done) {
       if (summary.covariance) SetNewestCovariance(&newest, summary.covariance->first, summary.covariance->second);
     } else if (params.compute_covariance) {
-      if (marg) terms.push_back({marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode});
+      if (marg) terms.push_back({marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode, marg_serial});
       terms.push_back(anchor);
       UpdateNewestCovariance(&newest, terms);
     }
@@ -466,6 +474,10 @@ struct FixedLagSmoother::Impl {
       out.final_cost = summary.final_cost;
       out.nodes = static_cast<int>(window.size());
       out.residual_blocks = blocks;
+      out.linearisations = summary.linearisations;
+      out.terms_evaluated = summary.terms_evaluated;
+      out.terms_reused = summary.terms_reused;
+      out.terms_linear_model = summary.terms_linear_model;
       smoothed_cb(out);
     }
     // Re-base the IMU-rate output on the newest node and catch up to the newest sample.

@@ -137,6 +137,7 @@ const ParamTable<SmootherParams>& SmootherParamTable() {
         ROAMER_PARAM(P, imu_bias_walk_scale, "imu_bias_walk_scale", "", Range::OpenClosed(0, 1000), "multiplies gyro and accel bias random walks"),
         ROAMER_PARAM(P, linear_solver, "linear_solver", "", Range::Any(), "block_elimination: the window's own LM (block Cholesky in time order); the others: Ceres, a fresh problem per solve"),
         ROAMER_PARAM(P, compute_covariance, "compute_covariance", "", Range::Any(), "covariance of the newest node after each solve"),
+        ROAMER_PARAM(P, relinearize_threshold, "relinearize_threshold", "rad, m, m/s", Range::Closed(0, 1), "block_elimination: a term whose nodes moved less than this per tangent component since its last evaluation uses its linear model (0: off)"),
         ROAMER_PARAM(P, lidar_huber_scale, "lidar_huber_scale", "sigma", Range::OpenClosed(0, 100), "Huber threshold on the whitened 6-d LiDAR residual norm"),
         ROAMER_PARAM(P, radar_huber_scale, "radar_huber_scale", "sigma", Range::OpenClosed(0, 100), "Huber threshold on the whitened radar residual"),
         ROAMER_PARAM(P, radar_sigma_mps, "radar_sigma_mps", "m/s", Range::OpenClosed(0, 10), "radar speed noise"),

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -63,63 +64,187 @@ bool BlockSolver::Handles(const Window& w, const std::vector<Term>& terms) {
 bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
   const int N = static_cast<int>(nodes_.size());
   sys->Reset(N);
+  ++pass_;
   for (const Term& term : terms) {
-    const ceres::CostFunction& cost = *term.cost;
-    const int m = cost.num_residuals();
-    const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
-    const size_t nb = term.blocks.size();
-    // Scratch grown to the largest term seen, never shrunk: no allocation per term.
-    if (J_amb_.size() < nb) J_amb_.resize(nb);
-    jac_ptrs_.resize(nb);
-    x_ptrs_.assign(term.blocks.begin(), term.blocks.end());
-    for (size_t i = 0; i < nb; ++i) {
-      if (J_amb_[i].size() < static_cast<size_t>(m * sizes[i])) J_amb_[i].resize(m * sizes[i]);
-      jac_ptrs_[i] = J_amb_[i].data();
-    }
-    if (r_.size() < static_cast<size_t>(m)) r_.resize(m);
-    Eigen::Map<Eigen::VectorXd> r(r_.data(), m);
-    if (!cost.Evaluate(x_ptrs_.data(), r.data(), jac_ptrs_.data())) return false;
-    // The distinct nodes of the term, in time order, and its Jacobian per node (15 columns each).
+    // The distinct nodes of the term, in time order (the order of its cached blocks: the window's
+    // time order of the nodes never changes while they live).
     term_nodes_.clear();
-    for (size_t i = 0; i < nb; ++i) term_nodes_.push_back(where_.at(term.blocks[i]).node);
+    for (double* b : term.blocks) term_nodes_.push_back(where_.at(b).node);
     std::sort(term_nodes_.begin(), term_nodes_.end());
     term_nodes_.erase(std::unique(term_nodes_.begin(), term_nodes_.end()), term_nodes_.end());
-    const int kn = static_cast<int>(term_nodes_.size());
-    if (J_.size() < static_cast<size_t>(m * 15 * kn)) J_.resize(m * 15 * kn);
-    Eigen::Map<Eigen::MatrixXd> J(J_.data(), m, 15 * kn);
-    J.setZero();
-    for (size_t i = 0; i < nb; ++i) {
-      const Slot s = where_.at(term.blocks[i]);
-      const int p = static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
-                                     term_nodes_.begin());
-      // A pose block's tangent Jacobian is its first 6 ambient columns (PlusJacobian = [I6; 0],
-      // pose_manifold.h); velocity and bias are Euclidean.
-      const int tangent = TangentSizeOf(sizes[i]);
-      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
-          J_amb(J_amb_[i].data(), m, sizes[i]);
-      J.middleCols(15 * p + s.col, tangent) += J_amb.leftCols(tangent);
-    }
-    if (!r.allFinite() || !J.allFinite()) return false;
-    const double sq = r.squaredNorm();
-    if (term.loss != nullptr) {
-      double rho[3];
-      term.loss->Evaluate(sq, rho);
-      sys->cost += 0.5 * rho[0];
-      ApplyLossCorrection(*term.loss, r, J);
-    } else {
-      sys->cost += 0.5 * sq;
-    }
-    for (int p = 0; p < kn; ++p) {
-      const auto Jp = J.middleCols<15>(15 * p);
-      const int a = term_nodes_[p];
-      sys->g[a].noalias() += Jp.transpose() * r;
-      sys->diag[a].noalias() += Jp.transpose() * Jp;
-      for (int q = p + 1; q < kn; ++q) {
-        sys->Off(a, term_nodes_[q]).noalias() += Jp.transpose() * J.middleCols<15>(15 * q);
+    Linearisation* lin = &scratch_;
+    bool evaluate = true;
+    const Vec15* model_delta = nullptr;
+    if (reuse_ && term.serial != 0) {
+      const auto [it, inserted] = cache_.try_emplace(term.serial);
+      lin = &it->second;
+      lin->used = pass_;
+      if (!inserted && lin->loss == term.loss && lin->blocks == term.blocks &&
+          lin->kn == static_cast<int>(term_nodes_.size())) {
+        bool same = true;
+        const double* x0 = lin->x0.data();
+        const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
+        for (size_t i = 0; i < term.blocks.size() && same; ++i) {
+          same = std::memcmp(term.blocks[i], x0, sizeof(double) * sizes[i]) == 0;
+          x0 += sizes[i];
+        }
+        if (same) {
+          evaluate = false;
+          ++counts_.reused;
+        } else if (threshold_ > 0.0 && Moved(*lin) < threshold_) {
+          evaluate = false;
+          model_delta = delta_.data();
+          ++counts_.linear_model;
+        }
       }
     }
+    if (evaluate) {
+      if (!Linearise(term, lin)) return false;
+      ++counts_.evaluated;
+    }
+    AddTo(*lin, model_delta, sys);
   }
   return std::isfinite(sys->cost);
+}
+
+bool BlockSolver::Linearise(const Term& term, Linearisation* lin) {
+  // Marked unusable until it holds this evaluation.
+  lin->blocks.clear();
+  lin->kn = 0;
+  const ceres::CostFunction& cost = *term.cost;
+  const int m = cost.num_residuals();
+  const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
+  const size_t nb = term.blocks.size();
+  // Scratch grown to the largest term seen, never shrunk: no allocation per term.
+  if (J_amb_.size() < nb) J_amb_.resize(nb);
+  jac_ptrs_.resize(nb);
+  x_ptrs_.assign(term.blocks.begin(), term.blocks.end());
+  for (size_t i = 0; i < nb; ++i) {
+    if (J_amb_[i].size() < static_cast<size_t>(m * sizes[i])) J_amb_[i].resize(m * sizes[i]);
+    jac_ptrs_[i] = J_amb_[i].data();
+  }
+  if (r_.size() < static_cast<size_t>(m)) r_.resize(m);
+  Eigen::Map<Eigen::VectorXd> r(r_.data(), m);
+  if (!cost.Evaluate(x_ptrs_.data(), r.data(), jac_ptrs_.data())) return false;
+  // The term's Jacobian per node (15 columns each, term_nodes_' order).
+  const int kn = static_cast<int>(term_nodes_.size());
+  if (J_.size() < static_cast<size_t>(m * 15 * kn)) J_.resize(m * 15 * kn);
+  Eigen::Map<Eigen::MatrixXd> J(J_.data(), m, 15 * kn);
+  J.setZero();
+  for (size_t i = 0; i < nb; ++i) {
+    const Slot s = where_.at(term.blocks[i]);
+    const int p = static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
+                                   term_nodes_.begin());
+    // A pose block's tangent Jacobian is its first 6 ambient columns (PlusJacobian = [I6; 0],
+    // pose_manifold.h); velocity and bias are Euclidean.
+    const int tangent = TangentSizeOf(sizes[i]);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+        J_amb(J_amb_[i].data(), m, sizes[i]);
+    J.middleCols(15 * p + s.col, tangent) += J_amb.leftCols(tangent);
+  }
+  if (!r.allFinite() || !J.allFinite()) return false;
+  const double sq = r.squaredNorm();
+  if (term.loss != nullptr) {
+    double rho[3];
+    term.loss->Evaluate(sq, rho);
+    lin->cost = 0.5 * rho[0];
+    ApplyLossCorrection(*term.loss, r, J);
+  } else {
+    lin->cost = 0.5 * sq;
+  }
+  lin->g.resize(kn);
+  lin->H.resize(kn * (kn + 1) / 2);
+  int h = 0;
+  for (int p = 0; p < kn; ++p) {
+    const auto Jp = J.middleCols<15>(15 * p);
+    lin->g[p].noalias() = Jp.transpose() * r;
+    lin->H[h++].noalias() = Jp.transpose() * Jp;
+    for (int q = p + 1; q < kn; ++q) lin->H[h++].noalias() = Jp.transpose() * J.middleCols<15>(15 * q);
+  }
+  size_t total = 0;
+  for (size_t i = 0; i < nb; ++i) total += sizes[i];
+  lin->x0.resize(total);
+  double* x0 = lin->x0.data();
+  for (size_t i = 0; i < nb; ++i) {
+    std::copy(term.blocks[i], term.blocks[i] + sizes[i], x0);
+    x0 += sizes[i];
+  }
+  lin->loss = term.loss;
+  lin->blocks.assign(term.blocks.begin(), term.blocks.end());
+  lin->kn = kn;
+  return true;
+}
+
+double BlockSolver::Moved(const Linearisation& lin) {
+  delta_.resize(lin.kn);
+  for (Vec15& d : delta_) d.setZero();
+  const double* x0 = lin.x0.data();
+  for (double* b : lin.blocks) {
+    const Slot s = where_.at(b);
+    const int p = static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
+                                   term_nodes_.begin());
+    Vec15& d = delta_[p];
+    if (s.col == 0) {
+      d.head<6>() = PoseMinus(b, x0);
+      x0 += kPoseAmbientSize;
+    } else {
+      const int n = s.col == 6 ? 3 : 6;
+      for (int i = 0; i < n; ++i) d[s.col + i] = b[i] - x0[i];
+      x0 += n;
+    }
+  }
+  double moved = 0.0;
+  for (const Vec15& d : delta_) {
+    if (!d.allFinite()) return std::numeric_limits<double>::infinity();
+    moved = std::max(moved, d.cwiseAbs().maxCoeff());
+  }
+  return moved;
+}
+
+void BlockSolver::AddTo(const Linearisation& lin, const Vec15* delta, System* sys) {
+  const int kn = lin.kn;
+  if (delta == nullptr) {
+    sys->cost += lin.cost;
+    int h = 0;
+    for (int p = 0; p < kn; ++p) {
+      const int a = term_nodes_[p];
+      sys->g[a] += lin.g[p];
+      sys->diag[a] += lin.H[h++];
+      for (int q = p + 1; q < kn; ++q) sys->Off(a, term_nodes_[q]) += lin.H[h++];
+    }
+    return;
+  }
+  // The quadratic model about x0: g = g0 + H0 δ, cost = c0 + g0ᵀδ + ½ δᵀH0δ.
+  Hd_.resize(kn);
+  for (Vec15& v : Hd_) v.setZero();
+  int h = 0;
+  for (int p = 0; p < kn; ++p) {
+    Hd_[p].noalias() += lin.H[h++] * delta[p];
+    for (int q = p + 1; q < kn; ++q, ++h) {
+      Hd_[p].noalias() += lin.H[h] * delta[q];
+      Hd_[q].noalias() += lin.H[h].transpose() * delta[p];
+    }
+  }
+  double cost = lin.cost;
+  for (int p = 0; p < kn; ++p) cost += lin.g[p].dot(delta[p]) + 0.5 * delta[p].dot(Hd_[p]);
+  sys->cost += cost;
+  h = 0;
+  for (int p = 0; p < kn; ++p) {
+    const int a = term_nodes_[p];
+    sys->g[a] += lin.g[p] + Hd_[p];
+    sys->diag[a] += lin.H[h++];
+    for (int q = p + 1; q < kn; ++q) sys->Off(a, term_nodes_[q]) += lin.H[h++];
+  }
+}
+
+void BlockSolver::DropUnusedSince(uint64_t since) {
+  for (auto it = cache_.begin(); it != cache_.end();) {
+    if (it->second.used < since) {
+      it = cache_.erase(it);
+    } else {
+      ++it;
+    }
+  }
 }
 
 bool BlockSolver::Eliminate(const System& sys, double radius, std::vector<Vec15>* delta,
@@ -213,7 +338,22 @@ void BlockSolver::ApplyStep(const std::vector<Vec15>& delta) {
 BlockSolveSummary BlockSolver::Solve(const std::vector<Term>& terms, const BlockSolveOptions& o) {
   BlockSolveSummary out;
   const int N = static_cast<int>(nodes_.size());
-  if (!Accumulate(terms, &sys_)) return out;
+  reuse_ = o.reuse_linearisations;
+  threshold_ = reuse_ ? o.relinearize_threshold : 0.0;
+  counts_ = Counts{};
+  const uint64_t first_pass = pass_ + 1;
+  const auto finish = [&]() {
+    out.linearisations = static_cast<int>(pass_ + 1 - first_pass);
+    out.terms_evaluated = counts_.evaluated;
+    out.terms_reused = counts_.reused;
+    out.terms_linear_model = counts_.linear_model;
+    // The entries of terms that left the window or were replaced go.
+    DropUnusedSince(first_pass);
+  };
+  if (!Accumulate(terms, &sys_)) {
+    finish();
+    return out;
+  }
   out.initial_cost = sys_.cost;
   out.iterations = 1;
   auto max_gradient = [](const System& s) {
@@ -275,6 +415,7 @@ BlockSolveSummary BlockSolver::Solve(const std::vector<Term>& terms, const Block
     out.has_covariance = CovarianceFrom(sys_, &out.pose_cov_tangent, &out.vel_cov);
     out.covariance_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cov).count();
   }
+  finish();
   return out;
 }
 
@@ -292,6 +433,9 @@ bool BlockSolver::CovarianceFrom(const System& sys, Mat6* pose_cov, Mat3* vel_co
 }
 
 bool BlockSolver::NewestCovariance(const std::vector<Term>& terms, Mat6* pose_cov, Mat3* vel_cov) {
+  // After another solver's steps every node has moved: nothing to reuse.
+  reuse_ = false;
+  threshold_ = 0.0;
   if (!Accumulate(terms, &sys_)) return false;
   return CovarianceFrom(sys_, pose_cov, vel_cov);
 }

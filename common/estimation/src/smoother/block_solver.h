@@ -21,6 +21,20 @@
 // tangent [δθ; δp] through the [I; 0] convention of pose_manifold.h), the robust loss applied as
 // Ceres' Corrector does (linearization.h). Deterministic: terms and nodes in a fixed order, one
 // thread. Internal to roamer_estimation.
+//
+// Linearisations kept across evaluations. Each term's contribution (its cost ½ρ, its gradient
+// blocks g_p = J̃_pᵀ r̃ and information blocks H_pq = J̃_pᵀ J̃_q over its nodes, after the loss
+// correction) is cached with the values of its blocks and the cost function's serial (window.h
+// OwnedCost: a replaced or changed function has a new serial, so a stale entry is never hit; an
+// entry not used by a solve is dropped). A term whose blocks are bitwise where its cache was taken
+// adds the cached blocks: the same numbers the evaluation would give, so the solve is unchanged bit
+// for bit; it pays at least in the first evaluation of a solve, where the old nodes still sit where
+// the last solve left them. With relinearize_threshold τ > 0 (iSAM2's fluid relinearisation,
+// Kaess et al. 2012, Sec. 5), a term whose blocks all moved less than τ in every tangent component
+// since its linearisation point x₀ (δ = x ⊟ x₀: pose [δθ rad; δp m] by PoseManifold's Minus,
+// velocity m/s, bias m/s² and rad/s) is not evaluated: its contribution is the quadratic model
+// about x₀ the LM step itself assumes, cost c₀ + g₀ᵀδ + ½ δᵀH₀δ, gradient g₀ + H₀δ, information H₀;
+// the term is evaluated afresh (and its cache moved) once a component exceeds τ.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
@@ -37,6 +51,11 @@ struct BlockSolveOptions {
   int max_iterations = 4;
   double initial_trust_region_radius = 1e4;
   bool compute_covariance = true;  ///< newest node's covariance at the solution
+  /// Reuse a term's cached linearisation when its blocks are bitwise unchanged (same result).
+  bool reuse_linearisations = true;
+  /// τ ≥ 0: terms whose blocks moved less than τ per tangent component use their linear model
+  /// (file comment); 0: every moved term is evaluated. Needs reuse_linearisations.
+  double relinearize_threshold = 0.0;
 };
 
 struct BlockSolveSummary {
@@ -48,6 +67,10 @@ struct BlockSolveSummary {
   double covariance_time_s = 0.0;        ///< wall time of the covariance's elimination
   Mat6 pose_cov_tangent = Mat6::Zero();  ///< newest node, over the pose tangent [δθ; δp]
   Mat3 vel_cov = Mat3::Zero();           ///< newest node, world
+  int linearisations = 0;       ///< passes over the terms (initial, one per step tried)
+  int terms_evaluated = 0;      ///< cost function evaluations over those passes
+  int terms_reused = 0;         ///< cached linearisations added unchanged (blocks bitwise equal)
+  int terms_linear_model = 0;   ///< terms added by their linear model (relinearize_threshold)
 };
 
 class BlockSolver {
@@ -85,9 +108,33 @@ class BlockSolver {
     Mat15& Off(int a, int b);  ///< a < b, created zero if absent
   };
 
-  /// Linearises every term at the nodes' current values into `sys`; false on a failed or
-  /// non-finite evaluation.
+  /// One term's linearisation, as cached (file comment).
+  struct Linearisation {
+    const ceres::LossFunction* loss = nullptr;
+    std::vector<double*> blocks;  ///< the term's blocks, in its order
+    std::vector<double> x0;       ///< their values at the linearisation, concatenated
+    int kn = 0;                   ///< distinct nodes of the term
+    double cost = 0.0;            ///< ½ ρ(‖r‖²)
+    std::vector<Vec15> g;         ///< per node, in time order
+    std::vector<Mat15> H;         ///< upper blocks (p, q ≥ p), row after row
+    uint64_t used = 0;            ///< the last pass that used it
+  };
+  struct Counts {
+    int evaluated = 0, reused = 0, linear_model = 0;
+  };
+
+  /// Linearises every term at the nodes' current values into `sys` (cached linearisations as
+  /// the options allow); false on a failed or non-finite evaluation.
   bool Accumulate(const std::vector<Term>& terms, System* sys);
+  /// Evaluates `term` at the current values into `lin` (x0, cost, g, H).
+  bool Linearise(const Term& term, Linearisation* lin);
+  /// Adds lin's blocks to sys, moved by the linear model over delta_ (nullptr: as cached).
+  void AddTo(const Linearisation& lin, const Vec15* delta, System* sys);
+  /// max over the term's tangent components of |x ⊟ x0| into delta_ per node; +inf when a block
+  /// is non-finite.
+  double Moved(const Linearisation& lin);
+  /// Drops the cache entries no pass used since `since`.
+  void DropUnusedSince(uint64_t since);
   /// Solves (H + damping) δ = −g by block elimination in time order (damping: diag(H)/μ, or none
   /// for μ = ∞); with info_newest, the newest node's information left after eliminating the rest.
   bool Eliminate(const System& sys, double radius, std::vector<Vec15>* delta, Mat15* info_newest);
@@ -96,6 +143,15 @@ class BlockSolver {
   void SaveState();
   void RestoreState();
   void ApplyStep(const std::vector<Vec15>& delta);
+
+  bool reuse_ = false;
+  double threshold_ = 0.0;
+  uint64_t pass_ = 0;
+  Counts counts_;
+  std::unordered_map<uint64_t, Linearisation> cache_;  ///< by Term::serial
+  Linearisation scratch_;                              ///< for terms without a serial
+  std::vector<Vec15> delta_;                           ///< Moved()'s tangent delta per term node
+  std::vector<Vec15> Hd_;                              ///< AddTo()'s H₀δ per term node
 
   std::vector<Node*> nodes_;
   std::unordered_map<const double*, Slot> where_;

@@ -36,6 +36,7 @@ void ImuTerms::Refresh(const Window& w, const SmootherImuBuffer& imu, const ImuN
     } else if (e.pre->ShouldRepropagate(a.ba(), a.bg(), params.repropagate_accel_bias_mps2,
                                         params.repropagate_gyro_bias_radps)) {
       e.pre->Repropagate(a.ba(), a.bg());
+      e.factor.Changed();  // the factor reads e.pre: its residuals changed in place
       ++counters->repropagations;
     }
   }
@@ -45,7 +46,7 @@ void ImuTerms::Collect(const Window& w, std::vector<Term>* out) const {
   for (const auto& [t, e] : edges_) {
     Node& a = w.At(t);
     Node& b = w.At(e.t_end_ns);
-    out->push_back({e.factor.get(), nullptr, 0.0, {a.pose, a.vel, a.bias, b.pose, b.vel, b.bias}, t});
+    out->push_back({e.factor.get(), nullptr, 0.0, {a.pose, a.vel, a.bias, b.pose, b.vel, b.bias}, t, e.factor.serial()});
   }
 }
 

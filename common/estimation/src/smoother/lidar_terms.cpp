@@ -171,7 +171,8 @@ void LidarTerms::Collect(const Window& w, std::vector<Term>* out) const {
     if (l->withheld) continue;
     Node& a = w.At(l->t0_ns);
     Node& b = w.At(l->t1_ns);
-    out->push_back({l->factor.get(), huber_.get(), params_.lidar_huber_scale, Blocks(w, a, b), l->t0_ns});
+    out->push_back({l->factor.get(), huber_.get(), params_.lidar_huber_scale, Blocks(w, a, b), l->t0_ns,
+                    l->factor.serial()});
   }
 }
 

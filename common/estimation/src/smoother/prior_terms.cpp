@@ -39,8 +39,8 @@ void PriorTerms::Place(const InitialState& s) {
 void PriorTerms::Collect(const Window& w, std::vector<Term>* out) const {
   if (node_t_ns_ == kNoNode || !w.Has(node_t_ns_)) return;
   Node& n = w.At(node_t_ns_);
-  if (pose_) out->push_back({pose_.get(), nullptr, 0.0, {n.pose}, n.t_ns});
-  if (velocity_bias_) out->push_back({velocity_bias_.get(), nullptr, 0.0, {n.vel, n.bias}, n.t_ns});
+  if (pose_) out->push_back({pose_.get(), nullptr, 0.0, {n.pose}, n.t_ns, pose_.serial()});
+  if (velocity_bias_) out->push_back({velocity_bias_.get(), nullptr, 0.0, {n.vel, n.bias}, n.t_ns, velocity_bias_.serial()});
 }
 
 void PriorTerms::OnNodeMarginalised(int64_t t_ns) {
@@ -67,7 +67,7 @@ void PriorTerms::UpdateAnchor(const Window& w) {
 }
 
 Term PriorTerms::AnchorTerm(const Window& w) const {
-  return {anchor_.factor.get(), nullptr, 0.0, {w.Oldest().pose}, w.OldestNs()};
+  return {anchor_.factor.get(), nullptr, 0.0, {w.Oldest().pose}, w.OldestNs(), anchor_.factor.serial()};
 }
 
 // δψ = e_zᵀ R_a δθ_a moves node n by δθ_n = R_nᵀ e_z δψ, δp_n = δp_a + δψ e_z × (p_n − p_a),

@@ -145,7 +145,8 @@ void RadarTerms::Collect(const Window& w, std::vector<Term>* out) const {
   for (const auto& r : entries_) {
     if (!r->factor) continue;
     Node& n = w.At(r->node_t_ns);
-    out->push_back({r->factor.get(), huber_.get(), params_.radar_huber_scale, Blocks(w, n), r->node_t_ns});
+    out->push_back({r->factor.get(), huber_.get(), params_.radar_huber_scale, Blocks(w, n), r->node_t_ns,
+                    r->factor.serial()});
   }
 }
 

@@ -41,11 +41,11 @@ void StandstillTerms::Refresh(const Window& w, const StandstillParams& params) {
 
 void StandstillTerms::Collect(const Window& w, std::vector<Term>* out) const {
   for (const auto& [t, f] : zero_velocity_) {
-    out->push_back({f.get(), nullptr, 0.0, {w.At(t).vel}, t});
+    out->push_back({f.get(), nullptr, 0.0, {w.At(t).vel}, t, f.serial()});
   }
   for (const auto& [t, z] : zero_motion_) {
     if (!z.factor) continue;
-    out->push_back({z.factor.get(), nullptr, 0.0, {w.At(t).pose, w.At(z.t_end_ns).pose}, t});
+    out->push_back({z.factor.get(), nullptr, 0.0, {w.At(t).pose, w.At(z.t_end_ns).pose}, t, z.factor.serial()});
   }
 }
 

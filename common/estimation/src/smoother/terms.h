@@ -54,7 +54,7 @@ class ImuTerms {
   struct Edge {
     int64_t t_end_ns = kNoNode;
     std::unique_ptr<ImuPreintegration> pre;
-    std::unique_ptr<ceres::CostFunction> factor;
+    OwnedCost factor;
   };
   std::map<int64_t, Edge> edges_;  ///< keyed by start node time
   std::vector<ImuIntegrationSample> samples_;  ///< Refresh's scratch: one edge's segments
@@ -98,7 +98,7 @@ class LidarTerms {
     double td_lin_s = 0.0;           ///< the LiDAR time offset δt̂ [s]
     /// the end nodes' biases [m/s², rad/s]
     Vec3 bias_lin_a[2] = {Vec3::Zero(), Vec3::Zero()}, bias_lin_g[2] = {Vec3::Zero(), Vec3::Zero()};
-    std::unique_ptr<ceres::CostFunction> factor;
+    OwnedCost factor;
     bool status_evaluated = false;  ///< test ratio taken (smoother_status.h)
   };
   const SmootherParams& params_;
@@ -134,7 +134,7 @@ class RadarTerms {
     int64_t node_t_ns = kNoNode;  ///< preceding node the factor is built on
     Vec3 bias_lin_a = Vec3::Zero(), bias_lin_g = Vec3::Zero();
     double td_lin_s = 0.0;  ///< radar time offset the lever arm's gyro was taken at (calibrating)
-    std::unique_ptr<ceres::CostFunction> factor;
+    OwnedCost factor;
     bool status_evaluated = false;  ///< test ratio taken (smoother_status.h)
   };
   const SmootherParams& params_;
@@ -194,10 +194,10 @@ class StandstillTerms {
  private:
   struct ZeroMotionEdge {
     int64_t t_end_ns = kNoNode;
-    std::unique_ptr<ceres::CostFunction> factor;
+    OwnedCost factor;
   };
   std::map<int64_t, ZeroMotionEdge> zero_motion_;
-  std::map<int64_t, std::unique_ptr<ceres::CostFunction>> zero_velocity_;  ///< per still node
+  std::map<int64_t, OwnedCost> zero_velocity_;  ///< per still node
 };
 
 /// The initial priors on the first node (tilt; velocity and bias), marginalised with it, and the
@@ -228,11 +228,11 @@ class PriorTerms {
     int64_t node_t_ns = kNoNode;
     Pose3 T;
     Mat6 abs_cov = Mat6::Zero();  ///< [δθ; δp]
-    std::unique_ptr<ceres::CostFunction> factor;
+    OwnedCost factor;
   };
   int64_t node_t_ns_ = kNoNode;
-  std::unique_ptr<ceres::CostFunction> pose_;           ///< tilt, on the pose block
-  std::unique_ptr<ceres::CostFunction> velocity_bias_;  ///< on (velocity, bias)
+  OwnedCost pose_;                                 ///< tilt, on the pose block
+  OwnedCost velocity_bias_;                        ///< on (velocity, bias)
   Anchor anchor_;
 };
 

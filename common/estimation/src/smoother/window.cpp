@@ -1,6 +1,7 @@
 #include "window.h"
 
 #include <algorithm>
+#include <atomic>
 #include <iterator>
 
 #include "roamer/estimation/pose_manifold.h"
@@ -62,6 +63,11 @@ std::vector<int64_t> Window::Stamps() const {
   out.reserve(nodes_.size());
   for (const auto& [t, n] : nodes_) out.push_back(t);
   return out;
+}
+
+uint64_t NextCostSerial() {
+  static std::atomic<uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace roamer::estimation

@@ -47,6 +47,40 @@ struct Node {
 /// A node's blocks as an EstimatorState (no covariance, mode or flags).
 EstimatorState NodeState(const Node& n, double gravity_mps2);
 
+/// A fresh serial (never 0, never repeated in the process) naming one version of a cost function.
+uint64_t NextCostSerial();
+
+/// A terms file's cost function with its serial: a new serial whenever the function is replaced
+/// (assignment) or changed in place (Changed(), e.g. a re-propagated preintegration), so that a
+/// linearisation cached under the serial (block_solver.h) is never reused for other content, even
+/// when a new object lands at a freed one's address.
+class OwnedCost {
+ public:
+  OwnedCost() = default;
+  template <class T>
+  OwnedCost(std::unique_ptr<T> f) : f_(std::move(f)), serial_(f_ ? NextCostSerial() : 0) {}  // NOLINT
+  template <class T>
+  OwnedCost& operator=(std::unique_ptr<T> f) {
+    f_ = std::move(f);
+    serial_ = f_ ? NextCostSerial() : 0;
+    return *this;
+  }
+  void reset() {
+    f_.reset();
+    serial_ = 0;
+  }
+  void Changed() { serial_ = f_ ? NextCostSerial() : 0; }
+  ceres::CostFunction* get() const { return f_.get(); }
+  ceres::CostFunction& operator*() const { return *f_; }
+  ceres::CostFunction* operator->() const { return f_.get(); }
+  explicit operator bool() const { return f_ != nullptr; }
+  uint64_t serial() const { return serial_; }
+
+ private:
+  std::unique_ptr<ceres::CostFunction> f_;
+  uint64_t serial_ = 0;
+};
+
 /// One residual block of the window as the solve, the marginalisation and the covariance see it:
 /// a cost function owned by its terms file, its loss (nullptr: none), the blocks it relates.
 struct Term {
@@ -55,6 +89,8 @@ struct Term {
   double huber_scale = 0.0;   ///< of `loss` (≤ 0: none), for the marginalisation's fresh copy
   std::vector<double*> blocks;
   int64_t owner_t_ns = kNoNode;  ///< node the term is attached to
+  /// The cost function's version (OwnedCost::serial); 0: unknown, its linearisation is never reused.
+  uint64_t serial = 0;
 };
 
 /// The window's calibration states (smoother.calibration.*): Euclidean blocks that live as

@@ -152,6 +152,12 @@ struct SmoothedOutput {
   double final_cost = 0.0;
   int nodes = 0;               ///< nodes in the window
   int residual_blocks = 0;
+  // The block_elimination solve's work (0 with Ceres): passes over the terms, cost function
+  // evaluations, cached linearisations reused bit for bit, terms added by their linear model.
+  int linearisations = 0;
+  int terms_evaluated = 0;
+  int terms_reused = 0;
+  int terms_linear_model = 0;
 };
 
 /// The online calibration states (smoother.calibration.*) after the last solve. Conventions:

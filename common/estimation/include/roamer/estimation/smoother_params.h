@@ -127,6 +127,12 @@ struct SmootherParams {
   double initial_trust_region_radius = 1e10;
   LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;  ///< Ceres; block_elimination is measured faster (README "Smoother speed")
   bool compute_covariance = true;       ///< covariance of the newest node after each solve
+  /// block_elimination only: a term whose nodes all moved less than this in every tangent
+  /// component since it was last evaluated (rotation rad, position m, velocity m/s, biases m/s² and
+  /// rad/s) adds its linear model about that point instead of being evaluated (iSAM2's fluid
+  /// relinearisation, block_solver.h); 0: every moved term is evaluated. Terms whose nodes did not
+  /// move at all reuse their linearisation either way (bit for bit the same).
+  double relinearize_threshold = 0.0;
 
   // IMU noise used by the preintegration: the datasheet values of vehicle.yaml times these. The
   // datasheet describes the sensor on a bench; on the vehicle, engine vibration and terrain shocks
