@@ -15,8 +15,10 @@ target_include_directories(roamer_smoother_testsupport PUBLIC ${CMAKE_CURRENT_SO
 target_compile_options(roamer_smoother_testsupport PRIVATE ${ROAMER_WARNINGS})
 target_link_libraries(roamer_smoother_testsupport PUBLIC roamer_estimation)
 
-roamer_test(test_smoother_parts SOURCES test_smoother_parts.cpp test_smoother_seams.cpp
+roamer_test(test_smoother_parts SOURCES test_smoother_parts.cpp test_smoother_seams.cpp test_smoother_block_solver.cpp
   LIBS roamer_smoother_testsupport roamer_config roamer_formats LABELS unit)
+# The block solver is internal to roamer_estimation (src/smoother/): its cache is tested directly.
+target_include_directories(test_smoother_parts PRIVATE ${PROJECT_SOURCE_DIR}/common/estimation/src)
 roamer_test(test_smoother SOURCES test_smoother.cpp
   LIBS roamer_smoother_testsupport LABELS unit TIMEOUT 300)
 roamer_test(test_smoother_calibration SOURCES test_smoother_calibration.cpp

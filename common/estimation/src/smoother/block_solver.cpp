@@ -440,4 +440,21 @@ bool BlockSolver::NewestCovariance(const std::vector<Term>& terms, Mat6* pose_co
   return CovarianceFrom(sys_, pose_cov, vel_cov);
 }
 
+bool BlockSolver::Linearize(const std::vector<Term>& terms, const BlockSolveOptions& o, double* cost,
+                            std::vector<Vec15>* gradient, BlockSolveSummary* work) {
+  reuse_ = o.reuse_linearisations;
+  threshold_ = reuse_ ? o.relinearize_threshold : 0.0;
+  counts_ = Counts{};
+  const bool ok = Accumulate(terms, &sys_);
+  *work = BlockSolveSummary{};
+  work->linearisations = 1;
+  work->terms_evaluated = counts_.evaluated;
+  work->terms_reused = counts_.reused;
+  work->terms_linear_model = counts_.linear_model;
+  if (!ok) return false;
+  *cost = sys_.cost;
+  *gradient = sys_.g;
+  return true;
+}
+
 }  // namespace roamer::estimation

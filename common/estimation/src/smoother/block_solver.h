@@ -90,6 +90,11 @@ class BlockSolver {
   /// Handles() must have been true for the same terms; false if the information is not positive
   /// definite or the terms do not evaluate.
   bool NewestCovariance(const std::vector<Term>& terms, Mat6* pose_cov, Mat3* vel_cov);
+  /// One pass over `terms` at the nodes' current values as Solve() makes each (the options' reuse
+  /// and relinearize_threshold; the cache is kept): the cost ½ Σ ρ, the gradient per node in time
+  /// order, and the pass's counts in `work` (linearisations, terms_*). For tests; Handles() first.
+  bool Linearize(const std::vector<Term>& terms, const BlockSolveOptions& o, double* cost,
+                 std::vector<Vec15>* gradient, BlockSolveSummary* work);
 
  private:
   struct Slot {
