@@ -417,10 +417,12 @@ TEST(FixedLagSmoother, DeterministicGivenTheSameInputs) {
 // The window's own solve (block_elimination) and Ceres' sparse normal Cholesky minimise the same
 // cost with the same Levenberg-Marquardt rules from the same start: the trajectories agree to far
 // below the estimate's error (not bit-equal: different summation orders), and the newest node's
-// covariance from the elimination equals the one computed from the terms at the solution.
+// covariance from the elimination equals the one computed from the terms at the solution. Every
+// moved term evaluated (relinearize_threshold 0): the same cost as Ceres minimises.
 TEST(FixedLagSmoother, BlockEliminationMatchesCeres) {
   SmootherParams pb = ParamsFor(FusionMode::kLRI);
   pb.linear_solver = LinearSolver::kBlockElimination;
+  pb.relinearize_threshold = 0.0;
   SmootherParams pc = pb;
   pc.linear_solver = LinearSolver::kSparseNormalCholesky;
   auto b = RunDrive(pb, 12.0, 28);
@@ -441,6 +443,39 @@ TEST(FixedLagSmoother, BlockEliminationMatchesCeres) {
   EXPECT_LT(max_dv, 1e-3);  // measured 2.4e-4 m/s; the velocity error itself is ~0.03 m/s
   EXPECT_LT(max_cov_rel, 1e-3);
   EXPECT_NEAR(b.err.v_body_rmse, c.err.v_body_rmse, 1e-4);
+}
+
+// With the relinearisation threshold (the default 0.01) the block solve adds most terms as their
+// linear model about an older point (block_solver.h): not Ceres' cost any more, but close to it.
+// Measured on this drive against Ceres: 2.7 mm largest position difference, 2.3 mm/s velocity,
+// v_body RMSE 0.02212 against 0.02225 m/s.
+TEST(FixedLagSmoother, RelinearizationThresholdStaysCloseToCeres) {
+  SmootherParams pb = ParamsFor(FusionMode::kLRI);
+  pb.linear_solver = LinearSolver::kBlockElimination;
+  pb.relinearize_threshold = 0.01;
+  SmootherParams pc = pb;
+  pc.linear_solver = LinearSolver::kSparseNormalCholesky;
+  auto b = RunDrive(pb, 12.0, 28);
+  auto c = RunDrive(pc, 12.0, 28);
+  ASSERT_EQ(b.result.smoothed.size(), c.result.smoothed.size());
+  ASSERT_GT(b.result.smoothed.size(), 50u);
+  double max_dp = 0.0, max_dv = 0.0;
+  long linear = 0, evaluated = 0;
+  for (size_t i = 0; i < b.result.smoothed.size(); ++i) {
+    const EstimatorState& sb = b.result.smoothed[i].state;
+    const EstimatorState& sc = c.result.smoothed[i].state;
+    ASSERT_EQ(sb.stamp_ns, sc.stamp_ns) << i;
+    max_dp = std::max(max_dp, (sb.T_world_imu.p - sc.T_world_imu.p).norm());
+    max_dv = std::max(max_dv, (sb.v_world_mps - sc.v_world_mps).norm());
+    linear += b.result.smoothed[i].terms_linear_model;
+    evaluated += b.result.smoothed[i].terms_evaluated;
+  }
+  std::printf("threshold 0.01 vs Ceres: max dp %.4f m, max dv %.4f m/s, terms by linear model %ld, evaluated %ld\n",
+              max_dp, max_dv, linear, evaluated);
+  EXPECT_GT(linear, 5 * evaluated);  // the model path carries most of the terms
+  EXPECT_LT(max_dp, 1e-2);
+  EXPECT_LT(max_dv, 1e-2);
+  EXPECT_NEAR(b.err.v_body_rmse, c.err.v_body_rmse, 1e-3);
 }
 
 TEST(FixedLagSmoother, DegradedLidarIsWithheld) {

@@ -271,6 +271,7 @@ TEST(EstimationYaml, RoundTripOfTheShippedConfig) {
   EXPECT_EQ(p.radar_factor, d.radar_factor);
   EXPECT_EQ(p.node_policy, d.node_policy);
   EXPECT_EQ(p.linear_solver, d.linear_solver);
+  EXPECT_DOUBLE_EQ(p.relinearize_threshold, d.relinearize_threshold);
   EXPECT_DOUBLE_EQ(p.lag_s, d.lag_s);
   EXPECT_DOUBLE_EQ(p.node_period_s, d.node_period_s);
   EXPECT_EQ(p.max_iterations, d.max_iterations);

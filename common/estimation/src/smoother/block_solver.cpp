@@ -68,8 +68,12 @@ bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
   for (const Term& term : terms) {
     // The distinct nodes of the term, in time order (the order of its cached blocks: the window's
     // time order of the nodes never changes while they live).
+    term_slots_.clear();
     term_nodes_.clear();
-    for (double* b : term.blocks) term_nodes_.push_back(where_.at(b).node);
+    for (double* b : term.blocks) {
+      term_slots_.push_back(where_.at(b));
+      term_nodes_.push_back(term_slots_.back().node);
+    }
     std::sort(term_nodes_.begin(), term_nodes_.end());
     term_nodes_.erase(std::unique(term_nodes_.begin(), term_nodes_.end()), term_nodes_.end());
     Linearisation* lin = &scratch_;
@@ -132,7 +136,7 @@ bool BlockSolver::Linearise(const Term& term, Linearisation* lin) {
   Eigen::Map<Eigen::MatrixXd> J(J_.data(), m, 15 * kn);
   J.setZero();
   for (size_t i = 0; i < nb; ++i) {
-    const Slot s = where_.at(term.blocks[i]);
+    const Slot s = term_slots_[i];
     const int p = static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
                                    term_nodes_.begin());
     // A pose block's tangent Jacobian is its first 6 ambient columns (PlusJacobian = [I6; 0],
@@ -179,8 +183,9 @@ double BlockSolver::Moved(const Linearisation& lin) {
   delta_.resize(lin.kn);
   for (Vec15& d : delta_) d.setZero();
   const double* x0 = lin.x0.data();
-  for (double* b : lin.blocks) {
-    const Slot s = where_.at(b);
+  for (size_t i = 0; i < lin.blocks.size(); ++i) {
+    const double* b = lin.blocks[i];
+    const Slot s = term_slots_[i];
     const int p = static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
                                    term_nodes_.begin());
     Vec15& d = delta_[p];

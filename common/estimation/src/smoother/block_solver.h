@@ -131,12 +131,13 @@ class BlockSolver {
   /// Linearises every term at the nodes' current values into `sys` (cached linearisations as
   /// the options allow); false on a failed or non-finite evaluation.
   bool Accumulate(const std::vector<Term>& terms, System* sys);
-  /// Evaluates `term` at the current values into `lin` (x0, cost, g, H).
+  /// Evaluates `term` at the current values into `lin` (x0, cost, g, H); term_slots_ and
+  /// term_nodes_ are the term's.
   bool Linearise(const Term& term, Linearisation* lin);
   /// Adds lin's blocks to sys, moved by the linear model over delta_ (nullptr: as cached).
   void AddTo(const Linearisation& lin, const Vec15* delta, System* sys);
-  /// max over the term's tangent components of |x ⊟ x0| into delta_ per node; +inf when a block
-  /// is non-finite.
+  /// max over the term's tangent components of |x ⊟ x0| into delta_ per node (lin is the current
+  /// term's: term_slots_); +inf when a block is non-finite.
   double Moved(const Linearisation& lin);
   /// Drops the cache entries no pass used since `since`.
   void DropUnusedSince(uint64_t since);
@@ -171,6 +172,7 @@ class BlockSolver {
   std::vector<std::vector<double>> J_amb_;  ///< per block, ambient, row-major (Ceres' layout)
   std::vector<double*> jac_ptrs_;
   std::vector<const double*> x_ptrs_;
+  std::vector<Slot> term_slots_;  ///< the term's blocks' slots, in its block order
   std::vector<int> term_nodes_;
 };
 

@@ -131,8 +131,10 @@ struct SmootherParams {
   /// component since it was last evaluated (rotation rad, position m, velocity m/s, biases m/s² and
   /// rad/s) adds its linear model about that point instead of being evaluated (iSAM2's fluid
   /// relinearisation, block_solver.h); 0: every moved term is evaluated. Terms whose nodes did not
-  /// move at all reuse their linearisation either way (bit for bit the same).
-  double relinearize_threshold = 0.0;
+  /// move at all reuse their linearisation either way (bit for bit the same). 0.01: measured on
+  /// default_s1 within 0.5 % of 0's velocity RMSE and RPE10, at about half the CPU per update
+  /// (README "Smoother speed"; 0.1 put the lateral RMSE 1.7 % up).
+  double relinearize_threshold = 0.01;
 
   // IMU noise used by the preintegration: the datasheet values of vehicle.yaml times these. The
   // datasheet describes the sensor on a bench; on the vehicle, engine vibration and terrain shocks
