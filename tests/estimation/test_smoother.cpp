@@ -414,6 +414,22 @@ TEST(FixedLagSmoother, DeterministicGivenTheSameInputs) {
   }
 }
 
+// The block solve with its cache and the relinearisation threshold (which terms are evaluated
+// depends only on the nodes' values) is as deterministic as the Ceres solve.
+TEST(FixedLagSmoother, BlockSolveWithThresholdIsDeterministic) {
+  SmootherParams p = ParamsFor(FusionMode::kLRI);
+  p.linear_solver = LinearSolver::kBlockElimination;
+  p.relinearize_threshold = 0.01;
+  auto a = RunDrive(p, 12.0, 28);
+  auto b = RunDrive(p, 12.0, 28);
+  ASSERT_EQ(a.result.states.size(), b.result.states.size());
+  for (size_t i = 0; i < a.result.states.size(); ++i) {
+    ASSERT_EQ(a.result.states[i].T_world_imu.p, b.result.states[i].T_world_imu.p) << i;
+    ASSERT_EQ(a.result.states[i].v_world_mps, b.result.states[i].v_world_mps) << i;
+    ASSERT_EQ(a.result.states[i].velocity_covariance_world, b.result.states[i].velocity_covariance_world) << i;
+  }
+}
+
 // The window's own solve (block_elimination) and Ceres' sparse normal Cholesky minimise the same
 // cost with the same Levenberg-Marquardt rules from the same start: the trajectories agree to far
 // below the estimate's error (not bit-equal: different summation orders), and the newest node's

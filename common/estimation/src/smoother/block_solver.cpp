@@ -103,15 +103,17 @@ bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
       }
     }
     if (evaluate) {
-      if (!Linearise(term, lin)) return false;
+      // Uncached: straight into sys (no copy of the blocks); cached: into lin, then added.
+      if (!Linearise(term, lin, lin == &scratch_ ? sys : nullptr)) return false;
       ++counts_.evaluated;
+      if (lin == &scratch_) continue;
     }
     AddTo(*lin, model_delta, sys);
   }
   return std::isfinite(sys->cost);
 }
 
-bool BlockSolver::Linearise(const Term& term, Linearisation* lin) {
+bool BlockSolver::Linearise(const Term& term, Linearisation* lin, System* direct) {
   // Marked unusable until it holds this evaluation.
   lin->blocks.clear();
   lin->kn = 0;
@@ -155,6 +157,21 @@ bool BlockSolver::Linearise(const Term& term, Linearisation* lin) {
     ApplyLossCorrection(*term.loss, r, J);
   } else {
     lin->cost = 0.5 * sq;
+  }
+  if (direct != nullptr) {
+    // The products added in place give the same bits as formed apart and added (AddTo): each
+    // is a sum over the residual rows added to the target once (the cache tests check it).
+    direct->cost += lin->cost;
+    for (int p = 0; p < kn; ++p) {
+      const auto Jp = J.middleCols<15>(15 * p);
+      const int a = term_nodes_[p];
+      direct->g[a].noalias() += Jp.transpose() * r;
+      direct->diag[a].noalias() += Jp.transpose() * Jp;
+      for (int q = p + 1; q < kn; ++q) {
+        direct->Off(a, term_nodes_[q]).noalias() += Jp.transpose() * J.middleCols<15>(15 * q);
+      }
+    }
+    return true;
   }
   lin->g.resize(kn);
   lin->H.resize(kn * (kn + 1) / 2);

@@ -131,9 +131,10 @@ class BlockSolver {
   /// Linearises every term at the nodes' current values into `sys` (cached linearisations as
   /// the options allow); false on a failed or non-finite evaluation.
   bool Accumulate(const std::vector<Term>& terms, System* sys);
-  /// Evaluates `term` at the current values into `lin` (x0, cost, g, H); term_slots_ and
-  /// term_nodes_ are the term's.
-  bool Linearise(const Term& term, Linearisation* lin);
+  /// Evaluates `term` at the current values into `lin` (x0, cost, g, H), or with `direct` adds
+  /// its blocks to direct instead (lin keeps only the cost); term_slots_ and term_nodes_ are the
+  /// term's.
+  bool Linearise(const Term& term, Linearisation* lin, System* direct);
   /// Adds lin's blocks to sys, moved by the linear model over delta_ (nullptr: as cached).
   void AddTo(const Linearisation& lin, const Vec15* delta, System* sys);
   /// max over the term's tangent components of |x ⊟ x0| into delta_ per node (lin is the current
