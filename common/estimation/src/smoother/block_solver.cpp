@@ -283,7 +283,10 @@ bool BlockSolver::Eliminate(const System& sys, double radius, std::vector<Vec15>
   llt_.resize(N);
   rhs_.resize(N);
   for (int k = 0; k < N; ++k) rhs_[k] = -sys.g[k];
-  std::vector<Mat15> W;
+  // Block Cholesky H = UᵀU in time order: U_kk = L_kᵀ (H_kk = L_k L_kᵀ after the updates from
+  // older nodes), U_kj = L_k⁻¹ H_kj (stored over H_kj), H_ab −= U_kaᵀ U_kb; forward y_k = L_k⁻¹ b_k
+  // with b_a −= U_kaᵀ y_k; back δ_k = L_k⁻ᵀ (y_k − Σ_j U_kj δ_j). One triangular solve per block
+  // instead of H_kk⁻¹'s two.
   for (int k = 0; k < N; ++k) {
     if (info_newest != nullptr && k == N - 1) {
       *info_newest = work_.diag[k];
@@ -291,21 +294,18 @@ bool BlockSolver::Eliminate(const System& sys, double radius, std::vector<Vec15>
     }
     llt_[k].compute(work_.diag[k]);
     if (llt_[k].info() != Eigen::Success) return false;
+    const auto L = llt_[k].matrixL();
     const std::vector<int>& cols = work_.cols[k];
-    const std::vector<Mat15>& off = work_.off[k];
-    W.resize(cols.size());
-    for (size_t j = 0; j < cols.size(); ++j) W[j] = llt_[k].solve(off[j]);
-    const Vec15 y = llt_[k].solve(rhs_[k]);
+    std::vector<Mat15>& U = work_.off[k];
+    for (Mat15& u : U) L.solveInPlace(u);
+    L.solveInPlace(rhs_[k]);
+    const Vec15& y = rhs_[k];
     for (size_t i = 0; i < cols.size(); ++i) {
       const int a = cols[i];
-      rhs_[a].noalias() -= off[i].transpose() * y;
+      rhs_[a].noalias() -= U[i].transpose() * y;
+      work_.diag[a].noalias() -= U[i].transpose().lazyProduct(U[i]);
       for (size_t j = 0; j < cols.size(); ++j) {
-        const int b = cols[j];
-        if (a == b) {
-          work_.diag[a].noalias() -= off[i].transpose() * W[j];
-        } else if (a < b) {
-          work_.Off(a, b).noalias() -= off[i].transpose() * W[j];
-        }
+        if (a < cols[j]) work_.Off(a, cols[j]).noalias() -= U[i].transpose().lazyProduct(U[j]);
       }
     }
   }
@@ -315,7 +315,8 @@ bool BlockSolver::Eliminate(const System& sys, double radius, std::vector<Vec15>
     Vec15 v = rhs_[k];
     const std::vector<int>& cols = work_.cols[k];
     for (size_t j = 0; j < cols.size(); ++j) v.noalias() -= work_.off[k][j] * (*delta)[cols[j]];
-    (*delta)[k] = llt_[k].solve(v);
+    llt_[k].matrixU().solveInPlace(v);
+    (*delta)[k] = v;
   }
   for (const Vec15& d : *delta) {
     if (!d.allFinite()) return false;
