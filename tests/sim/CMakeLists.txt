@@ -12,6 +12,13 @@ roamer_test(test_sim_imu_integration
   LIBS roamer_sim roamer_config_sim
   LABELS accuracy TIMEOUT 120)
 
+# The radar factor's state at a beam stamp (partial preintegration of the simulator's IMU) against
+# the simulator's truth at that stamp: sample and stamp conventions agree.
+roamer_test(test_sim_radar_state_timing
+  SOURCES test_radar_state_timing.cpp
+  LIBS roamer_sim roamer_config_sim roamer_estimation
+  LABELS unit TIMEOUT 120)
+
 # Dataset fixtures for every test that needs a drive: declare
 #   set_tests_properties(<test> PROPERTIES FIXTURES_REQUIRED dataset_default_s1)
 # and read ${CMAKE_BINARY_DIR}/datasets/default_s1 (see common/dataset/README.md).
