@@ -22,7 +22,7 @@ smoother:
   accel_noise_scale: 40.0     # x datasheet accel noise density: vehicle vibration and shocks (see smoother_params.h)
   gyro_noise_scale: 10.0      # x datasheet gyro noise density
   imu_bias_walk_scale: 10.0   # x datasheet bias random walks
-  linear_solver: sparse_normal_cholesky  # Ceres (| dense_schur | dense_qr), or block_elimination: the window's own block solve, ~2x faster (README "Smoother speed")
+  linear_solver: sparse_normal_cholesky  # Ceres (| dense_schur | dense_qr), or block_elimination: the window's own block solve, ~3x faster on the grid (README "Smoother speed")
   compute_covariance: true    # pose/velocity covariance of the newest node after each solve
   relinearize_threshold: 0.01 # block_elimination: a term whose nodes moved < this per tangent component (rad, m, m/s, bias units) since its last evaluation adds its linear model instead (0: every moved term evaluated; README "Smoother speed")
   lidar_huber_scale: 3.55     # Huber threshold on the whitened 6-d LiDAR residual norm [sigma]: sqrt(chi2_6(0.95)); 1.0 made LI diverge
