@@ -98,10 +98,10 @@ int main(int argc, char** argv) {
   s.SetSmoothedCallback([&](const SmoothedOutput& o) {
     sum_iterations += o.iterations;
     if (!o.converged && o.iterations >= p.max_iterations + 1) ++at_cap;
-    sum_passes += o.linearisations;
-    sum_evaluated += o.terms_evaluated;
-    sum_reused += o.terms_reused;
-    sum_linear += o.terms_linear_model;
+    sum_passes += o.work.linearisations;
+    sum_evaluated += o.work.terms_evaluated;
+    sum_reused += o.work.terms_reused;
+    sum_linear += o.work.terms_linear_model;
     solve_ms.push_back(o.solve_time_s * 1e3);
     cov_ms.push_back(s.counters().last_covariance_time_s * 1e3);
     nodes.push_back(o.nodes);

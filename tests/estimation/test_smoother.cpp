@@ -404,14 +404,23 @@ TEST(FixedLagSmoother, RestartFromPriorInMotionConverges) {
   EXPECT_FALSE(s.InitialiseFromState(prior));  // already initialised
 }
 
-TEST(FixedLagSmoother, DeterministicGivenTheSameInputs) {
-  auto a = RunDrive(ParamsFor(FusionMode::kLRI), 12.0, 28);
-  auto b = RunDrive(ParamsFor(FusionMode::kLRI), 12.0, 28);
+/// Two runs of the same drive with p give the same states bit for bit (and, with covariance, the
+/// same velocity covariance).
+void ExpectSameStatesTwice(const SmootherParams& p, bool covariance) {
+  auto a = RunDrive(p, 12.0, 28);
+  auto b = RunDrive(p, 12.0, 28);
   ASSERT_EQ(a.result.states.size(), b.result.states.size());
   for (size_t i = 0; i < a.result.states.size(); ++i) {
     ASSERT_EQ(a.result.states[i].T_world_imu.p, b.result.states[i].T_world_imu.p) << i;
     ASSERT_EQ(a.result.states[i].v_world_mps, b.result.states[i].v_world_mps) << i;
+    if (covariance) {
+      ASSERT_EQ(a.result.states[i].velocity_covariance_world, b.result.states[i].velocity_covariance_world) << i;
+    }
   }
+}
+
+TEST(FixedLagSmoother, DeterministicGivenTheSameInputs) {
+  ASSERT_NO_FATAL_FAILURE(ExpectSameStatesTwice(ParamsFor(FusionMode::kLRI), false));
 }
 
 // The block solve with its cache and the relinearisation threshold (which terms are evaluated
@@ -420,14 +429,43 @@ TEST(FixedLagSmoother, BlockSolveWithThresholdIsDeterministic) {
   SmootherParams p = ParamsFor(FusionMode::kLRI);
   p.linear_solver = LinearSolver::kBlockElimination;
   p.relinearize_threshold = 0.01;
-  auto a = RunDrive(p, 12.0, 28);
-  auto b = RunDrive(p, 12.0, 28);
-  ASSERT_EQ(a.result.states.size(), b.result.states.size());
-  for (size_t i = 0; i < a.result.states.size(); ++i) {
-    ASSERT_EQ(a.result.states[i].T_world_imu.p, b.result.states[i].T_world_imu.p) << i;
-    ASSERT_EQ(a.result.states[i].v_world_mps, b.result.states[i].v_world_mps) << i;
-    ASSERT_EQ(a.result.states[i].velocity_covariance_world, b.result.states[i].velocity_covariance_world) << i;
+  ASSERT_NO_FATAL_FAILURE(ExpectSameStatesTwice(p, true));
+}
+
+/// The block solve at relinearize_threshold tau against Ceres' sparse normal Cholesky on the same
+/// drive: largest differences of the smoothed states and the work the block solve did.
+struct VsCeres {
+  double max_dp = 0.0, max_dv = 0.0, max_cov_rel = 0.0;
+  double v_body_rmse_block = 0.0, v_body_rmse_ceres = 0.0;
+  long linear = 0, evaluated = 0;
+};
+
+VsCeres BlockSolveAgainstCeres(double tau) {
+  SmootherParams pb = ParamsFor(FusionMode::kLRI);
+  pb.linear_solver = LinearSolver::kBlockElimination;
+  pb.relinearize_threshold = tau;
+  SmootherParams pc = pb;
+  pc.linear_solver = LinearSolver::kSparseNormalCholesky;
+  auto b = RunDrive(pb, 12.0, 28);
+  auto c = RunDrive(pc, 12.0, 28);
+  VsCeres out;
+  EXPECT_EQ(b.result.smoothed.size(), c.result.smoothed.size());
+  EXPECT_GT(b.result.smoothed.size(), 50u);
+  const size_t n = std::min(b.result.smoothed.size(), c.result.smoothed.size());
+  for (size_t i = 0; i < n; ++i) {
+    const EstimatorState& sb = b.result.smoothed[i].state;
+    const EstimatorState& sc = c.result.smoothed[i].state;
+    EXPECT_EQ(sb.stamp_ns, sc.stamp_ns) << i;
+    out.max_dp = std::max(out.max_dp, (sb.T_world_imu.p - sc.T_world_imu.p).norm());
+    out.max_dv = std::max(out.max_dv, (sb.v_world_mps - sc.v_world_mps).norm());
+    out.max_cov_rel = std::max(out.max_cov_rel, (sb.pose_covariance_rot_pos - sc.pose_covariance_rot_pos).norm() /
+                                                    sc.pose_covariance_rot_pos.norm());
+    out.linear += b.result.smoothed[i].work.terms_linear_model;
+    out.evaluated += b.result.smoothed[i].work.terms_evaluated;
   }
+  out.v_body_rmse_block = b.err.v_body_rmse;
+  out.v_body_rmse_ceres = c.err.v_body_rmse;
+  return out;
 }
 
 // The window's own solve (block_elimination) and Ceres' sparse normal Cholesky minimise the same
@@ -436,29 +474,11 @@ TEST(FixedLagSmoother, BlockSolveWithThresholdIsDeterministic) {
 // covariance from the elimination equals the one computed from the terms at the solution. Every
 // moved term evaluated (relinearize_threshold 0): the same cost as Ceres minimises.
 TEST(FixedLagSmoother, BlockEliminationMatchesCeres) {
-  SmootherParams pb = ParamsFor(FusionMode::kLRI);
-  pb.linear_solver = LinearSolver::kBlockElimination;
-  pb.relinearize_threshold = 0.0;
-  SmootherParams pc = pb;
-  pc.linear_solver = LinearSolver::kSparseNormalCholesky;
-  auto b = RunDrive(pb, 12.0, 28);
-  auto c = RunDrive(pc, 12.0, 28);
-  ASSERT_EQ(b.result.smoothed.size(), c.result.smoothed.size());
-  ASSERT_GT(b.result.smoothed.size(), 50u);
-  double max_dp = 0.0, max_dv = 0.0, max_cov_rel = 0.0;
-  for (size_t i = 0; i < b.result.smoothed.size(); ++i) {
-    const EstimatorState& sb = b.result.smoothed[i].state;
-    const EstimatorState& sc = c.result.smoothed[i].state;
-    ASSERT_EQ(sb.stamp_ns, sc.stamp_ns) << i;
-    max_dp = std::max(max_dp, (sb.T_world_imu.p - sc.T_world_imu.p).norm());
-    max_dv = std::max(max_dv, (sb.v_world_mps - sc.v_world_mps).norm());
-    max_cov_rel = std::max(max_cov_rel, (sb.pose_covariance_rot_pos - sc.pose_covariance_rot_pos).norm() /
-                                            sc.pose_covariance_rot_pos.norm());
-  }
-  EXPECT_LT(max_dp, 1e-3);
-  EXPECT_LT(max_dv, 1e-3);  // measured 2.4e-4 m/s; the velocity error itself is ~0.03 m/s
-  EXPECT_LT(max_cov_rel, 1e-3);
-  EXPECT_NEAR(b.err.v_body_rmse, c.err.v_body_rmse, 1e-4);
+  const VsCeres d = BlockSolveAgainstCeres(0.0);
+  EXPECT_LT(d.max_dp, 1e-3);
+  EXPECT_LT(d.max_dv, 1e-3);  // measured 2.4e-4 m/s; the velocity error itself is ~0.03 m/s
+  EXPECT_LT(d.max_cov_rel, 1e-3);
+  EXPECT_NEAR(d.v_body_rmse_block, d.v_body_rmse_ceres, 1e-4);
 }
 
 // With the relinearisation threshold (the default 0.01) the block solve adds most terms as their
@@ -466,32 +486,13 @@ TEST(FixedLagSmoother, BlockEliminationMatchesCeres) {
 // Measured on this drive against Ceres: 2.7 mm largest position difference, 2.3 mm/s velocity,
 // v_body RMSE 0.02212 against 0.02225 m/s.
 TEST(FixedLagSmoother, RelinearizationThresholdStaysCloseToCeres) {
-  SmootherParams pb = ParamsFor(FusionMode::kLRI);
-  pb.linear_solver = LinearSolver::kBlockElimination;
-  pb.relinearize_threshold = 0.01;
-  SmootherParams pc = pb;
-  pc.linear_solver = LinearSolver::kSparseNormalCholesky;
-  auto b = RunDrive(pb, 12.0, 28);
-  auto c = RunDrive(pc, 12.0, 28);
-  ASSERT_EQ(b.result.smoothed.size(), c.result.smoothed.size());
-  ASSERT_GT(b.result.smoothed.size(), 50u);
-  double max_dp = 0.0, max_dv = 0.0;
-  long linear = 0, evaluated = 0;
-  for (size_t i = 0; i < b.result.smoothed.size(); ++i) {
-    const EstimatorState& sb = b.result.smoothed[i].state;
-    const EstimatorState& sc = c.result.smoothed[i].state;
-    ASSERT_EQ(sb.stamp_ns, sc.stamp_ns) << i;
-    max_dp = std::max(max_dp, (sb.T_world_imu.p - sc.T_world_imu.p).norm());
-    max_dv = std::max(max_dv, (sb.v_world_mps - sc.v_world_mps).norm());
-    linear += b.result.smoothed[i].terms_linear_model;
-    evaluated += b.result.smoothed[i].terms_evaluated;
-  }
+  const VsCeres d = BlockSolveAgainstCeres(0.01);
   std::printf("threshold 0.01 vs Ceres: max dp %.4f m, max dv %.4f m/s, terms by linear model %ld, evaluated %ld\n",
-              max_dp, max_dv, linear, evaluated);
-  EXPECT_GT(linear, 5 * evaluated);  // the model path carries most of the terms
-  EXPECT_LT(max_dp, 1e-2);
-  EXPECT_LT(max_dv, 1e-2);
-  EXPECT_NEAR(b.err.v_body_rmse, c.err.v_body_rmse, 1e-3);
+              d.max_dp, d.max_dv, d.linear, d.evaluated);
+  EXPECT_GT(d.linear, 5 * d.evaluated);  // the model path carries most of the terms
+  EXPECT_LT(d.max_dp, 1e-2);
+  EXPECT_LT(d.max_dv, 1e-2);
+  EXPECT_NEAR(d.v_body_rmse_block, d.v_body_rmse_ceres, 1e-3);
 }
 
 TEST(FixedLagSmoother, DegradedLidarIsWithheld) {

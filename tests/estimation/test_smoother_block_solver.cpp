@@ -116,9 +116,9 @@ void SolveBoth(Problem* a, BlockSolver* sa, Problem* b, BlockSolver* sb, int* re
   EXPECT_EQ(ra.iterations, rb.iterations);
   EXPECT_EQ(std::memcmp(&ra.final_cost, &rb.final_cost, sizeof(double)), 0);
   EXPECT_EQ(ra.pose_cov_tangent, rb.pose_cov_tangent);
-  EXPECT_EQ(rb.terms_reused, 0);
-  *reused += ra.terms_reused;
-  *linear += ra.terms_linear_model;
+  EXPECT_EQ(rb.work.terms_reused, 0);
+  *reused += ra.work.terms_reused;
+  *linear += ra.work.terms_linear_model;
 }
 
 TEST(BlockSolverCache, CachedAndThresholdZeroSolvesEqualUncachedBitForBit) {
@@ -166,7 +166,7 @@ TEST(BlockSolverCache, UnchangedSerialServesTheStaleEntry) {
   BlockSolveOptions o;
   double cost0 = 0.0, cost1 = 0.0, fresh = 0.0;
   std::vector<BlockSolver::Vec15> g;
-  BlockSolveSummary work;
+  SolveWork work;
   ASSERT_TRUE(s.Linearize(p.Terms(), o, &cost0, &g, &work));
   p.pre[1]->Repropagate(Vec3(0.05, 0, 0), Vec3(0, 0, 0.002));  // no Changed()
   ASSERT_TRUE(s.Linearize(p.Terms(), o, &cost1, &g, &work));
@@ -181,19 +181,18 @@ TEST(BlockSolverCache, UnchangedSerialServesTheStaleEntry) {
 /// The gradient and cost at the nodes' current values with threshold tau (the cache of s kept)
 /// and freshly evaluated.
 struct Compared {
-  double cost_model = 0.0, cost_fresh = 0.0, cost_cached = 0.0;
+  double cost_model = 0.0, cost_fresh = 0.0;
   double grad_err = 0.0, grad_norm = 0.0;
-  BlockSolveSummary work;
+  SolveWork work;
 };
 
-Compared Compare(Problem* p, BlockSolver* s, double tau, double cost_cached) {
+Compared Compare(Problem* p, BlockSolver* s, double tau) {
   Compared c;
-  c.cost_cached = cost_cached;
   BlockSolveOptions model, fresh;
   model.relinearize_threshold = tau;
   fresh.reuse_linearisations = false;
   std::vector<BlockSolver::Vec15> g_model, g_fresh;
-  BlockSolveSummary fresh_work;
+  SolveWork fresh_work;
   BlockSolver other;
   EXPECT_TRUE(other.Handles(p->w, p->Terms()));
   EXPECT_TRUE(other.Linearize(p->Terms(), fresh, &c.cost_fresh, &g_fresh, &fresh_work));
@@ -216,6 +215,20 @@ void Move(Node* n, double eps) {
   for (double& x : n->bias) x += eps;
 }
 
+/// Handles p in s and takes the first pass with threshold tau: every term evaluated and cached, at
+/// zero residuals (p consistent).
+void FirstPass(Problem* p, BlockSolver* s, double tau) {
+  ASSERT_TRUE(s->Handles(p->w, p->Terms()));
+  BlockSolveOptions o;
+  o.relinearize_threshold = tau;
+  double cost0 = 0.0;
+  std::vector<BlockSolver::Vec15> g0;
+  SolveWork work;
+  ASSERT_TRUE(s->Linearize(p->Terms(), o, &cost0, &g0, &work));
+  EXPECT_EQ(work.terms_evaluated, static_cast<int>(p->Terms().size()));
+  EXPECT_LT(cost0, 1e-12);
+}
+
 TEST(BlockSolverCache, LinearModelIsSecondOrderAndAMovedNodeIsRelinearised) {
   // Zero residuals at the linearisation point: there the Gauss-Newton model is the cost's own
   // second-order expansion, so its error is O(ε³) in the cost and O(ε²) in the gradient, against
@@ -226,18 +239,10 @@ TEST(BlockSolverCache, LinearModelIsSecondOrderAndAMovedNodeIsRelinearised) {
   for (int i = 0; i < 2; ++i) {
     Problem p(true);
     BlockSolver s;
-    ASSERT_TRUE(s.Handles(p.w, p.Terms()));
-    BlockSolveOptions o;
-    o.relinearize_threshold = tau;
-    double cost0 = 0.0;
-    std::vector<BlockSolver::Vec15> g0;
-    BlockSolveSummary work;
-    ASSERT_TRUE(s.Linearize(p.Terms(), o, &cost0, &g0, &work));
-    EXPECT_EQ(work.terms_evaluated, static_cast<int>(p.Terms().size()));
-    EXPECT_LT(cost0, 1e-12);
+    ASSERT_NO_FATAL_FAILURE(FirstPass(&p, &s, tau));
     Move(p.nodes[2], eps_at[i]);
     Move(p.nodes[3], -eps_at[i]);
-    const Compared c = Compare(&p, &s, tau, cost0);
+    const Compared c = Compare(&p, &s, tau);
     // The terms on nodes 2 and 3 (IMU 1-3, LiDAR 1-3) use their model, the rest are reused.
     EXPECT_EQ(c.work.terms_linear_model, 6);
     EXPECT_EQ(c.work.terms_evaluated, 0);
@@ -260,15 +265,9 @@ TEST(BlockSolverCache, LinearModelIsSecondOrderAndAMovedNodeIsRelinearised) {
   // fresh one bit for bit.
   Problem p(true);
   BlockSolver s;
-  ASSERT_TRUE(s.Handles(p.w, p.Terms()));
-  BlockSolveOptions o;
-  o.relinearize_threshold = tau;
-  double cost0 = 0.0;
-  std::vector<BlockSolver::Vec15> g0;
-  BlockSolveSummary work;
-  ASSERT_TRUE(s.Linearize(p.Terms(), o, &cost0, &g0, &work));
+  ASSERT_NO_FATAL_FAILURE(FirstPass(&p, &s, tau));
   Move(p.nodes[2], 2 * tau);
-  const Compared c = Compare(&p, &s, tau, cost0);
+  const Compared c = Compare(&p, &s, tau);
   EXPECT_EQ(c.work.terms_linear_model, 0);
   EXPECT_EQ(c.work.terms_evaluated, 4);  // IMU 1, 2 and LiDAR 1, 2
   EXPECT_EQ(std::memcmp(&c.cost_model, &c.cost_fresh, sizeof(double)), 0);

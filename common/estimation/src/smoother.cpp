@@ -108,6 +108,8 @@ struct FixedLagSmoother::Impl {
   PriorTerms prior_terms;
   std::unique_ptr<MarginalizationPrior> marg;
   uint64_t marg_serial = 0;  ///< marg's version for the block solver's cache (window.h OwnedCost)
+  /// The marginalisation prior as a window term (marg must be set).
+  Term MargTerm() const { return {marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode, marg_serial}; }
   std::vector<int64_t> leaving;  ///< MarginaliseOld's scratch: the nodes leaving the lag
   std::set<const double*> drop;  ///< and their blocks
   BlockSolver block_solver;  ///< linear_solver: block_elimination (keeps its buffers across solves)
@@ -328,7 +330,7 @@ struct FixedLagSmoother::Impl {
     bool covariance_done = false;
     std::optional<std::pair<Mat6, Mat3>> covariance;
     double covariance_time_s = 0.0;
-    int linearisations = 0, terms_evaluated = 0, terms_reused = 0, terms_linear_model = 0;
+    SolveWork work;
   };
 
   void Solve() {
@@ -344,7 +346,7 @@ struct FixedLagSmoother::Impl {
     prior_terms.UpdateAnchor(window);
     const Term anchor = prior_terms.AnchorTerm(window);
     std::vector<Term> terms = CollectTerms();
-    if (marg) terms.push_back({marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode, marg_serial});
+    if (marg) terms.push_back(MargTerm());
     terms.push_back(anchor);
     if (!block_solver.Handles(window, terms)) return false;
     EvaluateNewMeasurements();  // test ratios before the measurements are fused
@@ -363,10 +365,7 @@ struct FixedLagSmoother::Impl {
     out.covariance_done = true;
     out.covariance_time_s = bs.covariance_time_s;
     if (bs.has_covariance) out.covariance = std::make_pair(bs.pose_cov_tangent, bs.vel_cov);
-    out.linearisations = bs.linearisations;
-    out.terms_evaluated = bs.terms_evaluated;
-    out.terms_reused = bs.terms_reused;
-    out.terms_linear_model = bs.terms_linear_model;
+    out.work = bs.work;
     AfterSolve(out, &terms, anchor, static_cast<int>(terms.size()), t_start);
     return true;
   }
@@ -437,7 +436,7 @@ struct FixedLagSmoother::Impl {
     if (params.compute_covariance && summary.covariance_done) {
       if (summary.covariance) SetNewestCovariance(&newest, summary.covariance->first, summary.covariance->second);
     } else if (params.compute_covariance) {
-      if (marg) terms.push_back({marg->factor(), nullptr, 0.0, marg->blocks(), kNoNode, marg_serial});
+      if (marg) terms.push_back(MargTerm());
       terms.push_back(anchor);
       UpdateNewestCovariance(&newest, terms);
     }
@@ -474,10 +473,7 @@ struct FixedLagSmoother::Impl {
       out.final_cost = summary.final_cost;
       out.nodes = static_cast<int>(window.size());
       out.residual_blocks = blocks;
-      out.linearisations = summary.linearisations;
-      out.terms_evaluated = summary.terms_evaluated;
-      out.terms_reused = summary.terms_reused;
-      out.terms_linear_model = summary.terms_linear_model;
+      out.work = summary.work;
       smoothed_cb(out);
     }
     // Re-base the IMU-rate output on the newest node and catch up to the newest sample.

@@ -61,10 +61,17 @@ bool BlockSolver::Handles(const Window& w, const std::vector<Term>& terms) {
   return true;
 }
 
+void BlockSolver::Begin(const BlockSolveOptions& o) {
+  reuse_ = o.reuse_linearisations;
+  threshold_ = reuse_ ? o.relinearize_threshold : 0.0;
+  counts_ = SolveWork{};
+}
+
 bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
   const int N = static_cast<int>(nodes_.size());
   sys->Reset(N);
   ++pass_;
+  ++counts_.linearisations;
   for (const Term& term : terms) {
     // The distinct nodes of the term, in time order (the order of its cached blocks: the window's
     // time order of the nodes never changes while they live).
@@ -76,6 +83,11 @@ bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
     }
     std::sort(term_nodes_.begin(), term_nodes_.end());
     term_nodes_.erase(std::unique(term_nodes_.begin(), term_nodes_.end()), term_nodes_.end());
+    term_pos_.clear();
+    for (const Slot& s : term_slots_) {
+      term_pos_.push_back(static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
+                                           term_nodes_.begin()));
+    }
     Linearisation* lin = &scratch_;
     bool evaluate = true;
     const Vec15* model_delta = nullptr;
@@ -94,18 +106,18 @@ bool BlockSolver::Accumulate(const std::vector<Term>& terms, System* sys) {
         }
         if (same) {
           evaluate = false;
-          ++counts_.reused;
+          ++counts_.terms_reused;
         } else if (threshold_ > 0.0 && Moved(*lin) < threshold_) {
           evaluate = false;
           model_delta = delta_.data();
-          ++counts_.linear_model;
+          ++counts_.terms_linear_model;
         }
       }
     }
     if (evaluate) {
       // Uncached: straight into sys (no copy of the blocks); cached: into lin, then added.
       if (!Linearise(term, lin, lin == &scratch_ ? sys : nullptr)) return false;
-      ++counts_.evaluated;
+      ++counts_.terms_evaluated;
       if (lin == &scratch_) continue;
     }
     AddTo(*lin, model_delta, sys);
@@ -139,8 +151,7 @@ bool BlockSolver::Linearise(const Term& term, Linearisation* lin, System* direct
   J.setZero();
   for (size_t i = 0; i < nb; ++i) {
     const Slot s = term_slots_[i];
-    const int p = static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
-                                   term_nodes_.begin());
+    const int p = term_pos_[i];
     // A pose block's tangent Jacobian is its first 6 ambient columns (PlusJacobian = [I6; 0],
     // pose_manifold.h); velocity and bias are Euclidean.
     const int tangent = TangentSizeOf(sizes[i]);
@@ -203,9 +214,7 @@ double BlockSolver::Moved(const Linearisation& lin) {
   for (size_t i = 0; i < lin.blocks.size(); ++i) {
     const double* b = lin.blocks[i];
     const Slot s = term_slots_[i];
-    const int p = static_cast<int>(std::lower_bound(term_nodes_.begin(), term_nodes_.end(), s.node) -
-                                   term_nodes_.begin());
-    Vec15& d = delta_[p];
+    Vec15& d = delta_[term_pos_[i]];
     if (s.col == 0) {
       d.head<6>() = PoseMinus(b, x0);
       x0 += kPoseAmbientSize;
@@ -225,35 +234,30 @@ double BlockSolver::Moved(const Linearisation& lin) {
 
 void BlockSolver::AddTo(const Linearisation& lin, const Vec15* delta, System* sys) {
   const int kn = lin.kn;
-  if (delta == nullptr) {
-    sys->cost += lin.cost;
+  double cost = lin.cost;
+  if (delta != nullptr) {
+    // The quadratic model about x0: g = g0 + H0 δ, cost = c0 + g0ᵀδ + ½ δᵀH0δ.
+    Hd_.resize(kn);
+    for (Vec15& v : Hd_) v.setZero();
     int h = 0;
     for (int p = 0; p < kn; ++p) {
-      const int a = term_nodes_[p];
-      sys->g[a] += lin.g[p];
-      sys->diag[a] += lin.H[h++];
-      for (int q = p + 1; q < kn; ++q) sys->Off(a, term_nodes_[q]) += lin.H[h++];
+      Hd_[p].noalias() += lin.H[h++] * delta[p];
+      for (int q = p + 1; q < kn; ++q, ++h) {
+        Hd_[p].noalias() += lin.H[h] * delta[q];
+        Hd_[q].noalias() += lin.H[h].transpose() * delta[p];
+      }
     }
-    return;
+    for (int p = 0; p < kn; ++p) cost += lin.g[p].dot(delta[p]) + 0.5 * delta[p].dot(Hd_[p]);
   }
-  // The quadratic model about x0: g = g0 + H0 δ, cost = c0 + g0ᵀδ + ½ δᵀH0δ.
-  Hd_.resize(kn);
-  for (Vec15& v : Hd_) v.setZero();
+  sys->cost += cost;
   int h = 0;
   for (int p = 0; p < kn; ++p) {
-    Hd_[p].noalias() += lin.H[h++] * delta[p];
-    for (int q = p + 1; q < kn; ++q, ++h) {
-      Hd_[p].noalias() += lin.H[h] * delta[q];
-      Hd_[q].noalias() += lin.H[h].transpose() * delta[p];
-    }
-  }
-  double cost = lin.cost;
-  for (int p = 0; p < kn; ++p) cost += lin.g[p].dot(delta[p]) + 0.5 * delta[p].dot(Hd_[p]);
-  sys->cost += cost;
-  h = 0;
-  for (int p = 0; p < kn; ++p) {
     const int a = term_nodes_[p];
-    sys->g[a] += lin.g[p] + Hd_[p];
+    if (delta != nullptr) {
+      sys->g[a] += lin.g[p] + Hd_[p];
+    } else {
+      sys->g[a] += lin.g[p];
+    }
     sys->diag[a] += lin.H[h++];
     for (int q = p + 1; q < kn; ++q) sys->Off(a, term_nodes_[q]) += lin.H[h++];
   }
@@ -361,15 +365,10 @@ void BlockSolver::ApplyStep(const std::vector<Vec15>& delta) {
 BlockSolveSummary BlockSolver::Solve(const std::vector<Term>& terms, const BlockSolveOptions& o) {
   BlockSolveSummary out;
   const int N = static_cast<int>(nodes_.size());
-  reuse_ = o.reuse_linearisations;
-  threshold_ = reuse_ ? o.relinearize_threshold : 0.0;
-  counts_ = Counts{};
+  Begin(o);
   const uint64_t first_pass = pass_ + 1;
   const auto finish = [&]() {
-    out.linearisations = static_cast<int>(pass_ + 1 - first_pass);
-    out.terms_evaluated = counts_.evaluated;
-    out.terms_reused = counts_.reused;
-    out.terms_linear_model = counts_.linear_model;
+    out.work = counts_;
     // The entries of terms that left the window or were replaced go.
     DropUnusedSince(first_pass);
   };
@@ -457,23 +456,18 @@ bool BlockSolver::CovarianceFrom(const System& sys, Mat6* pose_cov, Mat3* vel_co
 
 bool BlockSolver::NewestCovariance(const std::vector<Term>& terms, Mat6* pose_cov, Mat3* vel_cov) {
   // After another solver's steps every node has moved: nothing to reuse.
-  reuse_ = false;
-  threshold_ = 0.0;
+  BlockSolveOptions fresh;
+  fresh.reuse_linearisations = false;
+  Begin(fresh);
   if (!Accumulate(terms, &sys_)) return false;
   return CovarianceFrom(sys_, pose_cov, vel_cov);
 }
 
 bool BlockSolver::Linearize(const std::vector<Term>& terms, const BlockSolveOptions& o, double* cost,
-                            std::vector<Vec15>* gradient, BlockSolveSummary* work) {
-  reuse_ = o.reuse_linearisations;
-  threshold_ = reuse_ ? o.relinearize_threshold : 0.0;
-  counts_ = Counts{};
+                            std::vector<Vec15>* gradient, SolveWork* work) {
+  Begin(o);
   const bool ok = Accumulate(terms, &sys_);
-  *work = BlockSolveSummary{};
-  work->linearisations = 1;
-  work->terms_evaluated = counts_.evaluated;
-  work->terms_reused = counts_.reused;
-  work->terms_linear_model = counts_.linear_model;
+  *work = counts_;
   if (!ok) return false;
   *cost = sys_.cost;
   *gradient = sys_.g;

@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "roamer/core/lie.h"
+#include "roamer/estimation/smoother.h"
 #include "window.h"
 
 namespace roamer::estimation {
@@ -67,10 +68,7 @@ struct BlockSolveSummary {
   double covariance_time_s = 0.0;        ///< wall time of the covariance's elimination
   Mat6 pose_cov_tangent = Mat6::Zero();  ///< newest node, over the pose tangent [δθ; δp]
   Mat3 vel_cov = Mat3::Zero();           ///< newest node, world
-  int linearisations = 0;       ///< passes over the terms (initial, one per step tried)
-  int terms_evaluated = 0;      ///< cost function evaluations over those passes
-  int terms_reused = 0;         ///< cached linearisations added unchanged (blocks bitwise equal)
-  int terms_linear_model = 0;   ///< terms added by their linear model (relinearize_threshold)
+  SolveWork work;
 };
 
 class BlockSolver {
@@ -92,9 +90,9 @@ class BlockSolver {
   bool NewestCovariance(const std::vector<Term>& terms, Mat6* pose_cov, Mat3* vel_cov);
   /// One pass over `terms` at the nodes' current values as Solve() makes each (the options' reuse
   /// and relinearize_threshold; the cache is kept): the cost ½ Σ ρ, the gradient per node in time
-  /// order, and the pass's counts in `work` (linearisations, terms_*). For tests; Handles() first.
+  /// order, and the pass's counts in `work`. For tests; Handles() first.
   bool Linearize(const std::vector<Term>& terms, const BlockSolveOptions& o, double* cost,
-                 std::vector<Vec15>* gradient, BlockSolveSummary* work);
+                 std::vector<Vec15>* gradient, SolveWork* work);
 
  private:
   struct Slot {
@@ -124,21 +122,19 @@ class BlockSolver {
     std::vector<Mat15> H;         ///< upper blocks (p, q ≥ p), row after row
     uint64_t used = 0;            ///< the last pass that used it
   };
-  struct Counts {
-    int evaluated = 0, reused = 0, linear_model = 0;
-  };
-
+  /// Takes the options' reuse and threshold for the passes that follow; counts from zero.
+  void Begin(const BlockSolveOptions& o);
   /// Linearises every term at the nodes' current values into `sys` (cached linearisations as
-  /// the options allow); false on a failed or non-finite evaluation.
+  /// Begin() allowed); false on a failed or non-finite evaluation.
   bool Accumulate(const std::vector<Term>& terms, System* sys);
   /// Evaluates `term` at the current values into `lin` (x0, cost, g, H), or with `direct` adds
-  /// its blocks to direct instead (lin keeps only the cost); term_slots_ and term_nodes_ are the
-  /// term's.
+  /// its blocks to direct instead (lin keeps only the cost); term_slots_, term_pos_ and
+  /// term_nodes_ are the term's.
   bool Linearise(const Term& term, Linearisation* lin, System* direct);
   /// Adds lin's blocks to sys, moved by the linear model over delta_ (nullptr: as cached).
   void AddTo(const Linearisation& lin, const Vec15* delta, System* sys);
   /// max over the term's tangent components of |x ⊟ x0| into delta_ per node (lin is the current
-  /// term's: term_slots_); +inf when a block is non-finite.
+  /// term's: term_slots_, term_pos_); +inf when a block is non-finite.
   double Moved(const Linearisation& lin);
   /// Drops the cache entries no pass used since `since`.
   void DropUnusedSince(uint64_t since);
@@ -154,7 +150,7 @@ class BlockSolver {
   bool reuse_ = false;
   double threshold_ = 0.0;
   uint64_t pass_ = 0;
-  Counts counts_;
+  SolveWork counts_;  ///< the work since Begin()
   std::unordered_map<uint64_t, Linearisation> cache_;  ///< by Term::serial
   Linearisation scratch_;                              ///< for terms without a serial
   std::vector<Vec15> delta_;                           ///< Moved()'s tangent delta per term node
@@ -174,6 +170,7 @@ class BlockSolver {
   std::vector<double*> jac_ptrs_;
   std::vector<const double*> x_ptrs_;
   std::vector<Slot> term_slots_;  ///< the term's blocks' slots, in its block order
+  std::vector<int> term_pos_;     ///< each block's node as an index into term_nodes_
   std::vector<int> term_nodes_;
 };
 

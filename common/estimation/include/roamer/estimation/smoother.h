@@ -142,6 +142,14 @@ struct SmootherCounters {
 /// times, 8 bytes each) is the reminder.
 static_assert(sizeof(SmootherCounters) == (28 + 4) * sizeof(uint64_t), "SmootherCounters changed: update ForEachCounter");
 
+/// The block_elimination solve's work in one solve (all 0 with Ceres).
+struct SolveWork {
+  int linearisations = 0;      ///< passes over the terms (the initial one, one per step tried)
+  int terms_evaluated = 0;     ///< cost function evaluations over those passes
+  int terms_reused = 0;        ///< cached linearisations added unchanged (blocks bitwise equal)
+  int terms_linear_model = 0;  ///< terms added by their linear model (relinearize_threshold)
+};
+
 /// One optimisation's result: the smoothed newest node and the solve's cost.
 struct SmoothedOutput {
   EstimatorState state;        ///< newest node after the solve (flags has kFlagSmoothed)
@@ -152,12 +160,7 @@ struct SmoothedOutput {
   double final_cost = 0.0;
   int nodes = 0;               ///< nodes in the window
   int residual_blocks = 0;
-  // The block_elimination solve's work (0 with Ceres): passes over the terms, cost function
-  // evaluations, cached linearisations reused bit for bit, terms added by their linear model.
-  int linearisations = 0;
-  int terms_evaluated = 0;
-  int terms_reused = 0;
-  int terms_linear_model = 0;
+  SolveWork work;
 };
 
 /// The online calibration states (smoother.calibration.*) after the last solve. Conventions:
